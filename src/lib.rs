@@ -1,0 +1,2 @@
+//! Arachis: a discrete element simulator for peanut processing machinery.
+pub mod doe;
