@@ -1,2 +1,21 @@
 //! Arachis: a discrete element simulator for peanut processing machinery.
+//!
+//! Layers, bottom up: [`model`] (materials and contact/bond laws), [`particles`] (the store),
+//! [`neighbors`] (broad phase), [`boundary`] and [`walls`] (what particles touch besides each
+//! other), [`solver`] (the time step), [`scenario`] (scenario files), [`run`] (running one with
+//! its outputs), [`io`] (documents, CSV, VTK, progress), [`doe`] (designed experiments).
+
+pub mod boundary;
 pub mod doe;
+pub mod error;
+pub mod io;
+pub mod model;
+pub mod neighbors;
+pub mod particles;
+pub mod run;
+pub mod scenario;
+pub mod solver;
+pub mod walls;
+
+/// Three-vector of f64 used throughout (m, m/s, N, …).
+pub type Vec3 = nalgebra::Vector3<f64>;

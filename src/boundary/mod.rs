@@ -1,0 +1,112 @@
+//! Boundaries: everything particles touch that is not a particle — analytic walls now,
+//! machine parts (triangle meshes on rapier bodies) later. Each boundary is a body whose
+//! reaction force and torque are summed every step.
+
+pub mod contacts;
+
+use crate::walls::HalfSpace;
+use crate::Vec3;
+use serde::{Deserialize, Serialize};
+
+pub use contacts::{BoundaryContact, BoundaryContacts};
+
+/// A point where a particle of radius R touches a boundary surface.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceContact {
+    /// Closest point on the surface, m.
+    pub point: Vec3,
+    /// Unit normal from the surface towards the particle centre.
+    pub normal: Vec3,
+    /// Overlap R − distance, m (> 0).
+    pub overlap: f64,
+}
+
+/// The surface of a boundary body.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub enum Surface {
+    /// One or more half-spaces (a plane, or the six faces of a box).
+    Planes(Vec<HalfSpace>),
+}
+
+impl Surface {
+    /// Appends every contact of a sphere at `x` with radius `r` to `out`.
+    #[inline]
+    pub fn contacts(&self, x: &Vec3, r: f64, out: &mut Vec<SurfaceContact>) {
+        match self {
+            Surface::Planes(planes) => {
+                for p in planes {
+                    let d = p.distance(x);
+                    let overlap = r - d;
+                    if overlap > 0.0 {
+                        out.push(SurfaceContact {
+                            point: x - p.normal * d,
+                            normal: p.normal,
+                            overlap,
+                        });
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A boundary body: a surface with a material and a rigid motion.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Body {
+    /// Name used in outputs.
+    pub name: String,
+    /// Material index.
+    pub material: u16,
+    /// The surface, in world coordinates.
+    pub surface: Surface,
+    /// Point about which the reaction torque is reported, m.
+    pub reference: Vec3,
+    /// Linear velocity of the reference point, m/s.
+    pub velocity: Vec3,
+    /// Angular velocity, rad/s.
+    pub omega: Vec3,
+}
+
+impl Body {
+    /// Velocity of the body's material point at `p`, m/s.
+    #[inline]
+    pub fn velocity_at(&self, p: &Vec3) -> Vec3 {
+        self.velocity + self.omega.cross(&(p - self.reference))
+    }
+
+    /// Moves the body rigidly over `dt` with its current velocity (analytic walls only).
+    pub fn advance(&mut self, dt: f64) {
+        if self.velocity == Vec3::zeros() {
+            return;
+        }
+        let shift = self.velocity * dt;
+        self.reference += shift;
+        match &mut self.surface {
+            Surface::Planes(planes) => {
+                for p in planes {
+                    p.point += shift;
+                }
+            }
+        }
+    }
+}
+
+/// Reaction on a body from the particles, summed over its contacts this step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BodyLoad {
+    /// Force on the body, N.
+    pub force: Vec3,
+    /// Torque on the body about its reference point, N·m.
+    pub torque: Vec3,
+    /// Number of particle contacts.
+    pub contacts: usize,
+}
+
+impl BodyLoad {
+    /// Adds another load.
+    pub fn add(&mut self, o: &BodyLoad) {
+        self.force += o.force;
+        self.torque += o.torque;
+        self.contacts += o.contacts;
+    }
+}

@@ -1,0 +1,3 @@
+//! Subcommands of the `arachis` binary; each is a thin layer over the library.
+
+pub mod run;

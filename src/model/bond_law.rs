@@ -1,0 +1,253 @@
+//! The bond law: EDEM Bonding V2 / Potyondy & Cundall parallel bond (PHYSICS.md §3).
+//!
+//! Forces and moments start at zero when the bond forms and are integrated incrementally:
+//! ΔFn = −kn A vn Δt, ΔFt = −kt A vt Δt, ΔMn = −kt J ωn Δt (twist), ΔMt = −kn I ωt Δt (bending).
+//! The stored shear force and bending moment are carried in a frame that turns with the bond:
+//! each step they are rotated by the rotation that takes the previous bond normal onto the
+//! current one, then about the normal by the pair's mean spin.
+
+use crate::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// Bond parameters of one material pair, as EDEM's Bonding V2 takes them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondParams {
+    /// Normal stiffness per unit area kn, N/m³.
+    pub normal_stiffness: f64,
+    /// Shear stiffness per unit area kt, N/m³.
+    pub shear_stiffness: f64,
+    /// Critical normal (tensile) stress σc, Pa.
+    pub normal_strength: f64,
+    /// Critical shear stress τc, Pa.
+    pub shear_strength: f64,
+    /// Bonded disk scale λ: bond radius R_B = λ·min(Ri, Rj). EDEM's default is 1.
+    #[serde(default = "one")]
+    pub disk_scale: f64,
+    /// Seeded uniform scatter of stiffness and strength, as fractions (0.1 = ±10 %).
+    #[serde(default)]
+    pub scatter: Option<BondScatter>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Uniform relative scatter of bond properties, drawn once per bond from the run's seed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondScatter {
+    /// Half-width of the stiffness scatter, fraction of the mean, in [0, 1).
+    #[serde(default)]
+    pub stiffness: f64,
+    /// Half-width of the strength scatter, fraction of the mean, in [0, 1).
+    #[serde(default)]
+    pub strength: f64,
+}
+
+impl BondParams {
+    /// Checks the values a user gave; returns the offending field and the reason.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let positive = [
+            ("normal_stiffness", self.normal_stiffness),
+            ("shear_stiffness", self.shear_stiffness),
+            ("normal_strength", self.normal_strength),
+            ("shear_strength", self.shear_strength),
+        ];
+        for (field, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((field.into(), format!("must be positive, got {v}")));
+            }
+        }
+        if !(self.disk_scale.is_finite() && self.disk_scale > 0.0) {
+            return Err((
+                "disk_scale".into(),
+                format!(
+                    "bonded disk scale λ must be positive, got {}",
+                    self.disk_scale
+                ),
+            ));
+        }
+        if let Some(s) = &self.scatter {
+            for (field, v) in [
+                ("scatter.stiffness", s.stiffness),
+                ("scatter.strength", s.strength),
+            ] {
+                if !(v.is_finite() && (0.0..1.0).contains(&v)) {
+                    return Err((field.into(), format!("must lie in [0, 1), got {v}")));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// How a bond failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BreakMode {
+    /// σ = −Fn/A + |Mt|R_B/I exceeded σc.
+    Tension,
+    /// τ = |Ft|/A + |Mn|R_B/J exceeded τc.
+    Shear,
+}
+
+/// Section properties and the per-bond constants, fixed when the bond forms.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct BondSection {
+    /// Bond radius R_B, m.
+    pub radius: f64,
+    /// kn·A, N/m.
+    pub kn_a: f64,
+    /// kt·A, N/m.
+    pub kt_a: f64,
+    /// kt·J, N·m/rad.
+    pub kt_j: f64,
+    /// kn·I, N·m/rad.
+    pub kn_i: f64,
+    /// Critical normal stress of this bond (scatter and strength factor applied), Pa.
+    pub sigma_c: f64,
+    /// Critical shear stress of this bond, Pa.
+    pub tau_c: f64,
+}
+
+impl BondSection {
+    /// Section of a bond between radii `ri`, `rj` (m), with stiffness and strength factors.
+    pub fn new(p: &BondParams, ri: f64, rj: f64, stiffness_factor: f64, strength: f64) -> Self {
+        let r = p.disk_scale * ri.min(rj);
+        let a = std::f64::consts::PI * r * r;
+        let i = a * r * r / 4.0;
+        let j = 2.0 * i;
+        let kn = p.normal_stiffness * stiffness_factor;
+        let kt = p.shear_stiffness * stiffness_factor;
+        BondSection {
+            radius: r,
+            kn_a: kn * a,
+            kt_a: kt * a,
+            kt_j: kt * j,
+            kn_i: kn * i,
+            sigma_c: p.normal_strength * strength,
+            tau_c: p.shear_strength * strength,
+        }
+    }
+
+    /// Area A = πR_B², m².
+    pub fn area(&self) -> f64 {
+        std::f64::consts::PI * self.radius * self.radius
+    }
+
+    /// Second moment of area I = πR_B⁴/4, m⁴.
+    pub fn inertia(&self) -> f64 {
+        self.area() * self.radius * self.radius / 4.0
+    }
+}
+
+/// The stored, incrementally integrated loads of an intact bond (on particle i).
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+pub struct BondLoad {
+    /// Normal force along the bond normal (j → i), N; negative in tension.
+    pub normal_force: f64,
+    /// Shear force, N (in the tangent plane).
+    pub shear_force: Vec3,
+    /// Twisting moment about the normal, N·m.
+    pub twist: f64,
+    /// Bending moment, N·m (in the tangent plane).
+    pub bending: Vec3,
+    /// Bond normal at the previous step (unit, j → i).
+    pub normal: Vec3,
+}
+
+/// Kinematics of the bonded pair this step.
+#[derive(Clone, Copy, Debug)]
+pub struct BondKinematics {
+    /// Current unit normal from j to i.
+    pub normal: Vec3,
+    /// Relative velocity of i with respect to j at the bond centre, m/s.
+    pub v_rel: Vec3,
+    /// Relative angular velocity ωi − ωj, rad/s.
+    pub omega_rel: Vec3,
+    /// Mean angular velocity (ωi + ωj)/2, rad/s.
+    pub omega_mean: Vec3,
+}
+
+/// Rotates `v` by the rotation that takes unit vector `from` onto unit vector `to`.
+#[inline]
+fn rotate_between(v: Vec3, from: &Vec3, to: &Vec3) -> Vec3 {
+    let axis = from.cross(to);
+    let s = axis.norm();
+    let c = from.dot(to);
+    if s < 1e-300 {
+        return v;
+    }
+    let k = axis / s;
+    // Rodrigues: v cos + (k × v) sin + k (k·v)(1 − cos).
+    v * c + k.cross(&v) * s + k * (k.dot(&v) * (1.0 - c))
+}
+
+/// Rotates `v` about unit axis `k` by angle `theta` (small angles are exact here too).
+#[inline]
+fn rotate_about(v: Vec3, k: &Vec3, theta: f64) -> Vec3 {
+    let (s, c) = theta.sin_cos();
+    v * c + k.cross(&v) * s + k * (k.dot(&v) * (1.0 - c))
+}
+
+impl BondLoad {
+    /// Advances the stored loads by one step of length `dt` (s).
+    #[inline]
+    pub fn advance(&mut self, sec: &BondSection, k: &BondKinematics, dt: f64) {
+        let n = k.normal;
+        // Turn the stored tangential vectors with the bond.
+        let spin = k.omega_mean.dot(&n) * dt;
+        let mut ft = rotate_between(self.shear_force, &self.normal, &n);
+        let mut mt = rotate_between(self.bending, &self.normal, &n);
+        if spin != 0.0 {
+            ft = rotate_about(ft, &n, spin);
+            mt = rotate_about(mt, &n, spin);
+        }
+        // Remove what round-off left along the normal.
+        ft -= n * ft.dot(&n);
+        mt -= n * mt.dot(&n);
+
+        let vn = k.v_rel.dot(&n);
+        let vt = k.v_rel - n * vn;
+        let wn = k.omega_rel.dot(&n);
+        let wt = k.omega_rel - n * wn;
+        self.normal_force -= sec.kn_a * vn * dt;
+        self.shear_force = ft - vt * (sec.kt_a * dt);
+        self.twist -= sec.kt_j * wn * dt;
+        self.bending = mt - wt * (sec.kn_i * dt);
+        self.normal = n;
+    }
+
+    /// Tensile stress σ = −Fn/A + |Mt|R_B/I and shear stress τ = |Ft|/A + |Mn|R_B/J, Pa.
+    #[inline]
+    pub fn stresses(&self, sec: &BondSection) -> (f64, f64) {
+        let a = sec.area();
+        let i = sec.inertia();
+        let sigma = -self.normal_force / a + self.bending.norm() * sec.radius / i;
+        let tau = self.shear_force.norm() / a + self.twist.abs() * sec.radius / (2.0 * i);
+        (sigma, tau)
+    }
+
+    /// The failure mode if the bond's stresses exceed its strengths.
+    #[inline]
+    pub fn failure(&self, sec: &BondSection) -> Option<BreakMode> {
+        let (sigma, tau) = self.stresses(sec);
+        let rs = sigma / sec.sigma_c;
+        let rt = tau / sec.tau_c;
+        if rs <= 1.0 && rt <= 1.0 {
+            None
+        } else if rs >= rt {
+            Some(BreakMode::Tension)
+        } else {
+            Some(BreakMode::Shear)
+        }
+    }
+
+    /// Elastic energy stored in the bond, J.
+    pub fn energy(&self, sec: &BondSection) -> f64 {
+        self.normal_force.powi(2) / (2.0 * sec.kn_a)
+            + self.shear_force.norm_squared() / (2.0 * sec.kt_a)
+            + self.twist.powi(2) / (2.0 * sec.kt_j)
+            + self.bending.norm_squared() / (2.0 * sec.kn_i)
+    }
+}

@@ -1,0 +1,94 @@
+//! Hertz–Mindlin (no slip) contact with restitution damping and a Coulomb-limited tangential
+//! spring (PHYSICS.md §2), as EDEM and LIGGGHTS define it.
+
+use super::interaction::PairCoefficients;
+use crate::Vec3;
+
+/// 2√(5/6), the damping prefactor of the Hertz–Mindlin model.
+const DAMPING_FACTOR: f64 = 1.825_741_858_350_553_8;
+
+/// Geometry and kinematics of one contact, seen from particle i.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactState {
+    /// Overlap δn > 0, m.
+    pub overlap: f64,
+    /// Unit normal from j to i.
+    pub normal: Vec3,
+    /// Effective radius R*, m.
+    pub r_eff: f64,
+    /// Effective mass m*, kg.
+    pub m_eff: f64,
+    /// Relative velocity of i with respect to j at the contact point, m/s.
+    pub v_rel: Vec3,
+}
+
+/// What the contact law returns.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactForce {
+    /// Total force on i (normal + tangential), N.
+    pub force: Vec3,
+    /// Signed normal force on i along the normal (elastic + damping), N.
+    pub normal_force: f64,
+    /// Normal contact stiffness Sn = 2E*√(R*δn), N/m.
+    pub normal_stiffness: f64,
+}
+
+/// Evaluates the contact and updates the tangential spring `shear` (m), which is contact
+/// history: it is first rotated into the current tangent plane (keeping its length), then
+/// incremented by vt·Δt, then truncated so that the total tangential force sits on the
+/// Coulomb limit μs|Fn| when it would exceed it.
+#[inline]
+pub fn hertz_mindlin(
+    c: &PairCoefficients,
+    s: &ContactState,
+    shear: &mut Vec3,
+    dt: f64,
+) -> ContactForce {
+    let n = s.normal;
+    let sqrt_rd = (s.r_eff * s.overlap).sqrt();
+    let sn = 2.0 * c.e_star * sqrt_rd;
+    let st = 8.0 * c.g_star * sqrt_rd;
+    let vn = s.v_rel.dot(&n);
+    let vt = s.v_rel - n * vn;
+
+    let fn_elastic = (2.0 / 3.0) * sn * s.overlap;
+    let fn_damping = DAMPING_FACTOR * c.beta * (sn * s.m_eff).sqrt() * vn;
+    let fn_total = fn_elastic + fn_damping;
+
+    // Carry the stored spring into the current tangent plane, keeping its magnitude.
+    let old_len2 = shear.norm_squared();
+    if old_len2 > 0.0 {
+        let projected = *shear - n * shear.dot(&n);
+        let new_len2 = projected.norm_squared();
+        *shear = if new_len2 > 0.0 {
+            projected * (old_len2 / new_len2).sqrt()
+        } else {
+            Vec3::zeros()
+        };
+    }
+    *shear += vt * dt;
+
+    let gamma_t = DAMPING_FACTOR * c.beta * (st * s.m_eff).sqrt();
+    let ft_damping = vt * gamma_t;
+    let mut ft = *shear * (-st) + ft_damping;
+    let limit = c.friction * fn_total.abs();
+    let ft_len2 = ft.norm_squared();
+    if ft_len2 > limit * limit {
+        ft *= limit / ft_len2.sqrt();
+        *shear = if st > 0.0 {
+            -(ft - ft_damping) / st
+        } else {
+            Vec3::zeros()
+        };
+    }
+    ContactForce {
+        force: n * fn_total + ft,
+        normal_force: fn_total,
+        normal_stiffness: sn,
+    }
+}
+
+/// Elastic energy stored in a Hertz normal overlap, J: (8/15) E* √R* δ^{5/2}.
+pub fn hertz_normal_energy(e_star: f64, r_eff: f64, overlap: f64) -> f64 {
+    (8.0 / 15.0) * e_star * r_eff.sqrt() * overlap.powf(2.5)
+}

@@ -1,0 +1,132 @@
+//! Rolling resistance: EDEM's type A (constant directional torque, Sakaguchi 1993) and the
+//! elastic–plastic spring–dashpot of Ai et al. (2011, Powder Technology 206, model C).
+
+use crate::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// Which rolling resistance law an interaction uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum RollingModel {
+    /// Type A: τ = −μr |Fn| R ω̂ (ω̂ the unit relative angular velocity). Cannot hold a
+    /// static pile still; the torque is capped so that it never reverses the relative spin
+    /// within one step, which removes the chatter at rest.
+    #[default]
+    ConstantTorque,
+    /// Type C (elastic–plastic spring–dashpot): spring kr = 2.25 Sn μr² R*², limited to
+    /// μr R* |Fn|, with viscous damping of ratio `damping` (Ai et al. recommend 0.3) while the
+    /// spring is below its limit.
+    ElasticPlastic {
+        /// Rolling damping ratio ηr, in [0, 1].
+        damping: f64,
+    },
+}
+
+impl RollingModel {
+    /// Checks the values a user gave.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        if let RollingModel::ElasticPlastic { damping } = *self {
+            if !(damping.is_finite() && (0.0..=1.0).contains(&damping)) {
+                return Err((
+                    "damping".into(),
+                    format!("rolling damping ratio must lie in [0, 1], got {damping}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the model keeps a rolling spring as contact history.
+    pub fn has_history(&self) -> bool {
+        matches!(self, RollingModel::ElasticPlastic { .. })
+    }
+}
+
+/// The two sides of a contact as the rolling law sees them.
+#[derive(Clone, Copy, Debug)]
+pub struct RollingState {
+    /// Unit normal from j to i.
+    pub normal: Vec3,
+    /// Relative angular velocity ωi − ωj, rad/s.
+    pub omega_rel: Vec3,
+    /// |Fn|, N.
+    pub normal_force: f64,
+    /// Normal contact stiffness Sn, N/m.
+    pub normal_stiffness: f64,
+    /// Lever of particle i (centre to contact point), m.
+    pub lever_i: f64,
+    /// Lever of particle j, m (0 for geometry).
+    pub lever_j: f64,
+    /// Effective radius R*, m.
+    pub r_eff: f64,
+    /// Rotational inertia of i, kg·m².
+    pub inertia_i: f64,
+    /// Rotational inertia of j, kg·m² (∞ for geometry).
+    pub inertia_j: f64,
+    /// Mass of i, kg.
+    pub mass_i: f64,
+    /// Mass of j, kg (∞ for geometry).
+    pub mass_j: f64,
+}
+
+/// Rolling torques on i and on j, N·m. `spring` is the type C rolling spring (history).
+#[inline]
+pub fn rolling_torque(
+    model: RollingModel,
+    mu_r: f64,
+    s: &RollingState,
+    spring: &mut Vec3,
+    dt: f64,
+) -> (Vec3, Vec3) {
+    if mu_r == 0.0 {
+        return (Vec3::zeros(), Vec3::zeros());
+    }
+    match model {
+        RollingModel::ConstantTorque => {
+            let w = s.omega_rel.norm();
+            if w == 0.0 {
+                return (Vec3::zeros(), Vec3::zeros());
+            }
+            let m = mu_r * s.normal_force;
+            // Change of |ω_rel| this torque pair would make in one step; cap at |ω_rel|.
+            let spin_down = m * (s.lever_i / s.inertia_i + s.lever_j / s.inertia_j) * dt;
+            let cap = if spin_down > w { w / spin_down } else { 1.0 };
+            let dir = s.omega_rel / w;
+            (dir * (-m * s.lever_i * cap), dir * (m * s.lever_j * cap))
+        }
+        RollingModel::ElasticPlastic { damping } => {
+            let n = s.normal;
+            let w_roll = s.omega_rel - n * s.omega_rel.dot(&n);
+            // Keep the stored spring in the tangent plane, with its length.
+            let old_len2 = spring.norm_squared();
+            if old_len2 > 0.0 {
+                let p = *spring - n * spring.dot(&n);
+                let l2 = p.norm_squared();
+                *spring = if l2 > 0.0 {
+                    p * (old_len2 / l2).sqrt()
+                } else {
+                    Vec3::zeros()
+                };
+            }
+            let kr = 2.25 * s.normal_stiffness * mu_r * mu_r * s.r_eff * s.r_eff;
+            *spring -= w_roll * (kr * dt);
+            let limit = mu_r * s.r_eff * s.normal_force;
+            let len = spring.norm();
+            let torque = if len > limit {
+                *spring *= limit / len;
+                *spring
+            } else {
+                let ir_i = s.inertia_i + s.mass_i * s.lever_i * s.lever_i;
+                // Geometry (infinite inertia) leaves only particle i's rolling inertia.
+                let ir_j = if s.inertia_j.is_finite() {
+                    s.inertia_j + s.mass_j * s.lever_j * s.lever_j
+                } else {
+                    f64::INFINITY
+                };
+                let ir = 1.0 / (1.0 / ir_i + 1.0 / ir_j);
+                let cr = damping * 2.0 * (ir * kr).sqrt();
+                *spring - w_roll * cr
+            };
+            (torque, -torque)
+        }
+    }
+}

@@ -1,0 +1,207 @@
+//! The Verlet pair list: every pair (i, j), i < j, whose surfaces are closer than the skin,
+//! with its contact history, in rows by i (CSR), plus the transposed index used to gather
+//! forces on j in a fixed order (bitwise determinism whatever the thread count).
+
+use super::cell_grid::CellGrid;
+use crate::Vec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Particles per parallel work unit when building rows.
+const CHUNK: usize = 1024;
+
+/// The pair list with contact history.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct PairList {
+    /// Row offsets by first particle i (len = n + 1).
+    pub offsets: Vec<u32>,
+    /// First particle of each pair.
+    pub owner: Vec<u32>,
+    /// Second particle of each pair (j > i), ascending within a row.
+    pub partner: Vec<u32>,
+    /// Tangential spring of each pair, m (history; zero when not touching).
+    pub shear: Vec<Vec3>,
+    /// Rolling spring of each pair, N·m (type C history; empty when no interaction needs it).
+    pub roll: Vec<Vec3>,
+    /// Transposed index: for particle j, the pairs where it is the partner.
+    pub rev_offsets: Vec<u32>,
+    /// Pair indices ordered by partner.
+    pub rev_pairs: Vec<u32>,
+    /// Positions at the last rebuild, m.
+    pub anchor: Vec<Vec3>,
+    /// Skin distance, m.
+    pub skin: f64,
+}
+
+impl PairList {
+    /// Number of pairs.
+    pub fn len(&self) -> usize {
+        self.partner.len()
+    }
+
+    /// Whether the list is empty.
+    pub fn is_empty(&self) -> bool {
+        self.partner.is_empty()
+    }
+
+    /// Range of pairs owned by particle i.
+    #[inline]
+    pub fn row(&self, i: usize) -> std::ops::Range<usize> {
+        self.offsets[i] as usize..self.offsets[i + 1] as usize
+    }
+
+    /// Range in `rev_pairs` of the pairs where j is the partner.
+    #[inline]
+    pub fn rev_row(&self, j: usize) -> std::ops::Range<usize> {
+        self.rev_offsets[j] as usize..self.rev_offsets[j + 1] as usize
+    }
+
+    /// Whether some particle moved more than half the skin since the last rebuild (or the
+    /// particle count changed).
+    pub fn needs_rebuild(&self, positions: &[Vec3]) -> bool {
+        if self.anchor.len() != positions.len() {
+            return true;
+        }
+        let half = 0.5 * self.skin;
+        let limit2 = half * half;
+        positions
+            .par_iter()
+            .zip(&self.anchor)
+            .with_min_len(4096)
+            .any(|(p, a)| (p - a).norm_squared() > limit2)
+    }
+
+    /// Rebuilds the list for the current positions, carrying the history of pairs that stay.
+    /// `accept(i, j)` filters pairs (e.g. particles that never interact).
+    pub fn rebuild(
+        &mut self,
+        positions: &[Vec3],
+        radii: &[f64],
+        skin: f64,
+        keep_roll: bool,
+        accept: impl Fn(usize, usize) -> bool + Sync,
+    ) {
+        let n = positions.len();
+        let r_max = radii.iter().cloned().fold(0.0, f64::max);
+        let cell = (2.0 * r_max + skin).max(1e-12);
+        let grid = CellGrid::build(positions, cell);
+        let old = std::mem::take(self);
+        let old_has_roll = !old.roll.is_empty();
+
+        // Rows, built in fixed chunks of particles and concatenated in order.
+        let chunks: Vec<(Vec<u32>, Vec<u32>, Vec<Vec3>, Vec<Vec3>)> = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
+                let mut counts = Vec::with_capacity(hi - lo);
+                let mut partners = Vec::new();
+                let mut shear = Vec::new();
+                let mut roll = Vec::new();
+                let mut row: Vec<u32> = Vec::with_capacity(32);
+                for i in lo..hi {
+                    row.clear();
+                    let (pi, ri) = (positions[i], radii[i]);
+                    grid.for_each_candidate(&pi, |j| {
+                        let ju = j as usize;
+                        if ju > i {
+                            let cut = ri + radii[ju] + skin;
+                            if (positions[ju] - pi).norm_squared() < cut * cut && accept(i, ju) {
+                                row.push(j);
+                            }
+                        }
+                    });
+                    row.sort_unstable();
+                    counts.push(row.len() as u32);
+                    let old_row = if i + 1 < old.offsets.len() {
+                        old.row(i)
+                    } else {
+                        0..0
+                    };
+                    let old_partners = &old.partner[old_row.clone()];
+                    for &j in &row {
+                        let (s, r) = match old_partners.binary_search(&j) {
+                            Ok(k) => {
+                                let p = old_row.start + k;
+                                (
+                                    old.shear[p],
+                                    if old_has_roll {
+                                        old.roll[p]
+                                    } else {
+                                        Vec3::zeros()
+                                    },
+                                )
+                            }
+                            Err(_) => (Vec3::zeros(), Vec3::zeros()),
+                        };
+                        shear.push(s);
+                        if keep_roll {
+                            roll.push(r);
+                        }
+                    }
+                    partners.extend_from_slice(&row);
+                }
+                (counts, partners, shear, roll)
+            })
+            .collect();
+
+        let total: usize = chunks.iter().map(|c| c.1.len()).sum();
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut owner = Vec::with_capacity(total);
+        let mut partner = Vec::with_capacity(total);
+        let mut shear = Vec::with_capacity(total);
+        let mut roll = Vec::with_capacity(if keep_roll { total } else { 0 });
+        offsets.push(0u32);
+        let mut i = 0u32;
+        for (counts, p, s, r) in chunks {
+            for c in counts {
+                let last = *offsets.last().unwrap();
+                offsets.push(last + c);
+                owner.extend(std::iter::repeat_n(i, c as usize));
+                i += 1;
+            }
+            partner.extend(p);
+            shear.extend(s);
+            roll.extend(r);
+        }
+
+        // Transpose: pairs grouped by partner, in pair order within a group.
+        let mut rev_offsets = vec![0u32; n + 1];
+        for &j in &partner {
+            rev_offsets[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            rev_offsets[k + 1] += rev_offsets[k];
+        }
+        let mut fill = rev_offsets.clone();
+        let mut rev_pairs = vec![0u32; total];
+        for (p, &j) in partner.iter().enumerate() {
+            let slot = &mut fill[j as usize];
+            rev_pairs[*slot as usize] = p as u32;
+            *slot += 1;
+        }
+
+        *self = PairList {
+            offsets,
+            owner,
+            partner,
+            shear,
+            roll,
+            rev_offsets,
+            rev_pairs,
+            anchor: positions.to_vec(),
+            skin,
+        };
+    }
+
+    /// Bytes held.
+    pub fn memory_bytes(&self) -> usize {
+        self.offsets.capacity() * 4
+            + self.owner.capacity() * 4
+            + self.partner.capacity() * 4
+            + self.shear.capacity() * 24
+            + self.roll.capacity() * 24
+            + self.rev_offsets.capacity() * 4
+            + self.rev_pairs.capacity() * 4
+            + self.anchor.capacity() * 24
+    }
+}

@@ -1,0 +1,353 @@
+//! Scenario files (RON): materials, interactions, particle sets, walls, gravity, step,
+//! duration and outputs; loading, validation with located errors, and building a simulation.
+
+pub mod particle_sets;
+pub mod region;
+pub mod size;
+
+use crate::boundary::{Body, Surface};
+use crate::error::InputError;
+use crate::io::document::{self, Document, Override};
+use crate::model::{Interaction, InteractionTable, Material};
+use crate::particles::{Particles, Sphere};
+use crate::solver::timestep::{rayleigh_limit, tightest, StepLimit, DEFAULT_RAYLEIGH_FRACTION};
+use crate::solver::Simulation;
+use crate::walls::Wall;
+use crate::Vec3;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+pub use particle_sets::{ParticleSet, SphereSpec};
+pub use region::Region;
+pub use size::SizeDistribution;
+
+/// What a run writes, and how often.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Interval of the CSV time series, s (default: duration / 1000).
+    #[serde(default)]
+    pub series_every: Option<f64>,
+    /// Interval of VTK particle snapshots, s (default: duration / 20; 0 disables them).
+    #[serde(default)]
+    pub snapshot_every: Option<f64>,
+}
+
+/// A scenario as written in its RON file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Materials (particles and walls).
+    pub materials: Vec<Material>,
+    /// Interactions per unordered material pair.
+    pub interactions: Vec<Interaction>,
+    /// Particle sets.
+    #[serde(default)]
+    pub particles: Vec<ParticleSet>,
+    /// Analytic walls.
+    #[serde(default)]
+    pub walls: Vec<Wall>,
+    /// Gravity, m/s².
+    #[serde(default = "default_gravity")]
+    pub gravity: Vec3,
+    /// Time step, s. When absent, `step_fraction` of the stability limit.
+    #[serde(default)]
+    pub step: Option<f64>,
+    /// Fraction of the Rayleigh limit used when `step` is absent.
+    #[serde(default = "default_fraction")]
+    pub step_fraction: f64,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Verlet skin, m (default 0.4 × smallest radius).
+    #[serde(default)]
+    pub skin: Option<f64>,
+    /// Background viscous damping, 1/s (not physical; default 0).
+    #[serde(default)]
+    pub damping: f64,
+    /// Seed of every random choice (fills, scatter).
+    #[serde(default)]
+    pub seed: u64,
+    /// Outputs.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+fn default_gravity() -> Vec3 {
+    Vec3::new(0.0, 0.0, -9.81)
+}
+
+fn default_fraction() -> f64 {
+    DEFAULT_RAYLEIGH_FRACTION
+}
+
+/// A scenario ready to run: the simulation and how long and what to write.
+pub struct Prepared {
+    /// The simulation at t = 0.
+    pub sim: Simulation,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Output settings.
+    pub output: OutputSpec,
+    /// The limit the step was checked against.
+    pub limit: Option<StepLimit>,
+}
+
+impl Scenario {
+    /// Loads `path` and applies `overrides`.
+    pub fn load(path: &Path, overrides: &[Override]) -> Result<(Scenario, Document), InputError> {
+        document::load(path, overrides, &[])
+    }
+
+    /// Index of the material called `name`.
+    fn material_index(&self, name: &str) -> Option<u16> {
+        self.materials
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| i as u16)
+    }
+
+    /// Checks every value; errors name the field and its line.
+    pub fn validate(&self, doc: &Document) -> Result<(), InputError> {
+        if self.materials.is_empty() {
+            return Err(doc.error("materials", "at least one material is needed"));
+        }
+        for (k, m) in self.materials.iter().enumerate() {
+            m.validate()
+                .map_err(|(f, msg)| doc.error(&format!("materials.{k}.{f}"), msg))?;
+            if self.materials[..k].iter().any(|o| o.name == m.name) {
+                return Err(doc.error(
+                    &format!("materials.{k}.name"),
+                    format!("material '{}' is defined twice", m.name),
+                ));
+            }
+        }
+        let known = |k: usize, slot: usize, name: &str| -> Result<u16, InputError> {
+            self.material_index(name).ok_or_else(|| {
+                doc.error(
+                    &format!("interactions.{k}.materials.{slot}"),
+                    format!("unknown material '{name}'"),
+                )
+            })
+        };
+        let mut seen = Vec::new();
+        for (k, it) in self.interactions.iter().enumerate() {
+            let a = known(k, 0, &it.materials.0)?;
+            let b = known(k, 1, &it.materials.1)?;
+            it.validate()
+                .map_err(|(f, msg)| doc.error(&format!("interactions.{k}.{f}"), msg))?;
+            let key = (a.min(b), a.max(b));
+            if seen.contains(&key) {
+                return Err(doc.error(
+                    &format!("interactions.{k}.materials"),
+                    format!(
+                        "interaction between '{}' and '{}' is defined twice",
+                        it.materials.0, it.materials.1
+                    ),
+                ));
+            }
+            seen.push(key);
+        }
+        let mut particle_materials = Vec::new();
+        for (k, set) in self.particles.iter().enumerate() {
+            let m = self.material_index(set.material()).ok_or_else(|| {
+                doc.error(
+                    &format!("particles.{k}.material"),
+                    format!("unknown material '{}'", set.material()),
+                )
+            })?;
+            particle_materials.push((m, format!("particles.{k}.material")));
+            if let ParticleSet::List { spheres, .. } = set {
+                for (s, sp) in spheres.iter().enumerate() {
+                    if let Some(name) = &sp.material {
+                        let m = self.material_index(name).ok_or_else(|| {
+                            doc.error(
+                                &format!("particles.{k}.spheres.{s}.material"),
+                                format!("unknown material '{name}'"),
+                            )
+                        })?;
+                        particle_materials.push((m, format!("particles.{k}.spheres.{s}.material")));
+                    }
+                }
+            }
+            set.validate()
+                .map_err(|(f, msg)| doc.error(&format!("particles.{k}.{f}"), msg))?;
+        }
+        let mut wall_materials = Vec::new();
+        for (k, w) in self.walls.iter().enumerate() {
+            let m = self.material_index(w.material()).ok_or_else(|| {
+                doc.error(
+                    &format!("walls.{k}.material"),
+                    format!("unknown material '{}'", w.material()),
+                )
+            })?;
+            wall_materials.push(m);
+            match w {
+                Wall::Plane { normal, .. } if !(normal.norm() > 0.0) => {
+                    return Err(doc.error(&format!("walls.{k}.normal"), "normal must be non-zero"));
+                }
+                Wall::Box { min, max, .. } if (0..3).any(|a| max[a] <= min[a]) => {
+                    return Err(doc.error(&format!("walls.{k}.max"), "box must have max > min"));
+                }
+                _ => {}
+            }
+        }
+        // Every pair that can meet needs an interaction.
+        for (m, field) in &particle_materials {
+            for (o, _) in particle_materials.iter().chain(
+                wall_materials
+                    .iter()
+                    .map(|w| (*w, String::new()))
+                    .collect::<Vec<_>>()
+                    .iter(),
+            ) {
+                if !seen.contains(&((*m).min(*o), (*m).max(*o))) {
+                    return Err(doc.error(
+                        field,
+                        format!(
+                            "no interaction defined between '{}' and '{}'",
+                            self.materials[*m as usize].name, self.materials[*o as usize].name
+                        ),
+                    ));
+                }
+            }
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(doc.error(
+                "duration",
+                format!("must be positive, got {}", self.duration),
+            ));
+        }
+        if let Some(dt) = self.step {
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(doc.error("step", format!("must be positive, got {dt}")));
+            }
+        }
+        if !(self.step_fraction > 0.0 && self.step_fraction <= 1.0) {
+            return Err(doc.error(
+                "step_fraction",
+                format!("must lie in (0, 1], got {}", self.step_fraction),
+            ));
+        }
+        if let Some(s) = self.skin {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(doc.error("skin", format!("must be positive, got {s}")));
+            }
+        }
+        if !(self.damping.is_finite() && self.damping >= 0.0) {
+            return Err(doc.error(
+                "damping",
+                format!("must be zero or positive, got {}", self.damping),
+            ));
+        }
+        if !self.gravity.iter().all(|g| g.is_finite()) {
+            return Err(doc.error("gravity", "must be finite"));
+        }
+        for (f, v) in [
+            ("output.series_every", self.output.series_every),
+            ("output.snapshot_every", self.output.snapshot_every),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(doc.error(f, format!("must be zero or positive, got {v}")));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The interaction table over this scenario's materials.
+    pub fn table(&self) -> InteractionTable {
+        let resolved: Vec<((usize, usize), &Interaction)> = self
+            .interactions
+            .iter()
+            .map(|it| {
+                (
+                    (
+                        self.material_index(&it.materials.0).unwrap() as usize,
+                        self.material_index(&it.materials.1).unwrap() as usize,
+                    ),
+                    it,
+                )
+            })
+            .collect();
+        InteractionTable::new(&self.materials, &resolved)
+    }
+
+    /// The particles of every set.
+    pub fn particles(&self, doc: &Document) -> Result<Particles, InputError> {
+        let mut p = Particles::default();
+        for (k, set) in self.particles.iter().enumerate() {
+            let placed = set
+                .place(self.seed.wrapping_add(k as u64))
+                .map_err(|(f, msg)| doc.error(&format!("particles.{k}.{f}"), msg))?;
+            for s in placed {
+                let m = self.material_index(&s.material).unwrap();
+                let mut sphere = Sphere::new(s.position, s.radius, m);
+                sphere.velocity = s.velocity;
+                sphere.omega = s.omega;
+                p.push(&sphere, self.materials[m as usize].density);
+            }
+        }
+        Ok(p)
+    }
+
+    /// The walls as boundary bodies.
+    pub fn bodies(&self) -> Vec<Body> {
+        self.walls
+            .iter()
+            .map(|w| {
+                let velocity = match w {
+                    Wall::Plane { velocity, .. } => *velocity,
+                    Wall::Box { .. } => Vec3::zeros(),
+                };
+                Body {
+                    name: w.name().to_string(),
+                    material: self.material_index(w.material()).unwrap(),
+                    surface: Surface::Planes(w.planes()),
+                    reference: Vec3::zeros(),
+                    velocity,
+                    omega: Vec3::zeros(),
+                }
+            })
+            .collect()
+    }
+
+    /// Validates, places the particles, checks the step and builds the simulation.
+    pub fn prepare(&self, doc: &Document) -> Result<Prepared, InputError> {
+        self.validate(doc)?;
+        let particles = self.particles(doc)?;
+        let limit = tightest(rayleigh_limit(&particles, &self.materials));
+        let dt = match (self.step, &limit) {
+            (Some(dt), Some(l)) if dt > l.step => {
+                return Err(doc.error(
+                    "step",
+                    format!(
+                        "time step {dt:.4e} s exceeds the stability limit {:.4e} s ({})",
+                        l.step, l.source
+                    ),
+                ))
+            }
+            (Some(dt), _) => dt,
+            (None, Some(l)) => self.step_fraction * l.step,
+            (None, None) => {
+                return Err(doc.error("step", "no particles to derive a step from: give `step`"))
+            }
+        };
+        let mut sim = Simulation::new(
+            self.materials.clone(),
+            self.table(),
+            particles,
+            self.bodies(),
+            self.gravity,
+            dt,
+            self.skin,
+        );
+        sim.damping = self.damping;
+        Ok(Prepared {
+            sim,
+            duration: self.duration,
+            output: self.output.clone(),
+            limit,
+        })
+    }
+}

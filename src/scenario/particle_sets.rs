@@ -1,0 +1,285 @@
+//! Particle sets of a scenario: explicit lists, lattices, and seeded random fills.
+
+use super::region::Region;
+use super::size::SizeDistribution;
+use crate::Vec3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rustc_hash::FxHashMap;
+use serde::{Deserialize, Serialize};
+
+/// Attempts per sphere before a random fill gives up.
+const MAX_ATTEMPTS: usize = 10_000;
+
+/// One explicitly placed sphere.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereSpec {
+    /// Centre, m.
+    pub position: Vec3,
+    /// Radius, m.
+    pub radius: f64,
+    /// Velocity, m/s.
+    #[serde(default = "zero")]
+    pub velocity: Vec3,
+    /// Angular velocity, rad/s.
+    #[serde(default = "zero")]
+    pub omega: Vec3,
+    /// Material name; defaults to the set's.
+    #[serde(default)]
+    pub material: Option<String>,
+}
+
+fn zero() -> Vec3 {
+    Vec3::zeros()
+}
+
+/// A group of particles created at the start of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ParticleSet {
+    /// Explicit spheres.
+    List {
+        /// Material name (spheres may override it).
+        material: String,
+        /// The spheres.
+        spheres: Vec<SphereSpec>,
+    },
+    /// Simple-cubic lattice points `origin + spacing·(i, j, k)` inside `region` (the points,
+    /// as LIGGGHTS's `create_atoms` does), radii drawn from `radius`.
+    Lattice {
+        /// Material name.
+        material: String,
+        /// The region the lattice points fill.
+        region: Region,
+        /// Lattice pitch, m; at least twice the largest radius.
+        spacing: f64,
+        /// Lattice origin, m.
+        #[serde(default = "zero")]
+        origin: Vec3,
+        /// Radius distribution.
+        radius: SizeDistribution,
+        /// Initial velocity, m/s.
+        #[serde(default = "zero")]
+        velocity: Vec3,
+        /// Seed for the radii (defaults to the scenario seed).
+        #[serde(default)]
+        seed: Option<u64>,
+    },
+    /// `count` non-overlapping spheres at uniformly random places where they fit in `region`.
+    Random {
+        /// Material name.
+        material: String,
+        /// The region the spheres lie in entirely.
+        region: Region,
+        /// Number of spheres.
+        count: usize,
+        /// Radius distribution.
+        radius: SizeDistribution,
+        /// Initial velocity, m/s.
+        #[serde(default = "zero")]
+        velocity: Vec3,
+        /// Seed (defaults to the scenario seed).
+        #[serde(default)]
+        seed: Option<u64>,
+    },
+}
+
+/// A sphere a set produced: centre, radius, velocity, angular velocity, material name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Placed {
+    /// Centre, m.
+    pub position: Vec3,
+    /// Radius, m.
+    pub radius: f64,
+    /// Velocity, m/s.
+    pub velocity: Vec3,
+    /// Angular velocity, rad/s.
+    pub omega: Vec3,
+    /// Material name.
+    pub material: String,
+}
+
+impl ParticleSet {
+    /// The set's material name.
+    pub fn material(&self) -> &str {
+        match self {
+            ParticleSet::List { material, .. }
+            | ParticleSet::Lattice { material, .. }
+            | ParticleSet::Random { material, .. } => material,
+        }
+    }
+
+    /// Checks the set; returns the offending field (relative to the set) and the reason.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        match self {
+            ParticleSet::List { spheres, .. } => {
+                for (k, s) in spheres.iter().enumerate() {
+                    if !(s.radius.is_finite() && s.radius > 0.0) {
+                        return Err((
+                            format!("spheres.{k}.radius"),
+                            format!("radius must be positive, got {}", s.radius),
+                        ));
+                    }
+                    if !s.position.iter().all(|c| c.is_finite()) {
+                        return Err((format!("spheres.{k}.position"), "must be finite".into()));
+                    }
+                }
+            }
+            ParticleSet::Lattice {
+                region,
+                spacing,
+                radius,
+                ..
+            } => {
+                region
+                    .validate()
+                    .map_err(|(f, m)| (format!("region.{f}"), m))?;
+                radius
+                    .validate()
+                    .map_err(|(f, m)| (format!("radius.{f}"), m))?;
+                if !(spacing.is_finite() && *spacing >= 2.0 * radius.max()) {
+                    return Err((
+                        "spacing".into(),
+                        format!(
+                            "lattice spacing must be at least twice the largest radius ({}), got {spacing}",
+                            2.0 * radius.max()
+                        ),
+                    ));
+                }
+            }
+            ParticleSet::Random {
+                region,
+                count,
+                radius,
+                ..
+            } => {
+                region
+                    .validate()
+                    .map_err(|(f, m)| (format!("region.{f}"), m))?;
+                radius
+                    .validate()
+                    .map_err(|(f, m)| (format!("radius.{f}"), m))?;
+                if *count == 0 {
+                    return Err(("count".into(), "must be at least 1".into()));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Places the set's spheres. `seed` is the scenario seed, used where the set has none.
+    pub fn place(&self, seed: u64) -> Result<Vec<Placed>, (String, String)> {
+        match self {
+            ParticleSet::List { material, spheres } => Ok(spheres
+                .iter()
+                .map(|s| Placed {
+                    position: s.position,
+                    radius: s.radius,
+                    velocity: s.velocity,
+                    omega: s.omega,
+                    material: s.material.clone().unwrap_or_else(|| material.clone()),
+                })
+                .collect()),
+            ParticleSet::Lattice {
+                material,
+                region,
+                spacing,
+                origin,
+                radius,
+                velocity,
+                seed: own,
+            } => {
+                let mut rng = ChaCha8Rng::seed_from_u64(own.unwrap_or(seed));
+                let (lo, hi) = region.bounds();
+                let first = |k: usize| ((lo[k] - origin[k]) / spacing).ceil() as i64 - 1;
+                let last = |k: usize| ((hi[k] - origin[k]) / spacing).floor() as i64 + 1;
+                let mut out = Vec::new();
+                for iz in first(2)..=last(2) {
+                    for iy in first(1)..=last(1) {
+                        for ix in first(0)..=last(0) {
+                            let p = origin + Vec3::new(ix as f64, iy as f64, iz as f64) * *spacing;
+                            if region.contains(&p, 0.0) {
+                                out.push(Placed {
+                                    position: p,
+                                    radius: radius.sample(&mut rng),
+                                    velocity: *velocity,
+                                    omega: Vec3::zeros(),
+                                    material: material.clone(),
+                                });
+                            }
+                        }
+                    }
+                }
+                Ok(out)
+            }
+            ParticleSet::Random {
+                material,
+                region,
+                count,
+                radius,
+                velocity,
+                seed: own,
+            } => {
+                let mut rng = ChaCha8Rng::seed_from_u64(own.unwrap_or(seed));
+                let cell = 2.0 * radius.max();
+                let key = |p: &Vec3| {
+                    (
+                        (p.x / cell).floor() as i64,
+                        (p.y / cell).floor() as i64,
+                        (p.z / cell).floor() as i64,
+                    )
+                };
+                let mut grid: FxHashMap<(i64, i64, i64), Vec<usize>> = FxHashMap::default();
+                let mut out: Vec<Placed> = Vec::with_capacity(*count);
+                for k in 0..*count {
+                    let r = radius.sample(&mut rng);
+                    let mut placed = false;
+                    for _ in 0..MAX_ATTEMPTS {
+                        let p = region.sample(r, &mut rng);
+                        let (cx, cy, cz) = key(&p);
+                        let mut free = true;
+                        'search: for dx in -1..=1 {
+                            for dy in -1..=1 {
+                                for dz in -1..=1 {
+                                    if let Some(list) = grid.get(&(cx + dx, cy + dy, cz + dz)) {
+                                        for &q in list {
+                                            let o = &out[q];
+                                            if (o.position - p).norm() < o.radius + r {
+                                                free = false;
+                                                break 'search;
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                        if free {
+                            grid.entry((cx, cy, cz)).or_default().push(out.len());
+                            out.push(Placed {
+                                position: p,
+                                radius: r,
+                                velocity: *velocity,
+                                omega: Vec3::zeros(),
+                                material: material.clone(),
+                            });
+                            placed = true;
+                            break;
+                        }
+                    }
+                    if !placed {
+                        return Err((
+                            "count".into(),
+                            format!(
+                                "could place only {k} of {count} non-overlapping spheres in the region \
+                                 (solid fraction {:.2}); enlarge the region or lower the count",
+                                out.iter().map(|p| 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3)).sum::<f64>()
+                                    / region.volume()
+                            ),
+                        ));
+                    }
+                }
+                Ok(out)
+            }
+        }
+    }
+}

@@ -1,0 +1,9 @@
+//! The solver: one step = half kick → drift → neighbour update → boundary, pair and bond
+//! loads → half kick (velocity Verlet, symplectic), deterministic whatever the thread count.
+
+pub mod pair_forces;
+pub mod simulation;
+pub mod timestep;
+
+pub use simulation::{PointLoad, Simulation};
+pub use timestep::StepLimit;
