@@ -20,10 +20,19 @@ enum Command {
     Run(cli::run::RunArgs),
 }
 
+fn dispatch(command: Command) -> Result<(), Error> {
+    match command {
+        Command::Run(a) => cli::run::run(a),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Run(a) => cli::run::run(a),
+    // Run the command on a worker of the pool (RAYON_NUM_THREADS threads), so that parallel
+    // loops start without waking a thread from outside: with one thread they run inline.
+    let result = match rayon::ThreadPoolBuilder::new().build() {
+        Ok(pool) => pool.install(|| dispatch(cli.command)),
+        Err(e) => Err(Error::Run(format!("cannot start the thread pool: {e}"))),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,9 @@
 //! Particle–boundary contacts: found afresh every step for each particle, with the tangential
 //! and rolling history of a contact carried from the previous step's contact on the same body
 //! with the closest normal.
+//!
+//! Contacts are stored per fixed chunk of particles (double-buffered), so a step allocates
+//! nothing once the buffers have grown, and the per-body sums are thread-count independent.
 
 use super::{Body, BodyLoad, SurfaceContact};
 use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
@@ -11,8 +14,8 @@ use crate::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Particles per parallel work unit; fixed, so sums are thread-count independent.
-const CHUNK: usize = 1024;
+/// Particles per chunk; fixed, so sums are thread-count independent.
+pub const CHUNK: usize = 1024;
 /// A previous contact on the same body passes its history on if the normals agree this well.
 const SAME_CONTACT_COS: f64 = 0.7;
 
@@ -29,13 +32,35 @@ pub struct BoundaryContact {
     pub roll: Vec3,
 }
 
-/// All particle–boundary contacts, in rows by particle.
+/// The contacts of one chunk of particles.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct BoundaryContacts {
-    /// Row offsets by particle (len n + 1, or empty before the first step).
+pub struct ChunkContacts {
+    /// Row offsets by particle within the chunk (len = particles + 1).
     pub offsets: Vec<u32>,
     /// Contacts.
     pub list: Vec<BoundaryContact>,
+    /// Reaction on each body from this chunk's contacts.
+    #[serde(skip)]
+    pub loads: Vec<BodyLoad>,
+}
+
+impl ChunkContacts {
+    fn row(&self, k: usize) -> &[BoundaryContact] {
+        if k + 1 < self.offsets.len() {
+            &self.list[self.offsets[k] as usize..self.offsets[k + 1] as usize]
+        } else {
+            &[]
+        }
+    }
+}
+
+/// All particle–boundary contacts.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct BoundaryContacts {
+    /// Current contacts by chunk.
+    pub chunks: Vec<ChunkContacts>,
+    #[serde(skip)]
+    spare: Vec<ChunkContacts>,
 }
 
 /// Read-only inputs of the boundary pass.
@@ -50,40 +75,27 @@ pub struct BoundaryPass<'a> {
     pub dt: f64,
 }
 
-struct ChunkResult {
-    counts: Vec<u32>,
-    contacts: Vec<BoundaryContact>,
-    loads: Vec<BodyLoad>,
-}
-
 impl BoundaryContacts {
     /// Number of contacts.
     pub fn len(&self) -> usize {
-        self.list.len()
+        self.chunks.iter().map(|c| c.list.len()).sum()
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.list.is_empty()
+        self.len() == 0
     }
 
-    /// Makes room for particles appended to the store (they start without contacts).
-    pub fn grow_to(&mut self, n: usize) {
-        if self.offsets.is_empty() {
-            return;
-        }
-        let last = *self.offsets.last().unwrap();
-        while self.offsets.len() < n + 1 {
-            self.offsets.push(last);
-        }
-    }
-
-    fn row(&self, i: usize) -> &[BoundaryContact] {
-        if i + 1 < self.offsets.len() {
-            &self.list[self.offsets[i] as usize..self.offsets[i + 1] as usize]
-        } else {
-            &[]
-        }
+    /// Bytes held.
+    pub fn memory_bytes(&self) -> usize {
+        self.chunks
+            .iter()
+            .chain(&self.spare)
+            .map(|c| {
+                c.offsets.capacity() * 4
+                    + c.list.capacity() * std::mem::size_of::<BoundaryContact>()
+            })
+            .sum()
     }
 
     /// Evaluates every particle–boundary contact. Writes each particle's boundary force and
@@ -95,68 +107,56 @@ impl BoundaryContacts {
         torque: &mut [Vec3],
     ) -> Vec<BodyLoad> {
         let nb = pass.bodies.len();
-        let old = &*self;
-        let results: Vec<ChunkResult> = force
-            .par_chunks_mut(CHUNK)
+        let n_chunks = force.len().div_ceil(CHUNK);
+        let mut next = std::mem::take(&mut self.spare);
+        next.resize_with(n_chunks, ChunkContacts::default);
+        let old = &self.chunks;
+        next.par_iter_mut()
+            .zip(force.par_chunks_mut(CHUNK))
             .zip(torque.par_chunks_mut(CHUNK))
             .enumerate()
-            .map(|(c, (fc, tc))| {
-                let mut res = ChunkResult {
-                    counts: Vec::with_capacity(fc.len()),
-                    contacts: Vec::new(),
-                    loads: vec![BodyLoad::default(); nb],
-                };
-                let mut found: Vec<(u32, SurfaceContact)> = Vec::new();
-                let mut surf: Vec<SurfaceContact> = Vec::new();
+            .for_each(|(c, ((new, fc), tc))| {
+                new.offsets.clear();
+                new.list.clear();
+                new.loads.clear();
+                new.loads.resize(nb, BodyLoad::default());
+                new.offsets.push(0);
+                let empty = ChunkContacts::default();
+                let old = old.get(c).unwrap_or(&empty);
                 for (k, (f, t)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
                     let i = c * CHUNK + k;
                     *f = Vec3::zeros();
                     *t = Vec3::zeros();
-                    found.clear();
                     let (x, r) = (pass.particles.position[i], pass.particles.radius[i]);
-                    for (b, body) in pass.bodies.iter().enumerate() {
-                        surf.clear();
-                        body.surface.contacts(&x, r, &mut surf);
-                        found.extend(surf.iter().map(|s| (b as u32, *s)));
-                    }
-                    let before = res.contacts.len();
-                    let history = old.row(i);
+                    let history = old.row(k);
                     let mut used = 0u64;
-                    for (b, sc) in &found {
-                        let (shear, roll) = take_history(history, *b, &sc.normal, &mut used);
-                        let mut contact = BoundaryContact {
-                            body: *b,
-                            normal: sc.normal,
-                            shear,
-                            roll,
-                        };
-                        let body = &pass.bodies[*b as usize];
-                        let (fi, ti, load) = contact_force(pass, i, body, sc, &mut contact);
-                        *f += fi;
-                        *t += ti;
-                        res.loads[*b as usize].add(&load);
-                        res.contacts.push(contact);
+                    for (b, body) in pass.bodies.iter().enumerate() {
+                        body.surface.for_each_contact(&x, r, |sc| {
+                            let (shear, roll) =
+                                take_history(history, b as u32, &sc.normal, &mut used);
+                            let mut contact = BoundaryContact {
+                                body: b as u32,
+                                normal: sc.normal,
+                                shear,
+                                roll,
+                            };
+                            let (fi, ti, load) = contact_force(pass, i, body, &sc, &mut contact);
+                            *f += fi;
+                            *t += ti;
+                            new.loads[b].add(&load);
+                            new.list.push(contact);
+                        });
                     }
-                    res.counts.push((res.contacts.len() - before) as u32);
+                    new.offsets.push(new.list.len() as u32);
                 }
-                res
-            })
-            .collect();
-
-        let mut offsets = Vec::with_capacity(force.len() + 1);
-        offsets.push(0u32);
-        let mut list = Vec::with_capacity(results.iter().map(|r| r.contacts.len()).sum());
+            });
         let mut loads = vec![BodyLoad::default(); nb];
-        for r in results {
-            for c in r.counts {
-                offsets.push(offsets.last().unwrap() + c);
-            }
-            list.extend(r.contacts);
-            for (l, rl) in loads.iter_mut().zip(&r.loads) {
-                l.add(rl);
+        for chunk in &next {
+            for (l, cl) in loads.iter_mut().zip(&chunk.loads) {
+                l.add(cl);
             }
         }
-        *self = BoundaryContacts { offsets, list };
+        self.spare = std::mem::replace(&mut self.chunks, next);
         loads
     }
 }
@@ -198,9 +198,7 @@ fn contact_force(
     contact: &mut BoundaryContact,
 ) -> (Vec3, Vec3, BodyLoad) {
     let p = pass.particles;
-    let coeffs = pass
-        .table
-        .pair(p.material[i] as usize, body.material as usize);
+    let coeffs = pass.table.pair(p.material[i] as usize, body.material as usize);
     if !coeffs.defined {
         return (Vec3::zeros(), Vec3::zeros(), BodyLoad::default());
     }

@@ -29,16 +29,16 @@ pub enum Surface {
 }
 
 impl Surface {
-    /// Appends every contact of a sphere at `x` with radius `r` to `out`.
+    /// Calls `f` with every contact of a sphere at `x` with radius `r`.
     #[inline]
-    pub fn contacts(&self, x: &Vec3, r: f64, out: &mut Vec<SurfaceContact>) {
+    pub fn for_each_contact(&self, x: &Vec3, r: f64, mut f: impl FnMut(SurfaceContact)) {
         match self {
             Surface::Planes(planes) => {
                 for p in planes {
                     let d = p.distance(x);
                     let overlap = r - d;
                     if overlap > 0.0 {
-                        out.push(SurfaceContact {
+                        f(SurfaceContact {
                             point: x - p.normal * d,
                             normal: p.normal,
                             overlap,

@@ -2,6 +2,7 @@
 
 pub mod cell_grid;
 pub mod pair_list;
+pub mod strips;
 
 pub use cell_grid::CellGrid;
 pub use pair_list::PairList;

@@ -1,8 +1,8 @@
 //! The Verlet pair list: every pair (i, j), i < j, whose surfaces are closer than the skin,
-//! with its contact history, in rows by i (CSR), plus the transposed index used to gather
-//! forces on j in a fixed order (bitwise determinism whatever the thread count).
+//! with its contact history, in rows by i (CSR), and its parallel strip schedule.
 
 use super::cell_grid::CellGrid;
+use super::strips::{labels, Strips};
 use crate::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -23,10 +23,11 @@ pub struct PairList {
     pub shear: Vec<Vec3>,
     /// Rolling spring of each pair, N·m (type C history; empty when no interaction needs it).
     pub roll: Vec<Vec3>,
-    /// Transposed index: for particle j, the pairs where it is the partner.
-    pub rev_offsets: Vec<u32>,
-    /// Pair indices ordered by partner.
-    pub rev_pairs: Vec<u32>,
+    /// Parallel schedule of the pairs.
+    #[serde(skip)]
+    pub strips: Strips,
+    /// Strip label of each particle at the last rebuild.
+    pub labels: Vec<u32>,
     /// Positions at the last rebuild, m.
     pub anchor: Vec<Vec3>,
     /// Skin distance, m.
@@ -48,27 +49,6 @@ impl PairList {
     #[inline]
     pub fn row(&self, i: usize) -> std::ops::Range<usize> {
         self.offsets[i] as usize..self.offsets[i + 1] as usize
-    }
-
-    /// Range in `rev_pairs` of the pairs where j is the partner.
-    #[inline]
-    pub fn rev_row(&self, j: usize) -> std::ops::Range<usize> {
-        self.rev_offsets[j] as usize..self.rev_offsets[j + 1] as usize
-    }
-
-    /// Whether some particle moved more than half the skin since the last rebuild (or the
-    /// particle count changed).
-    pub fn needs_rebuild(&self, positions: &[Vec3]) -> bool {
-        if self.anchor.len() != positions.len() {
-            return true;
-        }
-        let half = 0.5 * self.skin;
-        let limit2 = half * half;
-        positions
-            .par_iter()
-            .zip(&self.anchor)
-            .with_min_len(4096)
-            .any(|(p, a)| (p - a).norm_squared() > limit2)
     }
 
     /// Rebuilds the list for the current positions, carrying the history of pairs that stay.
@@ -164,21 +144,8 @@ impl PairList {
             roll.extend(r);
         }
 
-        // Transpose: pairs grouped by partner, in pair order within a group.
-        let mut rev_offsets = vec![0u32; n + 1];
-        for &j in &partner {
-            rev_offsets[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            rev_offsets[k + 1] += rev_offsets[k];
-        }
-        let mut fill = rev_offsets.clone();
-        let mut rev_pairs = vec![0u32; total];
-        for (p, &j) in partner.iter().enumerate() {
-            let slot = &mut fill[j as usize];
-            rev_pairs[*slot as usize] = p as u32;
-            *slot += 1;
-        }
+        let labels = labels(positions, cell);
+        let strips = Strips::new(total, &labels, |k| (owner[k] as usize, partner[k] as usize));
 
         *self = PairList {
             offsets,
@@ -186,8 +153,8 @@ impl PairList {
             partner,
             shear,
             roll,
-            rev_offsets,
-            rev_pairs,
+            strips,
+            labels,
             anchor: positions.to_vec(),
             skin,
         };
@@ -200,8 +167,8 @@ impl PairList {
             + self.partner.capacity() * 4
             + self.shear.capacity() * 24
             + self.roll.capacity() * 24
-            + self.rev_offsets.capacity() * 4
-            + self.rev_pairs.capacity() * 4
+            + self.strips.memory_bytes()
+            + self.labels.capacity() * 4
             + self.anchor.capacity() * 24
     }
 }

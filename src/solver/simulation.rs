@@ -1,6 +1,6 @@
 //! The simulation state and its time step.
 
-use super::pair_forces::{evaluate_pairs, gather_pairs, PairLoad};
+use super::pair_forces::add_pair_loads;
 use crate::boundary::contacts::BoundaryPass;
 use crate::boundary::{Body, BodyLoad, BoundaryContacts};
 use crate::model::{InteractionTable, Material};
@@ -49,7 +49,6 @@ pub struct Simulation {
     /// Verlet skin, m.
     pub skin: f64,
     pairs: PairList,
-    pair_loads: Vec<PairLoad>,
     boundary: BoundaryContacts,
     body_loads: Vec<BodyLoad>,
     contacts: usize,
@@ -93,7 +92,6 @@ impl Simulation {
             loads: Vec::new(),
             skin,
             pairs: PairList::default(),
-            pair_loads: Vec::new(),
             boundary: BoundaryContacts::default(),
             body_loads: vec![BodyLoad::default(); nb],
             contacts: 0,
@@ -105,16 +103,14 @@ impl Simulation {
     /// Advances one step of `dt`.
     pub fn step(&mut self) {
         if !self.forces_valid {
-            self.update_neighbors();
-            self.compute_forces();
+            self.update_neighbors(true);
+            self.compute_forces(false);
         }
-        self.half_kick();
-        self.drift();
+        let moved = self.kick_drift();
         self.time += self.dt;
         self.steps += 1;
-        self.update_neighbors();
-        self.compute_forces();
-        self.half_kick();
+        self.update_neighbors(moved);
+        self.compute_forces(true);
     }
 
     /// Advances `n` steps.
@@ -127,8 +123,8 @@ impl Simulation {
     /// Evaluates the forces at the current state without moving (so that the first records
     /// of a run show its initial contacts and loads).
     pub fn step_forces_only(&mut self) {
-        self.update_neighbors();
-        self.compute_forces();
+        self.update_neighbors(true);
+        self.compute_forces(false);
     }
 
     /// Marks the forces stale (after positions or velocities were edited from outside).
@@ -167,48 +163,28 @@ impl Simulation {
         let n = p.position.capacity();
         n * (5 * 24 + 3 * 8 + 2 + 4 + 1 + 1 + 2 + 4)
             + self.pairs.memory_bytes()
-            + self.pair_loads.capacity() * std::mem::size_of::<PairLoad>()
-            + self.boundary.offsets.capacity() * 4
-            + self.boundary.list.capacity()
-                * std::mem::size_of::<crate::boundary::BoundaryContact>()
+            + self.boundary.memory_bytes()
     }
 
-    fn half_kick(&mut self) {
-        let h = 0.5 * self.dt;
-        let p = &mut self.particles;
-        p.velocity
-            .par_iter_mut()
-            .zip(p.omega.par_iter_mut())
-            .zip(p.force.par_iter())
-            .zip(p.torque.par_iter())
-            .zip(p.mass.par_iter().zip(p.inertia.par_iter()))
-            .zip(p.fixity.par_iter())
-            .with_min_len(2048)
-            .for_each(|(((((v, w), f), t), (m, i)), fix)| {
-                if !fix.translation {
-                    *v += f * (h / m);
-                }
-                if !fix.rotation {
-                    *w += t * (h / i);
-                }
-            });
-    }
-
-    fn drift(&mut self) {
-        let dt = self.dt;
-        let p = &mut self.particles;
-        p.position
-            .par_iter_mut()
-            .zip(p.velocity.par_iter())
-            .with_min_len(4096)
-            .for_each(|(x, v)| *x += v * dt);
+    /// First half kick and drift, fused; returns whether some particle moved more than half
+    /// the skin since the last neighbour rebuild.
+    fn kick_drift(&mut self) -> bool {
+        let (h, dt) = (0.5 * self.dt, self.dt);
         for b in &mut self.bodies {
             b.advance(dt);
         }
+        let p = &mut self.particles;
+        let anchor = &self.pairs.anchor;
+        if anchor.len() != p.position.len() {
+            kick_drift_all(p, h, dt, None);
+            return true;
+        }
+        let half = 0.5 * self.skin;
+        kick_drift_all(p, h, dt, Some(anchor)) > half * half
     }
 
-    fn update_neighbors(&mut self) {
-        if self.pairs.needs_rebuild(&self.particles.position) {
+    fn update_neighbors(&mut self, moved: bool) {
+        if moved || self.pairs.anchor.len() != self.particles.len() {
             let keep_roll = (0..self.table.len()).any(|a| {
                 (0..self.table.len()).any(|b| self.table.pair(a, b).rolling.has_history())
             });
@@ -223,9 +199,9 @@ impl Simulation {
         }
     }
 
-    fn compute_forces(&mut self) {
+    /// Evaluates every load; with `kick`, finishes the step with the second half kick.
+    fn compute_forces(&mut self, kick: bool) {
         let n = self.particles.len();
-        self.boundary.grow_to(n);
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
         force.resize(n, Vec3::zeros());
@@ -237,35 +213,82 @@ impl Simulation {
             dt: self.dt,
         };
         self.body_loads = self.boundary.evaluate(&pass, &mut force, &mut torque);
-        self.contacts = evaluate_pairs(
-            &mut self.pairs,
-            &self.particles,
-            &self.table,
-            self.dt,
-            &mut self.pair_loads,
-        );
-        gather_pairs(&self.pairs, &self.pair_loads, &mut force, &mut torque);
-
-        let (g, c) = (self.gravity, self.damping);
-        let p = &self.particles;
-        force
-            .par_iter_mut()
-            .zip(torque.par_iter_mut())
-            .enumerate()
-            .with_min_len(2048)
-            .for_each(|(i, (f, t))| {
-                *f += g * p.mass[i];
-                if c != 0.0 {
-                    *f -= p.velocity[i] * (c * p.mass[i]);
-                    *t -= p.omega[i] * (c * p.inertia[i]);
-                }
-            });
         for l in &self.loads {
             force[l.particle] += l.force;
             torque[l.particle] += l.torque;
         }
         self.particles.force = force;
         self.particles.torque = torque;
+        self.contacts = add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt);
+        let body = BodyForces {
+            gravity: self.gravity,
+            damping: self.damping,
+            half_step: if kick { 0.5 * self.dt } else { 0.0 },
+        };
+        finish_forces_and_kick(&mut self.particles, &body);
         self.forces_valid = true;
     }
+}
+
+/// Kicks velocities by half a step and drifts positions by a whole one; returns the largest
+/// squared displacement from `anchor` (0 without one).
+fn kick_drift_all(p: &mut Particles, h: f64, dt: f64, anchor: Option<&[Vec3]>) -> f64 {
+    let (force, torque, mass, inertia, fixity) =
+        (&p.force, &p.torque, &p.mass, &p.inertia, &p.fixity);
+    p.position
+        .par_iter_mut()
+        .zip(p.velocity.par_iter_mut())
+        .zip(p.omega.par_iter_mut())
+        .enumerate()
+        .with_min_len(2048)
+        .map(|(i, ((x, v), w))| {
+            let fix = fixity[i];
+            if !fix.translation {
+                *v += force[i] * (h / mass[i]);
+            }
+            if !fix.rotation {
+                *w += torque[i] * (h / inertia[i]);
+            }
+            *x += *v * dt;
+            anchor.map_or(0.0, |a| (*x - a[i]).norm_squared())
+        })
+        .reduce(|| 0.0, f64::max)
+}
+
+/// Adds gravity and damping to each particle's force and torque, then kicks the velocities
+/// by `body.half_step`.
+fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) {
+    let (mass, inertia, fixity) = (&p.mass, &p.inertia, &p.fixity);
+    let (g, c, h) = (body.gravity, body.damping, body.half_step);
+    p.force
+        .par_iter_mut()
+        .zip(p.torque.par_iter_mut())
+        .zip(p.velocity.par_iter_mut())
+        .zip(p.omega.par_iter_mut())
+        .enumerate()
+        .with_min_len(2048)
+        .for_each(|(i, (((f, t), v), w))| {
+            let m = mass[i];
+            *f += g * m;
+            if c != 0.0 {
+                *f -= *v * (c * m);
+                *t -= *w * (c * inertia[i]);
+            }
+            if h != 0.0 {
+                if !fixity[i].translation {
+                    *v += *f * (h / m);
+                }
+                if !fixity[i].rotation {
+                    *w += *t * (h / inertia[i]);
+                }
+            }
+        });
+}
+
+/// Loads that act on every particle's body: gravity and background damping.
+struct BodyForces {
+    gravity: Vec3,
+    damping: f64,
+    /// Half step of the closing kick, s (0: no kick).
+    half_step: f64,
 }

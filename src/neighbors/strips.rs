@@ -1,0 +1,142 @@
+//! Race-free, deterministic parallel scatter for pair loops (contacts and bonds).
+//!
+//! At each neighbour rebuild, particles are labelled by the slab (strip) of space that holds
+//! them along the longest axis, with strips at least one interaction distance wide. A pair
+//! belongs to the strip of its lower label; its two particles then lie in strips s and s + 1.
+//! All even strips run in parallel (strip s writes only to particles of strips s and s + 1,
+//! so two even strips never touch the same particle), then all odd strips, then, one by one,
+//! the rare pairs whose labels are further apart. Within a strip, pairs run in index order.
+//! Every particle therefore receives its contributions in an order fixed by the geometry of
+//! the last rebuild, whatever the number of threads: the sums are bitwise reproducible, and
+//! loads are added straight into the particle arrays with no per-pair buffer.
+
+use crate::Vec3;
+use rayon::prelude::*;
+
+/// The strip schedule of a set of pairs.
+#[derive(Clone, Debug, Default)]
+pub struct Strips {
+    /// Item indices grouped by strip; the last group holds the far-apart pairs.
+    order: Vec<u32>,
+    /// Group offsets into `order` (len = strips + 2).
+    offsets: Vec<u32>,
+}
+
+/// Slab labels of `positions` along their longest axis, slabs at least `width` wide.
+pub fn labels(positions: &[Vec3], width: f64) -> Vec<u32> {
+    if positions.is_empty() {
+        return Vec::new();
+    }
+    let (lo, hi) = positions.iter().fold(
+        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    );
+    let ext = hi - lo;
+    let axis = ext.imax();
+    let n = ((ext[axis] / width.max(1e-300)).floor() as usize).clamp(1, 1 << 20);
+    let w = ext[axis] / n as f64;
+    positions
+        .iter()
+        .map(|p| {
+            if w > 0.0 {
+                (((p[axis] - lo[axis]) / w) as usize).min(n - 1) as u32
+            } else {
+                0
+            }
+        })
+        .collect()
+}
+
+impl Strips {
+    /// Schedules `count` pairs; `pair(k)` gives the particles of pair k, `label` the strip of
+    /// each particle.
+    pub fn new(count: usize, label: &[u32], pair: impl Fn(usize) -> (usize, usize)) -> Self {
+        let n_strips = label.iter().max().map_or(1, |m| *m as usize + 1);
+        let far = n_strips; // group of far-apart pairs
+        let group = |k: usize| {
+            let (i, j) = pair(k);
+            let (a, b) = (label[i], label[j]);
+            if a.abs_diff(b) <= 1 {
+                a.min(b) as usize
+            } else {
+                far
+            }
+        };
+        let mut offsets = vec![0u32; n_strips + 2];
+        for k in 0..count {
+            offsets[group(k) + 1] += 1;
+        }
+        for s in 0..=n_strips {
+            offsets[s + 1] += offsets[s];
+        }
+        let mut fill = offsets.clone();
+        let mut order = vec![0u32; count];
+        for k in 0..count {
+            let slot = &mut fill[group(k)];
+            order[*slot as usize] = k as u32;
+            *slot += 1;
+        }
+        Strips { order, offsets }
+    }
+
+    fn group(&self, s: usize) -> &[u32] {
+        &self.order[self.offsets[s] as usize..self.offsets[s + 1] as usize]
+    }
+
+    /// Runs `f(k)` for every pair k: even strips in parallel, then odd strips, then the far
+    /// pairs in order. Returns the sum of what `f` returns.
+    ///
+    /// `f` may write to both particles of its pair and to the pair's own state through
+    /// [`SharedMut`]: no two concurrent calls touch the same particle or pair.
+    pub fn run(&self, f: impl Fn(usize) -> usize + Sync) -> usize {
+        let n_strips = self.offsets.len() - 2;
+        let mut total = 0;
+        for parity in 0..2 {
+            let strips: Vec<usize> = (parity..n_strips).step_by(2).collect();
+            total += strips
+                .par_iter()
+                .map(|&s| self.group(s).iter().map(|&k| f(k as usize)).sum::<usize>())
+                .sum::<usize>();
+        }
+        total + self.group(n_strips).iter().map(|&k| f(k as usize)).sum::<usize>()
+    }
+
+    /// Bytes held.
+    pub fn memory_bytes(&self) -> usize {
+        (self.order.capacity() + self.offsets.capacity()) * 4
+    }
+}
+
+/// A slice written from several threads at disjoint indices, as [`Strips::run`] guarantees.
+pub struct SharedMut<'a, T> {
+    ptr: *mut T,
+    len: usize,
+    _life: std::marker::PhantomData<&'a mut [T]>,
+}
+
+// SAFETY: access goes through `get`, whose callers guarantee disjoint indices across threads.
+unsafe impl<T: Send> Sync for SharedMut<'_, T> {}
+unsafe impl<T: Send> Send for SharedMut<'_, T> {}
+
+impl<'a, T> SharedMut<'a, T> {
+    /// Wraps a slice for the duration of one scheduled loop.
+    pub fn new(s: &'a mut [T]) -> Self {
+        SharedMut {
+            ptr: s.as_mut_ptr(),
+            len: s.len(),
+            _life: std::marker::PhantomData,
+        }
+    }
+
+    /// The element at `i`.
+    ///
+    /// # Safety
+    /// No other thread may access index `i` while the returned reference lives
+    /// (guaranteed for the particles and the pair of an item run by [`Strips::run`]).
+    #[inline]
+    #[allow(clippy::mut_from_ref)] // the point of the type; see the safety contract
+    pub unsafe fn get(&self, i: usize) -> &mut T {
+        assert!(i < self.len);
+        unsafe { &mut *self.ptr.add(i) }
+    }
+}
