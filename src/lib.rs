@@ -12,6 +12,7 @@ pub mod io;
 pub mod model;
 pub mod neighbors;
 pub mod particles;
+pub mod plot;
 pub mod run;
 pub mod scenario;
 pub mod solver;

@@ -1,0 +1,223 @@
+//! Numerical optimisation of a fitted response with Derringer–Suich desirability.
+
+use serde::{Deserialize, Serialize};
+
+use super::{DoeError, Factor, Fit};
+
+/// Grid points evaluated before refinement (at most; at least 2 levels per factor).
+const GRID_BUDGET: usize = 20_000;
+/// Largest number of factors the grid search takes (2^14 corners fit the budget).
+const MAX_FACTORS: usize = 14;
+/// Nelder–Mead starts taken from the best grid points.
+const STARTS: usize = 8;
+/// Solutions closer than this (coded, max-norm) are the same solution.
+const SAME_SOLUTION: f64 = 1e-3;
+
+/// What the response should do.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Goal {
+    /// Reach a value (response units), e.g. the physical critical load 41.85 N.
+    Target(f64),
+    /// As large as possible.
+    Maximize,
+    /// As small as possible.
+    Minimize,
+}
+
+/// One optimal setting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Optimum {
+    /// Factor levels, coded units, each in [−1, 1].
+    pub coded: Vec<f64>,
+    /// Factor levels, real units.
+    pub real: Vec<f64>,
+    /// Fitted response there.
+    pub predicted: f64,
+    /// Desirability in [0, 1].
+    pub desirability: f64,
+}
+
+/// Derringer–Suich desirability (weight 1) of a response `y` on the observed range [lo, hi].
+///
+/// Target T: (y − lo)/(T − lo) below T, (hi − y)/(hi − T) above, 0 outside [lo, hi].
+/// Maximise: (y − lo)/(hi − lo) clamped to [0, 1]. Minimise: (hi − y)/(hi − lo) clamped.
+pub fn desirability(goal: Goal, y: f64, lo: f64, hi: f64) -> f64 {
+    let d = match goal {
+        Goal::Target(t) if y <= t => {
+            if t > lo {
+                (y - lo) / (t - lo)
+            } else if y == t {
+                1.0
+            } else {
+                0.0
+            }
+        }
+        Goal::Target(t) => {
+            if hi > t {
+                (hi - y) / (hi - t)
+            } else {
+                0.0
+            }
+        }
+        Goal::Maximize => (y - lo) / (hi - lo),
+        Goal::Minimize => (hi - y) / (hi - lo),
+    };
+    if d.is_nan() {
+        0.0
+    } else {
+        d.clamp(0.0, 1.0)
+    }
+}
+
+/// Settings in [−1, 1]^k that maximise the desirability of the fitted response, best first.
+///
+/// The desirability limits are the observed response range. The search evaluates a regular grid
+/// (at most 20 000 points: 3 or more levels per factor up to 9 factors, the corners up to 14), then refines the 8 best grid points with a
+/// bounded Nelder–Mead; distinct solutions are sorted by desirability, then by distance from
+/// the design centre. The computation is sequential and deterministic.
+pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum>, DoeError> {
+    let k = fit.model.factors();
+    if factors.len() != k {
+        return Err(DoeError::Shape(format!(
+            "{} factors for a model in {k}",
+            factors.len()
+        )));
+    }
+    let (lo, hi) = fit
+        .y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if let Goal::Target(t) = goal {
+        if !(lo..=hi).contains(&t) {
+            return Err(DoeError::Optimize(format!(
+                "target {t} lies outside the observed response range [{lo}, {hi}]"
+            )));
+        }
+    }
+    let loss = |x: &[f64]| -> f64 {
+        let x: Vec<f64> = x.iter().map(|v| v.clamp(-1.0, 1.0)).collect();
+        let y = fit.predict(&x);
+        // Tie-break flat regions (d = 0) by the distance to the goal's end of the range.
+        let miss = match goal {
+            Goal::Target(t) => (y - t).abs(),
+            Goal::Maximize => hi - y,
+            Goal::Minimize => y - lo,
+        };
+        -desirability(goal, y, lo, hi) + 1e-9 * miss.max(0.0)
+    };
+
+    if k == 0 || k > MAX_FACTORS {
+        return Err(DoeError::Optimize(format!(
+            "the grid search handles 1 to {MAX_FACTORS} factors, not {k}"
+        )));
+    }
+    let m = ((GRID_BUDGET as f64).powf(1.0 / k as f64).floor() as usize).clamp(2, 101);
+    let level = |i: usize| -1.0 + 2.0 * i as f64 / (m - 1) as f64;
+    let total = m.pow(k as u32);
+    let mut scored: Vec<(f64, Vec<f64>)> = (0..total)
+        .map(|mut idx| {
+            let x: Vec<f64> = (0..k)
+                .map(|_| {
+                    let l = level(idx % m);
+                    idx /= m;
+                    l
+                })
+                .collect();
+            (loss(&x), x)
+        })
+        .collect();
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let step = 2.0 / (m - 1) as f64;
+    let mut found: Vec<Optimum> = Vec::new();
+    for (_, start) in scored.into_iter().take(STARTS) {
+        let x: Vec<f64> = nelder_mead(&loss, &start, step)
+            .into_iter()
+            .map(|v| v.clamp(-1.0, 1.0))
+            .collect();
+        if found.iter().any(|o| {
+            o.coded
+                .iter()
+                .zip(&x)
+                .all(|(a, b)| (a - b).abs() < SAME_SOLUTION)
+        }) {
+            continue;
+        }
+        let predicted = fit.predict(&x);
+        found.push(Optimum {
+            real: x.iter().zip(factors).map(|(&c, f)| f.to_real(c)).collect(),
+            desirability: desirability(goal, predicted, lo, hi),
+            predicted,
+            coded: x,
+        });
+    }
+    let norm = |o: &Optimum| o.coded.iter().map(|v| v * v).sum::<f64>();
+    found.sort_by(|a, b| {
+        b.desirability
+            .total_cmp(&a.desirability)
+            .then(norm(a).total_cmp(&norm(b)))
+    });
+    Ok(found)
+}
+
+/// Minimise `f` from `start` with the Nelder–Mead simplex (initial edge `scale`).
+fn nelder_mead(f: &impl Fn(&[f64]) -> f64, start: &[f64], scale: f64) -> Vec<f64> {
+    let k = start.len();
+    let mut simplex: Vec<(Vec<f64>, f64)> = (0..=k)
+        .map(|i| {
+            let mut p = start.to_vec();
+            if i > 0 {
+                // Step inwards so the vertex stays inside the box.
+                p[i - 1] += if p[i - 1] > 0.0 { -scale } else { scale };
+            }
+            let v = f(&p);
+            (p, v)
+        })
+        .collect();
+    let combine = |a: &[f64], b: &[f64], t: f64| -> Vec<f64> {
+        a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
+    };
+    for _ in 0..400 * k {
+        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let spread = simplex[k].1 - simplex[0].1;
+        let size = simplex[1..]
+            .iter()
+            .flat_map(|(p, _)| p.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs()))
+            .fold(0.0, f64::max);
+        if spread.abs() < 1e-14 && size < 1e-9 {
+            break;
+        }
+        let centroid: Vec<f64> = (0..k)
+            .map(|j| simplex[..k].iter().map(|(p, _)| p[j]).sum::<f64>() / k as f64)
+            .collect();
+        let worst = simplex[k].clone();
+        let reflected = combine(&centroid, &worst.0, -1.0);
+        let fr = f(&reflected);
+        if fr < simplex[0].1 {
+            let expanded = combine(&centroid, &worst.0, -2.0);
+            let fe = f(&expanded);
+            simplex[k] = if fe < fr {
+                (expanded, fe)
+            } else {
+                (reflected, fr)
+            };
+        } else if fr < simplex[k - 1].1 {
+            simplex[k] = (reflected, fr);
+        } else {
+            let contracted = combine(&centroid, &worst.0, 0.5);
+            let fc = f(&contracted);
+            if fc < worst.1 {
+                simplex[k] = (contracted, fc);
+            } else {
+                let best = simplex[0].0.clone();
+                for v in simplex.iter_mut().skip(1) {
+                    v.0 = combine(&best, &v.0, 0.5);
+                    v.1 = f(&v.0);
+                }
+            }
+        }
+    }
+    simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+    simplex.swap_remove(0).0
+}

@@ -1,0 +1,17 @@
+//! Number labels for charts (and the tables of other modules).
+
+/// `x` with `sig` significant digits; scientific notation when |x| < 1e-3 or ≥ 1e6.
+pub fn sig_digits(x: f64, sig: usize) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if !(-3..6).contains(&mag) {
+        return format!("{:.*e}", sig.saturating_sub(1), x);
+    }
+    let decimals = (sig as i32 - 1 - mag).max(0) as usize;
+    format!("{x:.decimals$}")
+}
