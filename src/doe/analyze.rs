@@ -70,6 +70,35 @@ pub fn analyze_csv(
 
 /// Analyse a dataset with a `model` of all its factors (see [`analyze_csv`]).
 pub fn analyze(data: &Dataset, model: ModelKind, levels: Levels) -> Result<Analysis, DoeError> {
+    let all: Vec<&str> = data.factor_names.iter().map(String::as_str).collect();
+    analyze_factors(data, &all, model, levels)
+}
+
+/// Analyse a dataset with a `model` in the named factors only (e.g. the screening model on
+/// A1, B1, C1, D1 of an 8-factor Plackett–Burman design).
+///
+/// The other factor columns stay part of the design: runs count as replicates (pure error)
+/// only if they agree in every factor column, as in Design-Expert; plots and optimisation hold
+/// them at their centres.
+pub fn analyze_factors(
+    data: &Dataset,
+    names: &[&str],
+    model: ModelKind,
+    levels: Levels,
+) -> Result<Analysis, DoeError> {
+    let active = names
+        .iter()
+        .map(|n| {
+            data.factor_names
+                .iter()
+                .position(|f| f == n)
+                .ok_or_else(|| DoeError::UnknownColumn {
+                    path: data.path.clone(),
+                    name: n.to_string(),
+                    available: data.factor_names.join(", "),
+                })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let in_file = |e: DoeError| DoeError::InFile {
         path: data.path.clone(),
         source: Box::new(e),
@@ -85,7 +114,7 @@ pub fn analyze(data: &Dataset, model: ModelKind, levels: Levels) -> Result<Analy
                 .collect()
         })
         .collect();
-    let model = Model::new(model, data.factor_names.clone());
+    let model = Model::in_factors(model, data.factor_names.clone(), &active);
     let fit = fit(&model, &coded, &data.y).map_err(in_file)?;
     let anova = anova(&fit);
     let coded_equation = coded_equation(&fit, &data.response_name);

@@ -135,35 +135,6 @@ impl Dataset {
             y,
         })
     }
-
-    /// The same runs restricted to the named factors, in the order given (e.g. to fit the
-    /// screening model on the significant factors only).
-    pub fn select_factors(&self, names: &[&str]) -> Result<Self, DoeError> {
-        let idx = names
-            .iter()
-            .map(|n| {
-                self.factor_names
-                    .iter()
-                    .position(|f| f == n)
-                    .ok_or_else(|| DoeError::UnknownColumn {
-                        path: self.path.clone(),
-                        name: n.to_string(),
-                        available: self.factor_names.join(", "),
-                    })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self {
-            path: self.path.clone(),
-            factor_names: idx.iter().map(|&i| self.factor_names[i].clone()).collect(),
-            response_name: self.response_name.clone(),
-            x: self
-                .x
-                .iter()
-                .map(|row| idx.iter().map(|&i| row[i]).collect())
-                .collect(),
-            y: self.y.clone(),
-        })
-    }
 }
 
 /// Split a CSV line on commas, trimming cells and removing surrounding double quotes.

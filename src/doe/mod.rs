@@ -23,7 +23,7 @@ mod regression;
 pub mod report;
 mod steepest_ascent;
 
-pub use analyze::{analyze, analyze_csv, Analysis, Levels};
+pub use analyze::{analyze, analyze_csv, analyze_factors, Analysis, Levels};
 pub use anova::{anova, f_sf, Anova, AnovaRow, FitStatistics};
 pub use box_behnken::{blocks as box_behnken_blocks, box_behnken};
 pub use dataset::Dataset;

@@ -80,18 +80,31 @@ pub struct Model {
 }
 
 impl Model {
-    /// The full model of `kind` in the named factors.
+    /// The full model of `kind` in all the named factors.
     pub fn new(kind: ModelKind, factor_names: Vec<String>) -> Self {
-        let k = factor_names.len();
+        let all: Vec<usize> = (0..factor_names.len()).collect();
+        Self::in_factors(kind, factor_names, &all)
+    }
+
+    /// The model of `kind` in the factors `active` (indices into `factor_names`) only; the other
+    /// factors are part of the design (they tell replicates apart) but have no terms.
+    pub fn in_factors(kind: ModelKind, factor_names: Vec<String>, active: &[usize]) -> Self {
+        let mut active: Vec<usize> = active
+            .iter()
+            .copied()
+            .filter(|&i| i < factor_names.len())
+            .collect();
+        active.sort_unstable();
+        active.dedup();
         let mut terms = vec![Term::Intercept];
-        terms.extend((0..k).map(Term::Main));
+        terms.extend(active.iter().map(|&i| Term::Main(i)));
         if kind != ModelKind::Linear {
-            for i in 0..k {
-                terms.extend((i + 1..k).map(|j| Term::Interaction(i, j)));
+            for (n, &i) in active.iter().enumerate() {
+                terms.extend(active[n + 1..].iter().map(|&j| Term::Interaction(i, j)));
             }
         }
         if kind == ModelKind::Quadratic {
-            terms.extend((0..k).map(Term::Square));
+            terms.extend(active.iter().map(|&i| Term::Square(i)));
         }
         Self {
             kind,
@@ -100,7 +113,23 @@ impl Model {
         }
     }
 
-    /// Number of factors.
+    /// The factors that appear in some term, in increasing order.
+    pub fn active_factors(&self) -> Vec<usize> {
+        let mut a: Vec<usize> = self
+            .terms
+            .iter()
+            .flat_map(|t| match *t {
+                Term::Intercept => vec![],
+                Term::Main(i) | Term::Square(i) => vec![i],
+                Term::Interaction(i, j) => vec![i, j],
+            })
+            .collect();
+        a.sort_unstable();
+        a.dedup();
+        a
+    }
+
+    /// Number of factors of the design (with or without terms).
     pub fn factors(&self) -> usize {
         self.factor_names.len()
     }

@@ -96,9 +96,17 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
             )));
         }
     }
+    // Search over the factors with terms; the others stay at their centres.
+    let active = fit.model.active_factors();
+    let full = |x: &[f64]| -> Vec<f64> {
+        let mut p = vec![0.0; k];
+        for (&i, v) in active.iter().zip(x) {
+            p[i] = v.clamp(-1.0, 1.0);
+        }
+        p
+    };
     let loss = |x: &[f64]| -> f64 {
-        let x: Vec<f64> = x.iter().map(|v| v.clamp(-1.0, 1.0)).collect();
-        let y = fit.predict(&x);
+        let y = fit.predict(&full(x));
         // Tie-break flat regions (d = 0) by the distance to the goal's end of the range.
         let miss = match goal {
             Goal::Target(t) => (y - t).abs(),
@@ -108,17 +116,18 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
         -desirability(goal, y, lo, hi) + 1e-9 * miss.max(0.0)
     };
 
-    if k == 0 || k > MAX_FACTORS {
+    let dims = active.len();
+    if dims == 0 || dims > MAX_FACTORS {
         return Err(DoeError::Optimize(format!(
-            "the grid search handles 1 to {MAX_FACTORS} factors, not {k}"
+            "the grid search handles 1 to {MAX_FACTORS} factors with terms, not {dims}"
         )));
     }
-    let m = ((GRID_BUDGET as f64).powf(1.0 / k as f64).floor() as usize).clamp(2, 101);
+    let m = ((GRID_BUDGET as f64).powf(1.0 / dims as f64).floor() as usize).clamp(2, 101);
     let level = |i: usize| -1.0 + 2.0 * i as f64 / (m - 1) as f64;
-    let total = m.pow(k as u32);
+    let total = m.pow(dims as u32);
     let mut scored: Vec<(f64, Vec<f64>)> = (0..total)
         .map(|mut idx| {
-            let x: Vec<f64> = (0..k)
+            let x: Vec<f64> = (0..dims)
                 .map(|_| {
                     let l = level(idx % m);
                     idx /= m;
@@ -132,10 +141,7 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
     let step = 2.0 / (m - 1) as f64;
     let mut found: Vec<Optimum> = Vec::new();
     for (_, start) in scored.into_iter().take(STARTS) {
-        let x: Vec<f64> = nelder_mead(&loss, &start, step)
-            .into_iter()
-            .map(|v| v.clamp(-1.0, 1.0))
-            .collect();
+        let x = full(&nelder_mead(&loss, &start, step));
         if found.iter().any(|o| {
             o.coded
                 .iter()
