@@ -144,36 +144,30 @@ pub fn anova(fit: &Fit) -> Anova {
 
     let x = fit.model.matrix(&fit.runs);
     let yv = DVector::from_column_slice(&fit.y);
+    let full = DVector::from_column_slice(&fit.fitted);
     let mut terms = Vec::new();
     for (j, term) in fit.model.terms.iter().enumerate() {
         if *term == Term::Intercept {
             continue;
         }
+        // SSE(reduced) − SSE(full) = ‖ŷ_full − ŷ_reduced‖² (the full residual is orthogonal to
+        // both fits' column spaces), which avoids cancelling two large sums.
         let reduced = x.clone().remove_column(j);
-        let ss = LeastSquares::solve(&reduced, &yv).sse - sse;
-        terms.push(tested(
-            &fit.coefficients[j].label,
-            ss.max(0.0),
-            1,
-            mse,
-            df_e,
-        ));
+        let ls = LeastSquares::solve(&reduced, &yv);
+        let ss = (&full - &reduced * &ls.beta).norm_squared();
+        terms.push(tested(&fit.coefficients[j].label, ss, 1, mse, df_e));
     }
-    let model = tested("Model", sst - sse, p - 1, mse, df_e);
+    // SS_model = ‖ŷ − ȳ‖² (equal to SST − SSE for a model with intercept, without cancellation).
+    let ss_model: f64 = fit.fitted.iter().map(|v| (v - mean).powi(2)).sum();
+    let model = tested("Model", ss_model, p - 1, mse, df_e);
     let residual = untested("Residual", sse, df_e);
 
-    let (pe_ss, pe_df) = pure_error(&fit.runs, &fit.y);
+    let (pe_ss, pe_df, lof_ss) = pure_error(fit);
     let lof_df = df_e.saturating_sub(pe_df);
     let (lack_of_fit, pure_error) = if pe_df > 0 && lof_df > 0 {
         let pe_ms = pe_ss / pe_df as f64;
         (
-            Some(tested(
-                "Lack of Fit",
-                (sse - pe_ss).max(0.0),
-                lof_df,
-                pe_ms,
-                pe_df,
-            )),
+            Some(tested("Lack of Fit", lof_ss, lof_df, pe_ms, pe_df)),
             Some(untested("Pure Error", pe_ss, pe_df)),
         )
     } else {
@@ -205,7 +199,7 @@ pub fn anova(fit: &Fit) -> Anova {
         std_dev,
         mean,
         cv_percent: 100.0 * std_dev / mean,
-        r2: 1.0 - sse / sst,
+        r2: ss_model / sst,
         adj_r2: 1.0 - mse / (sst / (n - 1) as f64),
         press,
         pred_r2: press.map(|pr| 1.0 - pr / sst),
@@ -222,26 +216,31 @@ pub fn anova(fit: &Fit) -> Anova {
     }
 }
 
-/// Pure-error SS and df: runs grouped by identical settings (within [`SAME_POINT`]).
-fn pure_error(runs: &[Vec<f64>], y: &[f64]) -> (f64, usize) {
-    let mut groups: Vec<(usize, Vec<f64>)> = Vec::new();
-    for (i, run) in runs.iter().enumerate() {
-        let same = |g: &&mut (usize, Vec<f64>)| {
-            runs[g.0]
+/// Pure-error SS and df, and the lack-of-fit SS, from runs grouped by identical settings
+/// (within [`SAME_POINT`]): SS_PE = Σ (y − ȳ_group)², SS_LOF = Σ n_group (ȳ_group − ŷ_group)²
+/// (= SSE − SS_PE, without the cancellation).
+fn pure_error(fit: &Fit) -> (f64, usize, f64) {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, run) in fit.runs.iter().enumerate() {
+        let same = |g: &&mut Vec<usize>| {
+            fit.runs[g[0]]
                 .iter()
                 .zip(run)
                 .all(|(a, b)| (a - b).abs() < SAME_POINT)
         };
         match groups.iter_mut().find(same) {
-            Some(g) => g.1.push(y[i]),
-            None => groups.push((i, vec![y[i]])),
+            Some(g) => g.push(i),
+            None => groups.push(vec![i]),
         }
     }
-    groups.iter().fold((0.0, 0), |(ss, df), (_, ys)| {
-        let m = ys.iter().sum::<f64>() / ys.len() as f64;
+    groups.iter().fold((0.0, 0, 0.0), |(pe, df, lof), g| {
+        let n = g.len() as f64;
+        let m = g.iter().map(|&i| fit.y[i]).sum::<f64>() / n;
+        let yhat = g.iter().map(|&i| fit.fitted[i]).sum::<f64>() / n;
         (
-            ss + ys.iter().map(|v| (v - m).powi(2)).sum::<f64>(),
-            df + ys.len() - 1,
+            pe + g.iter().map(|&i| (fit.y[i] - m).powi(2)).sum::<f64>(),
+            df + g.len() - 1,
+            lof + n * (m - yhat).powi(2),
         )
     })
 }

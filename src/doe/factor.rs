@@ -44,14 +44,16 @@ impl Factor {
         0.5 * (self.high - self.low)
     }
 
-    /// Coded level of a real value: (x − centre) / half-range.
+    /// Coded level of a real value: (x − centre) / half-range, evaluated as
+    /// ((x − low) − (high − x)) / (high − low) so that `low` and `high` map to exactly ∓1.
     pub fn to_coded(&self, real: f64) -> f64 {
-        (real - self.centre()) / self.half_range()
+        ((real - self.low) - (self.high - real)) / (self.high - self.low)
     }
 
-    /// Real value of a coded level: centre + coded · half-range.
+    /// Real value of a coded level: centre + coded · half-range, evaluated as
+    /// ((1 − c)·low + (1 + c)·high) / 2 so that ∓1 map to exactly `low` and `high`.
     pub fn to_real(&self, coded: f64) -> f64 {
-        self.centre() + coded * self.half_range()
+        0.5 * ((1.0 - coded) * self.low + (1.0 + coded) * self.high)
     }
 }
 
