@@ -1,6 +1,6 @@
 //! Number formatting for tables and equations.
 
-pub use crate::plot::sig_digits as sig;
+pub use crate::plot::{sig_digits as sig, trimmed};
 
 /// A p-value as Design-Expert prints it: four decimals, `< 0.0001` below that.
 pub fn p_value(p: f64) -> String {

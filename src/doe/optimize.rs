@@ -71,10 +71,14 @@ pub fn desirability(goal: Goal, y: f64, lo: f64, hi: f64) -> f64 {
 
 /// Settings in [−1, 1]^k that maximise the desirability of the fitted response, best first.
 ///
-/// The desirability limits are the observed response range. The search evaluates a regular grid
-/// (at most 20 000 points: 3 or more levels per factor up to 9 factors, the corners up to 14), then refines the 8 best grid points with a
-/// bounded Nelder–Mead; distinct solutions are sorted by desirability, then by distance from
-/// the design centre. The computation is sequential and deterministic.
+/// The desirability limits are the observed response range. Only factors with model terms are
+/// searched (the others stay at 0). The search evaluates a regular grid (at most 20 000 points:
+/// 3 or more levels per factor up to 9 factors, the corners up to 14), then refines the 8 best
+/// grid points with a bounded Nelder–Mead. Where the desirability saturates (at 1 beyond the
+/// observed maximum when maximising, say) the search goes on improving the response itself.
+/// Distinct solutions are sorted by desirability, then by the response's distance from the
+/// goal, then by distance from the design centre. The computation is sequential and
+/// deterministic.
 pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum>, DoeError> {
     let k = fit.model.factors();
     if factors.len() != k {
@@ -105,16 +109,18 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
         }
         p
     };
-    let loss = |x: &[f64]| -> f64 {
-        let y = fit.predict(&full(x));
-        // Tie-break flat regions (d = 0) by the distance to the goal's end of the range.
-        let miss = match goal {
+    // Objective, compared lexicographically: first −desirability, then how far the response is
+    // from the goal (|ŷ − T|, or −ŷ / ŷ for maximise / minimise), which keeps improving where
+    // the desirability is flat at 0 or saturated at 1.
+    let score = |y: f64| -> Score {
+        let further = match goal {
             Goal::Target(t) => (y - t).abs(),
-            Goal::Maximize => hi - y,
-            Goal::Minimize => y - lo,
+            Goal::Maximize => -y,
+            Goal::Minimize => y,
         };
-        -desirability(goal, y, lo, hi) + 1e-9 * miss.max(0.0)
+        Score(-desirability(goal, y, lo, hi), further)
     };
+    let loss = |x: &[f64]| score(fit.predict(&full(x)));
 
     let dims = active.len();
     if dims == 0 || dims > MAX_FACTORS {
@@ -125,7 +131,7 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
     let m = ((GRID_BUDGET as f64).powf(1.0 / dims as f64).floor() as usize).clamp(2, 101);
     let level = |i: usize| -1.0 + 2.0 * i as f64 / (m - 1) as f64;
     let total = m.pow(dims as u32);
-    let mut scored: Vec<(f64, Vec<f64>)> = (0..total)
+    let mut scored: Vec<(Score, Vec<f64>)> = (0..total)
         .map(|mut idx| {
             let x: Vec<f64> = (0..dims)
                 .map(|_| {
@@ -137,7 +143,7 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
             (loss(&x), x)
         })
         .collect();
-    scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+    scored.sort_by(|a, b| a.0.cmp(&b.0));
     let step = 2.0 / (m - 1) as f64;
     let mut found: Vec<Optimum> = Vec::new();
     for (_, start) in scored.into_iter().take(STARTS) {
@@ -158,19 +164,40 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
             coded: x,
         });
     }
-    let norm = |o: &Optimum| o.coded.iter().map(|v| v * v).sum::<f64>();
+    // Rank on a 1e-6 resolution so that equally good solutions go by distance from the centre.
+    let rank = |o: &Optimum| {
+        let Score(d, further) = score(o.predicted);
+        let norm: f64 = o.coded.iter().map(|v| v * v).sum();
+        ((d * 1e6).round(), (further * 1e6).round(), norm)
+    };
     found.sort_by(|a, b| {
-        b.desirability
-            .total_cmp(&a.desirability)
-            .then(norm(a).total_cmp(&norm(b)))
+        let (ra, rb) = (rank(a), rank(b));
+        ra.0.total_cmp(&rb.0)
+            .then(ra.1.total_cmp(&rb.1))
+            .then(ra.2.total_cmp(&rb.2))
     });
     Ok(found)
 }
 
-/// Minimise `f` from `start` with the Nelder–Mead simplex (initial edge `scale`).
-fn nelder_mead(f: &impl Fn(&[f64]) -> f64, start: &[f64], scale: f64) -> Vec<f64> {
+/// A lexicographic objective value (smaller is better).
+#[derive(Debug, Clone, Copy)]
+struct Score(f64, f64);
+
+impl Score {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0).then(self.1.total_cmp(&other.1))
+    }
+
+    fn lt(&self, other: &Self) -> bool {
+        self.cmp(other) == std::cmp::Ordering::Less
+    }
+}
+
+/// Minimise `f` from `start` with the Nelder–Mead simplex (initial edge `scale`); it only
+/// compares values, so a lexicographic [`Score`] works as well as a number.
+fn nelder_mead(f: &impl Fn(&[f64]) -> Score, start: &[f64], scale: f64) -> Vec<f64> {
     let k = start.len();
-    let mut simplex: Vec<(Vec<f64>, f64)> = (0..=k)
+    let mut simplex: Vec<(Vec<f64>, Score)> = (0..=k)
         .map(|i| {
             let mut p = start.to_vec();
             if i > 0 {
@@ -185,13 +212,12 @@ fn nelder_mead(f: &impl Fn(&[f64]) -> f64, start: &[f64], scale: f64) -> Vec<f64
         a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
     };
     for _ in 0..400 * k {
-        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let spread = simplex[k].1 - simplex[0].1;
+        simplex.sort_by(|a, b| a.1.cmp(&b.1));
         let size = simplex[1..]
             .iter()
             .flat_map(|(p, _)| p.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs()))
             .fold(0.0, f64::max);
-        if spread.abs() < 1e-14 && size < 1e-9 {
+        if size < 1e-10 {
             break;
         }
         let centroid: Vec<f64> = (0..k)
@@ -200,20 +226,20 @@ fn nelder_mead(f: &impl Fn(&[f64]) -> f64, start: &[f64], scale: f64) -> Vec<f64
         let worst = simplex[k].clone();
         let reflected = combine(&centroid, &worst.0, -1.0);
         let fr = f(&reflected);
-        if fr < simplex[0].1 {
+        if fr.lt(&simplex[0].1) {
             let expanded = combine(&centroid, &worst.0, -2.0);
             let fe = f(&expanded);
-            simplex[k] = if fe < fr {
+            simplex[k] = if fe.lt(&fr) {
                 (expanded, fe)
             } else {
                 (reflected, fr)
             };
-        } else if fr < simplex[k - 1].1 {
+        } else if fr.lt(&simplex[k - 1].1) {
             simplex[k] = (reflected, fr);
         } else {
             let contracted = combine(&centroid, &worst.0, 0.5);
             let fc = f(&contracted);
-            if fc < worst.1 {
+            if fc.lt(&worst.1) {
                 simplex[k] = (contracted, fc);
             } else {
                 let best = simplex[0].0.clone();
@@ -224,6 +250,6 @@ fn nelder_mead(f: &impl Fn(&[f64]) -> f64, start: &[f64], scale: f64) -> Vec<f64
             }
         }
     }
-    simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+    simplex.sort_by(|a, b| a.1.cmp(&b.1));
     simplex.swap_remove(0).0
 }

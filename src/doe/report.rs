@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use super::format::{p_value, sig};
+use super::format::{p_value, sig, trimmed};
 use super::plots::{contour_plot, pareto_chart, predicted_vs_actual};
 use super::{analyze_csv, Analysis, AnovaRow, DoeError, Goal, Levels, ModelKind, Term};
 
@@ -80,7 +80,13 @@ pub fn markdown(a: &Analysis) -> String {
     );
     s.push_str("## Factors\n\n| Factor | Low (−1) | High (+1) |\n|---|---:|---:|\n");
     for f in &a.factors {
-        let _ = writeln!(s, "| {} | {} | {} |", f.name, sig(f.low, 6), sig(f.high, 6));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} |",
+            f.name,
+            trimmed(f.low, 6),
+            trimmed(f.high, 6)
+        );
     }
     s.push_str("\n## Design and responses\n\n| Run |");
     for n in &names {
@@ -92,13 +98,13 @@ pub fn markdown(a: &Analysis) -> String {
     for (i, row) in a.table.iter().enumerate() {
         let _ = write!(s, "| {} |", i + 1);
         for v in row {
-            let _ = write!(s, " {} |", sig(*v, 6));
+            let _ = write!(s, " {} |", trimmed(*v, 6));
         }
         let _ = writeln!(
             s,
             " {} | {} | {} | {:.4} |",
-            sig(a.fit.y[i], 6),
-            sig(a.fit.fitted[i], 6),
+            trimmed(a.fit.y[i], 6),
+            trimmed(a.fit.fitted[i], 6),
             sig(a.fit.residuals[i], 4),
             a.fit.leverages[i]
         );
@@ -133,15 +139,23 @@ pub fn markdown(a: &Analysis) -> String {
         let _ = writeln!(s, "## Optimisation ({goal:?}, desirability)\n");
         s.push_str("| # |");
         for n in &names {
-            let _ = write!(s, " {n} (coded) | {n} |");
+            if a.real_units {
+                let _ = write!(s, " {n} (coded) | {n} |");
+            } else {
+                let _ = write!(s, " {n} |");
+            }
         }
         let _ = writeln!(s, " Predicted {} | Desirability |", a.response);
-        s.push_str(&"|---".repeat(2 * names.len() + 3));
+        let per_factor = if a.real_units { 2 } else { 1 };
+        s.push_str(&"|---".repeat(per_factor * names.len() + 3));
         s.push_str("|\n");
         for (i, o) in sols.iter().take(5).enumerate() {
             let _ = write!(s, "| {} |", i + 1);
             for (c, r) in o.coded.iter().zip(&o.real) {
-                let _ = write!(s, " {c:.4} | {} |", sig(*r, 6));
+                let _ = write!(s, " {c:.4} |");
+                if a.real_units {
+                    let _ = write!(s, " {} |", sig(*r, 6));
+                }
             }
             let _ = writeln!(s, " {} | {:.4} |", sig(o.predicted, 6), o.desirability);
         }
@@ -149,14 +163,15 @@ pub fn markdown(a: &Analysis) -> String {
     s
 }
 
-/// The ANOVA table as CSV (full precision; empty cells where a value does not apply).
+/// The ANOVA table as CSV (shortest round-trip precision; empty cells where a value does not
+/// apply).
 pub fn anova_csv(a: &Analysis) -> String {
     let mut s = String::from("source,sum_of_squares,df,mean_square,f_value,p_value\n");
-    let num = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    let num = |v: Option<f64>| v.map(|x| format!("{x:?}")).unwrap_or_default();
     for r in a.anova.rows() {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{}",
+            "{},{:?},{},{},{},{}",
             r.source,
             r.ss,
             r.df,
@@ -176,7 +191,7 @@ pub fn coefficients_csv(a: &Analysis) -> String {
     for (c, (_, real)) in a.fit.coefficients.iter().zip(&a.real_equation.terms) {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{}",
+            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
             c.label, c.estimate, c.std_error, c.t, c.p, c.ci_low, c.ci_high, real
         );
     }
@@ -236,7 +251,7 @@ pub fn terminal_summary(a: &Analysis) -> String {
                     .collect();
                 let _ = writeln!(
                     s,
-                    "\noptimum for {goal:?}: {}; predicted {} , desirability {:.4}",
+                    "\noptimum for {goal:?}: {}; predicted {}, desirability {:.4}",
                     set.join(", "),
                     sig(o.predicted, 6),
                     o.desirability

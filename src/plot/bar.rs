@@ -68,7 +68,7 @@ pub fn bar_chart_horizontal(
         .y_label_area_size(30 + 11 * longest)
         .build_cartesian_2d(
             x_min - 0.02 * span..x_max + 0.08 * span,
-            (0..n).into_segmented(),
+            (0..n - 1).into_segmented(),
         )
         .map_err(&err)?;
     let label_of = |v: &SegmentValue<i32>| match v {
@@ -78,6 +78,7 @@ pub fn bar_chart_horizontal(
     chart
         .configure_mesh()
         .disable_y_mesh()
+        .light_line_style(TRANSPARENT)
         .x_desc(x_label)
         .y_labels(bars.len())
         .y_label_formatter(&label_of)

@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::font::{ensure_font, FAMILY};
-use super::{sig_digits, PlotError, SIZE};
+use super::{trimmed, PlotError, SIZE};
 
 /// Values on a grid: `z[j][i]` is the value at (`x[i]`, `y[j]`); `x` and `y` increase.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,6 +66,18 @@ fn colour(t: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
+/// The round band width (1, 2, 2.5 or 5 × 10ⁿ) that cuts `span` into closest to `bands` bands.
+fn nice_step(span: f64, bands: usize) -> f64 {
+    let raw = span / bands as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let count = |s: f64| (span / s - bands as f64).abs();
+    [0.5, 1.0, 2.0, 2.5, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .min_by(|a, b| count(*a).total_cmp(&count(*b)))
+        .unwrap_or(mag)
+}
+
 /// Contour segments of level `c` by marching squares.
 fn segments(g: &Grid2d, c: f64) -> Vec<[(f64, f64); 2]> {
     let mut out = Vec::new();
@@ -93,7 +105,8 @@ fn segments(g: &Grid2d, c: f64) -> Vec<[(f64, f64); 2]> {
     out
 }
 
-/// One PNG: the grid filled in `levels` colour bands, black contour lines at the band edges with
+/// One PNG: the grid filled in about `levels` colour bands of a round width (1, 2, 2.5 or 5 × 10ⁿ),
+/// black contour lines at the band edges with
 /// their values, and a colour bar titled `z_label`.
 pub fn contour_chart(
     path: &Path,
@@ -125,13 +138,17 @@ pub fn contour_chart(
     if zmin > zmax {
         return Err(empty("no finite value"));
     }
-    let levels = levels.max(2);
-    let span = if zmax > zmin { zmax - zmin } else { 1.0 };
+    let step = nice_step(
+        (zmax - zmin).max(1e-12 * zmax.abs().max(1.0)),
+        levels.max(2),
+    );
+    let base = (zmin / step).floor() * step;
+    let bands = (((zmax - base) / step).ceil() as usize).max(1);
+    let edge = |k: usize| base + step * k as f64;
+    let band_colour = |k: usize| colour((k as f64 + 0.5) / bands as f64);
     let band = |z: f64| {
-        let k = (((z - zmin) / span) * levels as f64)
-            .floor()
-            .clamp(0.0, levels as f64 - 1.0);
-        colour((k + 0.5) / levels as f64)
+        let k = ((z - base) / step).floor().clamp(0.0, bands as f64 - 1.0);
+        band_colour(k as usize)
     };
     let err = PlotError::draw(path);
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
@@ -166,8 +183,8 @@ pub fn contour_chart(
         })
     });
     chart.draw_series(cells).map_err(&err)?;
-    for k in 1..levels {
-        let c = zmin + span * k as f64 / levels as f64;
+    for k in 1..bands {
+        let c = edge(k);
         let segs = segments(grid, c);
         chart
             .draw_series(
@@ -177,7 +194,7 @@ pub fn contour_chart(
             .map_err(&err)?;
         if let Some(s) = segs.get(segs.len() / 2) {
             let at = (0.5 * (s[0].0 + s[1].0), 0.5 * (s[0].1 + s[1].1));
-            let text = sig_digits(c, 4);
+            let text = trimmed(c, 4);
             chart
                 .draw_series(std::iter::once(Text::new(
                     text,
@@ -188,27 +205,26 @@ pub fn contour_chart(
         }
     }
     let mut scale = ChartBuilder::on(&bar)
-        .margin_top(60)
+        .margin_top(70)
         .margin_bottom(80)
-        .margin_right(10)
-        .y_label_area_size(90)
-        .caption(z_label, (FAMILY, 16))
-        .build_cartesian_2d(0.0..1.0, zmin..zmin + span)
+        .margin_right(20)
+        .y_label_area_size(100)
+        .build_cartesian_2d(0.0..1.0, base..edge(bands))
         .map_err(&err)?;
     scale
         .configure_mesh()
         .disable_mesh()
         .disable_x_axis()
+        .y_desc(z_label)
         .label_style((FAMILY, 16))
+        .axis_desc_style((FAMILY, 18))
         .draw()
         .map_err(&err)?;
     scale
-        .draw_series((0..levels).map(|k| {
-            let lo = zmin + span * k as f64 / levels as f64;
-            let hi = zmin + span * (k + 1) as f64 / levels as f64;
+        .draw_series((0..bands).map(|k| {
             Rectangle::new(
-                [(0.0, lo), (1.0, hi)],
-                colour((k as f64 + 0.5) / levels as f64).filled(),
+                [(0.0, edge(k)), (1.0, edge(k + 1))],
+                band_colour(k).filled(),
             )
         }))
         .map_err(&err)?;

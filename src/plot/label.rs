@@ -15,3 +15,15 @@ pub fn sig_digits(x: f64, sig: usize) -> String {
     let decimals = (sig as i32 - 1 - mag).max(0) as usize;
     format!("{x:.decimals$}")
 }
+
+/// `x` with `sig` significant digits and no trailing zeros (`26`, `2.5`, `1.25e-5`).
+pub fn trimmed(x: f64, sig: usize) -> String {
+    let s = sig_digits(x, sig);
+    match s.split_once('e') {
+        Some((m, e)) if m.contains('.') => {
+            format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+        }
+        None if s.contains('.') => s.trim_end_matches('0').trim_end_matches('.').to_string(),
+        _ => s,
+    }
+}

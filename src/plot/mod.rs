@@ -14,7 +14,7 @@ mod range;
 pub use bar::{bar_chart_horizontal, Bar, ReferenceLine};
 pub use contour::{contour_chart, Grid2d};
 pub use error::PlotError;
-pub use label::sig_digits;
+pub use label::{sig_digits, trimmed};
 pub use line::{line_chart, scatter_with_line};
 
 /// Chart size in pixels (width, height).
