@@ -86,6 +86,14 @@ pub fn analyze_factors(
     model: ModelKind,
     levels: Levels,
 ) -> Result<Analysis, DoeError> {
+    if names.is_empty() {
+        return Err(DoeError::InFile {
+            path: data.path.clone(),
+            source: Box::new(DoeError::Shape(
+                "choose at least one factor for the model".into(),
+            )),
+        });
+    }
     let active = names
         .iter()
         .map(|n| {

@@ -23,9 +23,10 @@ impl Dataset {
     /// Read a comma-separated table with a header line.
     ///
     /// The response is the column named `response`, or the last column if `None`; every other
-    /// column is a factor. Blank lines and lines starting with `#` are skipped; cells are trimmed
-    /// and may be double-quoted; the Unicode minus sign (−) is read as `-`. Every cell must be a
-    /// finite number; errors name the file, the 1-based line and column.
+    /// column is a factor. Blank lines and lines starting with `#` are skipped; cells are split
+    /// at every comma (no quoted commas), trimmed, and may be wrapped in double quotes; the
+    /// Unicode minus sign (−) is read as `-`. Every data cell must be a finite number; errors
+    /// name the file, the 1-based line and column.
     pub fn read_csv(path: &Path, response: Option<&str>) -> Result<Self, DoeError> {
         let text = std::fs::read_to_string(path).map_err(|source| DoeError::Io {
             path: path.to_path_buf(),

@@ -14,7 +14,7 @@ mod equation;
 mod error;
 mod factor;
 mod factorial;
-pub mod format;
+mod format;
 mod model;
 mod optimize;
 mod plackett_burman;
