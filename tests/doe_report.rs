@@ -72,7 +72,7 @@ fn analyze_and_report_writes_every_file_and_a_terminal_summary() {
         "| Lack of Fit |",
         "not significant",
         "## Optimisation",
-        "CriticalLoad = 37.2000 -2.06250*A1 +6.76250*C1",
+        "CriticalLoad = 37.2 - 2.0625*A1 + 6.7625*C1",
         "| Adjusted R² | 0.9585 |",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle:?}");
@@ -117,7 +117,7 @@ fn real_unit_reports_carry_the_real_equation() {
     );
     let summary = report::terminal_summary(&a);
     assert!(
-        summary.contains("real:  Y = 36.5444 +0.602403*T"),
+        summary.contains("real:  Y = 36.5444 + 0.602403*T"),
         "{summary}"
     );
 }

@@ -5,7 +5,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use super::format::sig;
+use super::format::trimmed;
 use super::{DoeError, Factor, Fit, Term};
 
 /// A polynomial ŷ = Σ cᵢ · termᵢ with named factors.
@@ -31,14 +31,13 @@ impl fmt::Display for Equation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} =", self.response)?;
         for (i, (term, c)) in self.terms.iter().enumerate() {
-            let sign = if *c < 0.0 {
-                "-"
-            } else if i > 0 {
-                "+"
-            } else {
-                ""
+            let sign = match (i, *c < 0.0) {
+                (0, true) => "-",
+                (0, false) => "",
+                (_, true) => "- ",
+                (_, false) => "+ ",
             };
-            let mag = sig(c.abs(), 6);
+            let mag = trimmed(c.abs(), 6);
             match term {
                 Term::Intercept => write!(f, " {sign}{mag}")?,
                 t => write!(f, " {sign}{mag}*{}", t.label(&self.factor_names))?,
