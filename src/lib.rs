@@ -8,7 +8,9 @@
 pub mod boundary;
 pub mod doe;
 pub mod error;
+pub mod geometry;
 pub mod io;
+pub mod machine;
 pub mod model;
 pub mod neighbors;
 pub mod particles;

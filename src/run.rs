@@ -4,6 +4,7 @@ use crate::error::{Error, Result};
 use crate::io::progress::{Progress, ProgressMode};
 use crate::io::series::SeriesWriter;
 use crate::io::vtk::{Array, PvdIndex, Snapshot};
+use crate::machine::report::{write_summary, PartsWriter};
 use crate::scenario::Prepared;
 use crate::solver::Simulation;
 use std::path::{Path, PathBuf};
@@ -38,6 +39,7 @@ pub struct Runner {
     snapshot_every: u64,
     series: SeriesWriter,
     pvd: PvdIndex,
+    parts: Option<PartsWriter>,
 }
 
 /// Steps between records for an interval `every` (s), at least 1; 0 disables.
@@ -85,6 +87,10 @@ impl Runner {
         }
         let series = SeriesWriter::create(&out.join("series.csv"), &header)?;
         let pvd = PvdIndex::new(&out.join("particles.pvd"));
+        let parts = match &prep.sim.machine {
+            Some(m) => Some(PartsWriter::create(out, m)?),
+            None => None,
+        };
         Ok(Runner {
             sim: prep.sim,
             out: out.to_path_buf(),
@@ -93,6 +99,7 @@ impl Runner {
             snapshot_every,
             series,
             pvd,
+            parts,
         })
     }
 
@@ -107,6 +114,9 @@ impl Runner {
         ];
         for l in s.body_loads() {
             row.extend_from_slice(l.force.as_slice());
+        }
+        if let (Some(w), Some(m)) = (&mut self.parts, &s.machine) {
+            w.row(s.time, m, &s.bodies, s.body_loads())?;
         }
         self.series.row(&row)
     }
@@ -142,6 +152,10 @@ impl Runner {
             }
         }
         self.series.flush()?;
+        if let (Some(w), Some(m)) = (&mut self.parts, &self.sim.machine) {
+            w.flush()?;
+            write_summary(&self.out, m, self.sim.time)?;
+        }
         progress.finish();
         let wall = progress.elapsed();
         let steps = self.sim.steps - start_step;

@@ -6,7 +6,7 @@
 //! nothing once the buffers have grown, and the per-body sums are thread-count independent.
 
 use super::{Body, BodyLoad, SurfaceContact};
-use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
+use crate::model::hertz_mindlin::{contact_energy, hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::particles::Particles;
@@ -73,6 +73,8 @@ pub struct BoundaryPass<'a> {
     pub table: &'a InteractionTable,
     /// Time step, s.
     pub dt: f64,
+    /// Sum each body's contact dissipation and elastic energy into its load.
+    pub track_energy: bool,
 }
 
 impl BoundaryContacts {
@@ -234,10 +236,16 @@ fn contact_force(
         pass.dt,
     );
     let torque = lever.cross(&cf.force) + t_roll;
-    let load = BodyLoad {
+    let mut load = BodyLoad {
         force: -cf.force,
         torque: (sc.point - body.reference).cross(&(-cf.force)) - t_roll,
         contacts: 1,
+        ..Default::default()
     };
+    if pass.track_energy {
+        let e = contact_energy(&cf, &state, &contact.shear, pass.dt);
+        load.dissipated = e.dissipated - t_roll.dot(&roll_state.omega_rel) * pass.dt;
+        load.elastic = e.elastic;
+    }
     (cf.force, torque, load)
 }

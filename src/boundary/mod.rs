@@ -4,6 +4,7 @@
 
 pub mod contacts;
 
+use crate::geometry::MeshSurface;
 use crate::walls::HalfSpace;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
@@ -26,6 +27,8 @@ pub struct SurfaceContact {
 pub enum Surface {
     /// One or more half-spaces (a plane, or the six faces of a box).
     Planes(Vec<HalfSpace>),
+    /// A triangle mesh at a pose (a machine part; the machine moves it).
+    Mesh(Box<MeshSurface>),
 }
 
 impl Surface {
@@ -46,6 +49,13 @@ impl Surface {
                     }
                 }
             }
+            Surface::Mesh(mesh) => mesh.for_each_contact(x, r, |c| {
+                f(SurfaceContact {
+                    point: c.point,
+                    normal: c.normal,
+                    overlap: c.overlap,
+                })
+            }),
         }
     }
 }
@@ -76,7 +86,8 @@ impl Body {
 
     /// Moves the body rigidly over `dt` with its current velocity (analytic walls only).
     pub fn advance(&mut self, dt: f64) {
-        if self.velocity == Vec3::zeros() {
+        // Machine parts (meshes) are placed by their machine.
+        if self.velocity == Vec3::zeros() || matches!(self.surface, Surface::Mesh(_)) {
             return;
         }
         let shift = self.velocity * dt;
@@ -87,6 +98,7 @@ impl Body {
                     p.point += shift;
                 }
             }
+            Surface::Mesh(_) => {}
         }
     }
 }
@@ -100,6 +112,10 @@ pub struct BodyLoad {
     pub torque: Vec3,
     /// Number of particle contacts.
     pub contacts: usize,
+    /// Energy dissipated in this body's contacts over the evaluation, J (energy tracking).
+    pub dissipated: f64,
+    /// Elastic energy stored in this body's contacts, J (energy tracking).
+    pub elastic: f64,
 }
 
 impl BodyLoad {
@@ -108,5 +124,7 @@ impl BodyLoad {
         self.force += o.force;
         self.torque += o.torque;
         self.contacts += o.contacts;
+        self.dissipated += o.dissipated;
+        self.elastic += o.elastic;
     }
 }

@@ -50,6 +50,11 @@ pub fn run(a: RunArgs) -> Result<(), Error> {
             l.source
         );
     }
+    if let Some(m) = &prep.sim.machine {
+        for w in m.warnings() {
+            eprintln!("warning: {w}");
+        }
+    }
     let mut runner = Runner::new(prep, &a.out)?;
     let mode = if a.quiet {
         ProgressMode::Lines
@@ -71,5 +76,10 @@ pub fn run(a: RunArgs) -> Result<(), Error> {
         s.particle_steps_per_second / 1e6,
         a.out.display()
     );
+    if let Some(m) = &runner.sim.machine {
+        for line in arachis::machine::report::summary_lines(m) {
+            println!("{line}");
+        }
+    }
     Ok(())
 }

@@ -101,6 +101,34 @@ impl Strips {
         total + self.group(n_strips).iter().map(|&k| f(k as usize)).sum::<usize>()
     }
 
+    /// [`Strips::run`] for any summable result: each strip folds its items in index order and
+    /// the strip totals are added in strip order, so a floating-point total does not depend on
+    /// the number of threads.
+    pub fn run_fold<T>(&self, f: impl Fn(usize) -> T + Sync) -> T
+    where
+        T: Copy + Default + Send + std::ops::Add<Output = T>,
+    {
+        let n_strips = self.offsets.len() - 2;
+        let mut total = T::default();
+        for parity in 0..2 {
+            let strips: Vec<usize> = (parity..n_strips).step_by(2).collect();
+            let parts: Vec<T> = strips
+                .par_iter()
+                .map(|&s| {
+                    self.group(s)
+                        .iter()
+                        .fold(T::default(), |acc, &k| acc + f(k as usize))
+                })
+                .collect();
+            for p in parts {
+                total = total + p;
+            }
+        }
+        self.group(n_strips)
+            .iter()
+            .fold(total, |acc, &k| acc + f(k as usize))
+    }
+
     /// Bytes held.
     pub fn memory_bytes(&self) -> usize {
         (self.order.capacity() + self.offsets.capacity()) * 4

@@ -1,6 +1,7 @@
 //! Scenario files (RON): materials, interactions, particle sets, walls, gravity, step,
 //! duration and outputs; loading, validation with located errors, and building a simulation.
 
+pub mod machine;
 pub mod particle_sets;
 pub mod region;
 pub mod size;
@@ -70,6 +71,13 @@ pub struct Scenario {
     /// Outputs.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Machine file (RON, relative to this file) whose parts join the walls; `--set
+    /// machine.…` overrides reach it.
+    #[serde(default)]
+    pub machine: Option<String>,
+    /// Overrides under `machine.` given when loading, kept for the machine file.
+    #[serde(skip)]
+    pub machine_overrides: Vec<Override>,
 }
 
 fn default_gravity() -> Vec3 {
@@ -95,7 +103,9 @@ pub struct Prepared {
 impl Scenario {
     /// Loads `path` and applies `overrides`.
     pub fn load(path: &Path, overrides: &[Override]) -> Result<(Scenario, Document), InputError> {
-        document::load(path, overrides, &[])
+        let (mut s, doc): (Scenario, Document) = document::load(path, overrides, &["machine"])?;
+        s.machine_overrides = Override::under(overrides, "machine");
+        Ok((s, doc))
     }
 
     /// Index of the material called `name`.
@@ -312,8 +322,16 @@ impl Scenario {
             .collect()
     }
 
-    /// Validates, places the particles, checks the step and builds the simulation.
+    /// Validates, places the particles, checks the step and builds the simulation (with its
+    /// machine, when the scenario names one).
     pub fn prepare(&self, doc: &Document) -> Result<Prepared, InputError> {
+        match &self.machine {
+            Some(path) => machine::prepare_with_machine(self, doc, path),
+            None => self.prepare_without_machine(doc),
+        }
+    }
+
+    fn prepare_without_machine(&self, doc: &Document) -> Result<Prepared, InputError> {
         self.validate(doc)?;
         let particles = self.particles(doc)?;
         let limit = tightest(rayleigh_limit(&particles, &self.materials));

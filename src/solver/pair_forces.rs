@@ -1,7 +1,7 @@
 //! Particle–particle contacts, scattered straight into the particles' force and torque arrays
 //! on the strip schedule (deterministic and race-free, see [`crate::neighbors::strips`]).
 
-use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
+use crate::model::hertz_mindlin::{contact_energy, hertz_mindlin, ContactEnergy, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::neighbors::strips::SharedMut;
@@ -27,6 +27,28 @@ pub struct Kinematics<'a> {
     pub material: &'a [u16],
 }
 
+/// What the pair pass adds up (energy tracking).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairTotals {
+    /// Pairs touching.
+    pub contacts: usize,
+    /// Energy dissipated in pair contacts over this evaluation, J.
+    pub dissipated: f64,
+    /// Elastic energy stored in pair contacts, J.
+    pub elastic: f64,
+}
+
+impl std::ops::Add for PairTotals {
+    type Output = PairTotals;
+    fn add(self, o: PairTotals) -> PairTotals {
+        PairTotals {
+            contacts: self.contacts + o.contacts,
+            dissipated: self.dissipated + o.dissipated,
+            elastic: self.elastic + o.elastic,
+        }
+    }
+}
+
 /// Adds every pair's contact loads to `force` and `torque`; returns the number of pairs touching.
 pub fn add_pair_loads(
     pairs: &mut PairList,
@@ -34,6 +56,26 @@ pub fn add_pair_loads(
     table: &InteractionTable,
     dt: f64,
 ) -> usize {
+    scatter::<false>(pairs, p, table, dt).contacts
+}
+
+/// [`add_pair_loads`], also summing the contacts' dissipation and stored elastic energy
+/// (in the fixed strip order, so the sums are thread-count independent).
+pub fn add_pair_loads_tracked(
+    pairs: &mut PairList,
+    p: &mut Particles,
+    table: &InteractionTable,
+    dt: f64,
+) -> PairTotals {
+    scatter::<true>(pairs, p, table, dt)
+}
+
+fn scatter<const TRACK: bool>(
+    pairs: &mut PairList,
+    p: &mut Particles,
+    table: &InteractionTable,
+    dt: f64,
+) -> PairTotals {
     let kin = Kinematics {
         position: &p.position,
         velocity: &p.velocity,
@@ -50,31 +92,43 @@ pub fn add_pair_loads(
     let shear = SharedMut::new(&mut pairs.shear);
     let has_roll = !pairs.roll.is_empty();
     let roll = SharedMut::new(&mut pairs.roll);
-    pairs.strips.run(|k| {
+    let one = |k: usize| {
         let (i, j) = (owner[k] as usize, partner[k] as usize);
         // SAFETY: the strip schedule runs pair k once, and never concurrently with another
         // pair that shares particle i or j.
         unsafe {
             let mut no_roll = Vec3::zeros();
             let r = if has_roll { roll.get(k) } else { &mut no_roll };
-            match pair_load(&kin, table, i, j, shear.get(k), r, dt) {
-                Some((f, ti, tj)) => {
+            match pair_load::<TRACK>(&kin, table, i, j, shear.get(k), r, dt) {
+                Some((f, ti, tj, energy)) => {
                     *force.get(i) += f;
                     *force.get(j) -= f;
                     *torque.get(i) += ti;
                     *torque.get(j) += tj;
-                    1
+                    PairTotals {
+                        contacts: 1,
+                        dissipated: energy.dissipated,
+                        elastic: energy.elastic,
+                    }
                 }
-                None => 0,
+                None => PairTotals::default(),
             }
         }
-    })
+    };
+    if TRACK {
+        pairs.strips.run_fold(one)
+    } else {
+        PairTotals {
+            contacts: pairs.strips.run(|k| one(k).contacts),
+            ..Default::default()
+        }
+    }
 }
 
 /// Contact of pair (i, j): force on i, torque on i, torque on j. Resets the history and
 /// returns `None` when the spheres do not touch.
 #[inline]
-fn pair_load(
+fn pair_load<const TRACK: bool>(
     p: &Kinematics,
     table: &InteractionTable,
     i: usize,
@@ -82,7 +136,7 @@ fn pair_load(
     shear: &mut Vec3,
     roll: &mut Vec3,
     dt: f64,
-) -> Option<(Vec3, Vec3, Vec3)> {
+) -> Option<(Vec3, Vec3, Vec3, ContactEnergy)> {
     let d = p.position[i] - p.position[j];
     let (ri, rj) = (p.radius[i], p.radius[j]);
     let r_sum = ri + rj;
@@ -111,6 +165,11 @@ fn pair_load(
         v_rel,
     };
     let cf = hertz_mindlin(coeffs, &state, shear, dt);
+    let mut energy = if TRACK {
+        contact_energy(&cf, &state, shear, dt)
+    } else {
+        ContactEnergy::default()
+    };
     let mut ti = lever_i.cross(&cf.force);
     let mut tj = lever_j.cross(&(-cf.force));
     if coeffs.rolling_friction != 0.0 {
@@ -129,8 +188,11 @@ fn pair_load(
         };
         let (tri, trj) =
             rolling_torque(coeffs.rolling, coeffs.rolling_friction, &roll_state, roll, dt);
+        if TRACK {
+            energy.dissipated -= (tri.dot(&p.omega[i]) + trj.dot(&p.omega[j])) * dt;
+        }
         ti += tri;
         tj += trj;
     }
-    Some((cf.force, ti, tj))
+    Some((cf.force, ti, tj, energy))
 }

@@ -1,8 +1,9 @@
 //! The simulation state and its time step.
 
-use super::pair_forces::add_pair_loads;
+use super::pair_forces::{add_pair_loads, add_pair_loads_tracked};
 use crate::boundary::contacts::BoundaryPass;
 use crate::boundary::{Body, BodyLoad, BoundaryContacts};
+use crate::machine::Machine;
 use crate::model::{InteractionTable, Material};
 use crate::neighbors::PairList;
 use crate::particles::Particles;
@@ -48,6 +49,14 @@ pub struct Simulation {
     pub loads: Vec<PointLoad>,
     /// Verlet skin, m.
     pub skin: f64,
+    /// The machine whose parts are bodies from `machine.first_body()` on (see
+    /// [`Simulation::attach_machine`]).
+    pub machine: Option<Machine>,
+    /// Sum the contacts' dissipation and stored elastic energy at every force evaluation
+    /// (off by default; costs a few per cent).
+    pub track_energy: bool,
+    dissipated: f64,
+    elastic: f64,
     pairs: PairList,
     boundary: BoundaryContacts,
     body_loads: Vec<BodyLoad>,
@@ -91,6 +100,10 @@ impl Simulation {
             damping: 0.0,
             loads: Vec::new(),
             skin,
+            machine: None,
+            track_energy: false,
+            dissipated: 0.0,
+            elastic: 0.0,
             pairs: PairList::default(),
             boundary: BoundaryContacts::default(),
             body_loads: vec![BodyLoad::default(); nb],
@@ -107,6 +120,11 @@ impl Simulation {
             self.compute_forces(false);
         }
         let moved = self.kick_drift();
+        if let Some(m) = &mut self.machine {
+            // The coupling seam: reactions at t in, rapier to t + dt, poses and velocities out.
+            m.advance(&self.bodies, &self.body_loads, self.time, self.dt);
+            m.sync_bodies(&mut self.bodies);
+        }
         self.time += self.dt;
         self.steps += 1;
         self.update_neighbors(moved);
@@ -130,6 +148,37 @@ impl Simulation {
     /// Marks the forces stale (after positions or velocities were edited from outside).
     pub fn invalidate(&mut self) {
         self.forces_valid = false;
+    }
+
+    /// Attaches a machine: its part bodies join `bodies` after the existing ones.
+    pub fn attach_machine(&mut self, mut machine: Machine) {
+        let first = self.bodies.len();
+        self.bodies.extend(machine.take_bodies(first));
+        machine.sync_bodies(&mut self.bodies);
+        self.body_loads.resize(self.bodies.len(), BodyLoad::default());
+        self.machine = Some(machine);
+        self.forces_valid = false;
+    }
+
+    /// Energy dissipated by contact damping, sliding friction and rolling resistance since
+    /// energy tracking was switched on, J (see [`Simulation::track_energy`]).
+    pub fn dissipated_energy(&self) -> f64 {
+        self.dissipated
+    }
+
+    /// Elastic energy stored in the contacts at the last force evaluation, J (energy tracking).
+    pub fn elastic_energy(&self) -> f64 {
+        self.elastic
+    }
+
+    /// Gravitational potential energy −Σ m g·x, J.
+    pub fn potential_energy(&self) -> f64 {
+        let p = &self.particles;
+        -p.mass
+            .iter()
+            .zip(&p.position)
+            .map(|(m, x)| m * self.gravity.dot(x))
+            .sum::<f64>()
     }
 
     /// Reaction loads on each boundary body from the last force evaluation.
@@ -211,6 +260,7 @@ impl Simulation {
             bodies: &self.bodies,
             table: &self.table,
             dt: self.dt,
+            track_energy: self.track_energy,
         };
         self.body_loads = self.boundary.evaluate(&pass, &mut force, &mut torque);
         for l in &self.loads {
@@ -219,7 +269,14 @@ impl Simulation {
         }
         self.particles.force = force;
         self.particles.torque = torque;
-        self.contacts = add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt);
+        self.contacts = if self.track_energy {
+            let t = add_pair_loads_tracked(&mut self.pairs, &mut self.particles, &self.table, self.dt);
+            self.dissipated += t.dissipated + self.body_loads.iter().map(|l| l.dissipated).sum::<f64>();
+            self.elastic = t.elastic + self.body_loads.iter().map(|l| l.elastic).sum::<f64>();
+            t.contacts
+        } else {
+            add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt)
+        };
         let body = BodyForces {
             gravity: self.gravity,
             damping: self.damping,

@@ -1,0 +1,453 @@
+//! Sphere–triangle-mesh contact through parry: the mesh is a parry [`TriMesh`] (with its BVH)
+//! in the part's local frame; a sphere is brought into that frame, the BVH gives the triangles
+//! whose boxes meet the sphere's box, and parry projects the centre on each of them (closest
+//! point on the face, an edge or a vertex, with the feature it lies on).
+//!
+//! One contact per particle per smooth region. Where triangles share an edge or a vertex
+//! (welded), several triangles report the same closest point, or points on features that
+//! bound a face already touched. Candidates are therefore taken faces first, then edges, then
+//! vertices, and a candidate is dropped when
+//! - its feature was already taken (the same welded edge or vertex reported by two triangles);
+//! - it is an edge (a vertex) of a face already taken, or a vertex of an edge already taken;
+//! - it is not a local minimum of the distance over the surface: moving from its point into
+//!   one of the faces adjacent to the edge (along one of the edges leaving the vertex) brings
+//!   the surface closer to the centre, so the contact of that region is found elsewhere;
+//! - its point coincides with a contact already taken (ties of the projection at a shared
+//!   edge or vertex).
+//!
+//! A sphere in a concave corner keeps one contact per face it touches; on a flat or convex
+//! region exactly one. Contact is two-sided unless the part declares a side: the normal is
+//! the direction from the closest point to the centre, whichever way the triangles are wound.
+
+use crate::Vec3;
+use nalgebra::{Matrix3, UnitQuaternion};
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::Vector as PVec;
+use parry3d_f64::query::PointQueryWithLocation;
+use parry3d_f64::shape::{TriMesh, TrianglePointLocation};
+use serde::{Deserialize, Serialize};
+
+use super::mesh_import::TriangleMesh;
+
+/// Two candidate points closer than this × radius are the same contact.
+const SAME_POINT: f64 = 1e-6;
+/// A move into a neighbouring face or along a neighbouring edge must bring the surface closer
+/// by more than this (cosine between the contact normal and the move) to disqualify a contact.
+const DESCENT_COS: f64 = 1e-9;
+/// Candidates held on the stack before spilling to the heap.
+const INLINE: usize = 16;
+
+/// Which side of a mesh particles touch.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Side {
+    /// Both sides (the default: winding does not matter).
+    #[default]
+    Both,
+    /// Only the side the triangle normals (counter-clockwise winding) point to.
+    Front,
+    /// Only the side opposite to the triangle normals.
+    Back,
+}
+
+/// The feature of the mesh a contact lies on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Feature {
+    /// The interior of a triangle (index).
+    Face(u32),
+    /// An edge (index into the mesh's edge list; welded, so shared by its faces).
+    Edge(u32),
+    /// A vertex (index).
+    Vertex(u32),
+}
+
+impl Feature {
+    fn rank(&self) -> (u8, u32) {
+        match *self {
+            Feature::Face(i) => (0, i),
+            Feature::Edge(i) => (1, i),
+            Feature::Vertex(i) => (2, i),
+        }
+    }
+}
+
+/// A contact of a sphere with the mesh, in world coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshContact {
+    /// Closest point on the mesh, m.
+    pub point: Vec3,
+    /// Unit normal from the mesh towards the sphere centre.
+    pub normal: Vec3,
+    /// Overlap R − distance, m (> 0).
+    pub overlap: f64,
+    /// The feature the point lies on.
+    pub feature: Feature,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    feature: Feature,
+    /// Reporting triangle.
+    tri: u32,
+    /// Closest point, local frame.
+    point: Vec3,
+    dist2: f64,
+}
+
+const NO_CANDIDATE: Candidate = Candidate {
+    feature: Feature::Face(0),
+    tri: 0,
+    point: Vec3::new(0.0, 0.0, 0.0),
+    dist2: 0.0,
+};
+
+/// A triangle mesh surface: the parry mesh and its topology in the local frame, and the
+/// current pose (local → world).
+#[derive(Clone, Serialize, Deserialize)]
+pub struct MeshSurface {
+    mesh: TriMesh,
+    /// Unit normal of each triangle by its winding, local frame.
+    face_normal: Vec<Vec3>,
+    /// Edge ids of each triangle in parry's order (AB, BC, CA).
+    tri_edges: Vec<[u32; 3]>,
+    /// Vertex pairs of each edge (lower index first).
+    edges: Vec<[u32; 2]>,
+    /// For each edge, its faces and the unit in-plane direction from the edge into each face.
+    edge_face_offsets: Vec<u32>,
+    edge_faces: Vec<(u32, Vec3)>,
+    /// For each vertex, the unit directions of the edges leaving it.
+    vertex_offsets: Vec<u32>,
+    vertex_dirs: Vec<Vec3>,
+    side: Side,
+    local_min: Vec3,
+    local_max: Vec3,
+    rotation: Matrix3<f64>,
+    translation: Vec3,
+    world_min: Vec3,
+    world_max: Vec3,
+}
+
+impl std::fmt::Debug for MeshSurface {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MeshSurface")
+            .field("triangles", &self.mesh.indices().len())
+            .field("vertices", &self.mesh.vertices().len())
+            .field("edges", &self.edges.len())
+            .field("side", &self.side)
+            .field("translation", &self.translation)
+            .finish_non_exhaustive()
+    }
+}
+
+#[inline]
+fn pv(v: &Vec3) -> PVec {
+    PVec::new(v.x, v.y, v.z)
+}
+
+#[inline]
+fn nv(v: PVec) -> Vec3 {
+    Vec3::new(v.x, v.y, v.z)
+}
+
+/// The edge (lower vertex first) of a triangle opposite to nothing: parry's edge `e` of
+/// triangle `[a, b, c]` is AB (0), BC (1) or AC (2).
+#[inline]
+fn tri_edge(t: &[u32; 3], e: usize) -> [u32; 2] {
+    let (p, q) = match e {
+        0 => (t[0], t[1]),
+        1 => (t[1], t[2]),
+        _ => (t[0], t[2]),
+    };
+    [p.min(q), p.max(q)]
+}
+
+impl MeshSurface {
+    /// Builds the surface of `mesh` (local frame = the mesh's coordinates) at the identity pose.
+    /// The mesh must be welded and free of degenerate triangles (as [`super::load_mesh`]
+    /// returns it).
+    pub fn new(mesh: &TriangleMesh, side: Side) -> Self {
+        let verts = &mesh.vertices;
+        let tris = &mesh.triangles;
+        let trimesh = TriMesh::new(verts.iter().map(pv).collect(), tris.clone())
+            .expect("a mesh with at least one triangle");
+        let face_normal: Vec<Vec3> = tris
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| verts[i as usize]);
+                (b - a).cross(&(c - a)).normalize()
+            })
+            .collect();
+        // Edges: sorted unique vertex pairs.
+        let mut all: Vec<([u32; 2], u32)> = Vec::with_capacity(tris.len() * 3);
+        for (k, t) in tris.iter().enumerate() {
+            for e in 0..3 {
+                all.push((tri_edge(t, e), k as u32));
+            }
+        }
+        all.sort_unstable();
+        let mut edges: Vec<[u32; 2]> = Vec::new();
+        let mut edge_face_offsets = vec![0u32];
+        let mut edge_faces = Vec::new();
+        for (pair, face) in &all {
+            if edges.last() != Some(pair) {
+                if !edges.is_empty() {
+                    edge_face_offsets.push(edge_faces.len() as u32);
+                }
+                edges.push(*pair);
+            }
+            let t = tris[*face as usize];
+            let third = t.iter().copied().find(|v| !pair.contains(v)).unwrap();
+            let (p, q, o) = (
+                verts[pair[0] as usize],
+                verts[pair[1] as usize],
+                verts[third as usize],
+            );
+            let e = (q - p).normalize();
+            let u = (o - p) - e * (o - p).dot(&e);
+            edge_faces.push((*face, u.normalize()));
+        }
+        edge_face_offsets.push(edge_faces.len() as u32);
+        let edge_id = |pair: [u32; 2]| edges.binary_search(&pair).unwrap() as u32;
+        let tri_edges = tris
+            .iter()
+            .map(|t| [0, 1, 2].map(|e| edge_id(tri_edge(t, e))))
+            .collect();
+        // Vertex → directions of its edges.
+        let mut count = vec![0u32; verts.len() + 1];
+        for e in &edges {
+            count[e[0] as usize + 1] += 1;
+            count[e[1] as usize + 1] += 1;
+        }
+        for k in 0..verts.len() {
+            count[k + 1] += count[k];
+        }
+        let mut fill = count.clone();
+        let mut vertex_dirs = vec![Vec3::zeros(); *count.last().unwrap() as usize];
+        for e in &edges {
+            let (a, b) = (verts[e[0] as usize], verts[e[1] as usize]);
+            let d = (b - a).normalize();
+            vertex_dirs[fill[e[0] as usize] as usize] = d;
+            fill[e[0] as usize] += 1;
+            vertex_dirs[fill[e[1] as usize] as usize] = -d;
+            fill[e[1] as usize] += 1;
+        }
+        let aabb = trimesh.local_aabb();
+        let mut s = MeshSurface {
+            mesh: trimesh,
+            face_normal,
+            tri_edges,
+            edges,
+            edge_face_offsets,
+            edge_faces,
+            vertex_offsets: count,
+            vertex_dirs,
+            side,
+            local_min: nv(aabb.mins),
+            local_max: nv(aabb.maxs),
+            rotation: Matrix3::identity(),
+            translation: Vec3::zeros(),
+            world_min: Vec3::zeros(),
+            world_max: Vec3::zeros(),
+        };
+        s.set_pose(&UnitQuaternion::identity(), &Vec3::zeros());
+        s
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.mesh.indices().len()
+    }
+
+    /// The parry mesh (local frame).
+    pub fn trimesh(&self) -> &TriMesh {
+        &self.mesh
+    }
+
+    /// Which side particles touch.
+    pub fn side(&self) -> Side {
+        self.side
+    }
+
+    /// Places the mesh: world = rotation · local + translation.
+    pub fn set_pose(&mut self, rotation: &UnitQuaternion<f64>, translation: &Vec3) {
+        self.rotation = *rotation.to_rotation_matrix().matrix();
+        self.translation = *translation;
+        let (lo, hi) = (self.local_min, self.local_max);
+        let mut wmin = Vec3::repeat(f64::INFINITY);
+        let mut wmax = Vec3::repeat(f64::NEG_INFINITY);
+        for k in 0..8 {
+            let c = Vec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            let w = self.rotation * c + self.translation;
+            wmin = wmin.inf(&w);
+            wmax = wmax.sup(&w);
+        }
+        self.world_min = wmin;
+        self.world_max = wmax;
+    }
+
+    /// World-frame bounding box of the mesh at its pose (conservative), m.
+    pub fn world_aabb(&self) -> (Vec3, Vec3) {
+        (self.world_min, self.world_max)
+    }
+
+    /// World positions of the vertices at the current pose (outputs).
+    pub fn world_vertices(&self) -> Vec<Vec3> {
+        self.mesh
+            .vertices()
+            .iter()
+            .map(|v| self.rotation * nv(*v) + self.translation)
+            .collect()
+    }
+
+    /// Triangles as vertex indices.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        self.mesh.indices()
+    }
+
+    /// Calls `f` with every contact of a sphere at `x` (world) of radius `r`: one per smooth
+    /// region of the mesh it touches.
+    #[inline]
+    pub fn for_each_contact(&self, x: &Vec3, r: f64, mut f: impl FnMut(MeshContact)) {
+        if (0..3).any(|k| x[k] + r < self.world_min[k] || x[k] - r > self.world_max[k]) {
+            return;
+        }
+        let xl = self.rotation.tr_mul(&(x - self.translation));
+        let query = Aabb::new(
+            PVec::new(xl.x - r, xl.y - r, xl.z - r),
+            PVec::new(xl.x + r, xl.y + r, xl.z + r),
+        );
+        let r2 = r * r;
+        let mut inline = [NO_CANDIDATE; INLINE];
+        let mut spill: Vec<Candidate> = Vec::new();
+        let mut n = 0;
+        let px = pv(&xl);
+        for t in self.mesh.bvh().intersect_aabb(&query) {
+            let tri = self.mesh.triangle(t);
+            let (proj, loc) = tri.project_local_point_and_get_location(px, false);
+            let p = nv(proj.point);
+            let d2 = (xl - p).norm_squared();
+            if d2 >= r2 {
+                continue;
+            }
+            if self.side != Side::Both {
+                let s = (xl - p).dot(&self.face_normal[t as usize]);
+                let keep = match self.side {
+                    Side::Front => s > 0.0,
+                    _ => s < 0.0,
+                };
+                if !keep {
+                    continue;
+                }
+            }
+            let idx = self.mesh.indices()[t as usize];
+            let feature = match loc {
+                TrianglePointLocation::OnVertex(i) => Feature::Vertex(idx[i as usize]),
+                TrianglePointLocation::OnEdge(e, _) => {
+                    Feature::Edge(self.tri_edges[t as usize][e as usize])
+                }
+                _ => Feature::Face(t),
+            };
+            let c = Candidate {
+                feature,
+                tri: t,
+                point: p,
+                dist2: d2,
+            };
+            if n < INLINE {
+                inline[n] = c;
+            } else {
+                if n == INLINE {
+                    spill.extend_from_slice(&inline);
+                }
+                spill.push(c);
+            }
+            n += 1;
+        }
+        let list: &mut [Candidate] = if n > INLINE {
+            &mut spill
+        } else {
+            &mut inline[..n]
+        };
+        if list.len() > 1 {
+            list.sort_unstable_by_key(|c| (c.feature.rank(), c.tri));
+        }
+        let same = (SAME_POINT * r).powi(2);
+        let mut taken = 0;
+        for k in 0..list.len() {
+            let c = list[k];
+            if list.len() > 1 && !self.keeps(&c, &list[..taken], &xl, same) {
+                continue;
+            }
+            list[taken] = c;
+            taken += 1;
+            let d = c.dist2.sqrt();
+            let local_normal = if d > 0.0 {
+                (xl - c.point) / d
+            } else {
+                match self.side {
+                    Side::Back => -self.face_normal[c.tri as usize],
+                    _ => self.face_normal[c.tri as usize],
+                }
+            };
+            f(MeshContact {
+                point: self.rotation * c.point + self.translation,
+                normal: self.rotation * local_normal,
+                overlap: r - d,
+                feature: c.feature,
+            });
+        }
+    }
+
+    /// Whether candidate `c` is a contact of its own, given the contacts already taken.
+    fn keeps(&self, c: &Candidate, taken: &[Candidate], xl: &Vec3, same: f64) -> bool {
+        if taken
+            .iter()
+            .any(|t| t.feature == c.feature || (t.point - c.point).norm_squared() <= same)
+        {
+            return false;
+        }
+        let n = xl - c.point;
+        let len = n.norm();
+        match c.feature {
+            Feature::Face(_) => true,
+            Feature::Edge(e) => {
+                let faces = self.edge_faces(e);
+                if taken
+                    .iter()
+                    .any(|t| matches!(t.feature, Feature::Face(f) if faces.iter().any(|(g, _)| *g == f)))
+                {
+                    return false;
+                }
+                faces.iter().all(|(_, u)| n.dot(u) <= DESCENT_COS * len)
+            }
+            Feature::Vertex(v) => {
+                let on = |t: &Candidate| match t.feature {
+                    Feature::Face(f) => self.mesh.indices()[f as usize].contains(&v),
+                    Feature::Edge(e) => self.edges[e as usize].contains(&v),
+                    Feature::Vertex(_) => false,
+                };
+                if taken.iter().any(on) {
+                    return false;
+                }
+                let (a, b) = (
+                    self.vertex_offsets[v as usize] as usize,
+                    self.vertex_offsets[v as usize + 1] as usize,
+                );
+                self.vertex_dirs[a..b]
+                    .iter()
+                    .all(|d| n.dot(d) <= DESCENT_COS * len)
+            }
+        }
+    }
+
+    fn edge_faces(&self, e: u32) -> &[(u32, Vec3)] {
+        let (a, b) = (
+            self.edge_face_offsets[e as usize] as usize,
+            self.edge_face_offsets[e as usize + 1] as usize,
+        );
+        &self.edge_faces[a..b]
+    }
+}
