@@ -13,7 +13,8 @@
 //!   one of the faces adjacent to the edge (along one of the edges leaving the vertex) brings
 //!   the surface closer to the centre, so the contact of that region is found elsewhere;
 //! - its point coincides with a contact already taken (ties of the projection at a shared
-//!   edge or vertex).
+//!   edge or vertex), or, for an edge or a vertex, lies on a face already taken (a seam whose
+//!   vertices differ by rounding and were not welded, as `mkdrum.py`'s drum has at angle 0).
 //!
 //! A sphere in a concave corner keeps one contact per face it touches; on a flat or convex
 //! region exactly one. Contact is two-sided unless the part declares a side: the normal is
@@ -22,9 +23,9 @@
 use crate::Vec3;
 use nalgebra::{Matrix3, UnitQuaternion};
 use parry3d_f64::bounding_volume::Aabb;
-use parry3d_f64::math::Vector as PVec;
+use parry3d_f64::math::{Pose as PPose, Vector as PVec};
 use parry3d_f64::query::PointQueryWithLocation;
-use parry3d_f64::shape::{TriMesh, TrianglePointLocation};
+use parry3d_f64::shape::{Cuboid, TriMesh, TrianglePointLocation};
 use serde::{Deserialize, Serialize};
 
 use super::mesh_import::TriangleMesh;
@@ -36,6 +37,8 @@ const SAME_POINT: f64 = 1e-6;
 const DESCENT_COS: f64 = 1e-9;
 /// Candidates held on the stack before spilling to the heap.
 const INLINE: usize = 16;
+/// Largest number of cells of a part's cell index (4 bytes each).
+const MAX_CELLS: usize = 1 << 22;
 
 /// Which side of a mesh particles touch.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -100,6 +103,97 @@ const NO_CANDIDATE: Candidate = Candidate {
     dist2: 0.0,
 };
 
+/// A uniform grid over the mesh's local bounding box (grown by `margin`) listing, for each
+/// cell, the triangles within `margin` of it. For a sphere of radius ≤ `margin` the triangles
+/// it can touch are then those of the cell holding its centre: one lookup instead of a BVH
+/// descent, and none at all for the particles away from the walls. Built from the BVH (which
+/// gives the triangles near each cell) and parry's exact box–triangle distance.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct CellIndex {
+    origin: Vec3,
+    inv_h: f64,
+    dims: [usize; 3],
+    margin: f64,
+    offsets: Vec<u32>,
+    triangles: Vec<u32>,
+}
+
+impl CellIndex {
+    fn build(mesh: &TriMesh, lo: Vec3, hi: Vec3, margin: f64) -> CellIndex {
+        let origin = lo - Vec3::repeat(margin);
+        let ext = hi - lo + Vec3::repeat(2.0 * margin);
+        let mut h = 2.0 * margin;
+        let cells = |h: f64| ext.iter().map(|e| (e / h).ceil().max(1.0) as usize).product::<usize>();
+        while cells(h) > MAX_CELLS {
+            h *= 1.25;
+        }
+        let dims = [0, 1, 2].map(|k| (ext[k] / h).ceil().max(1.0) as usize);
+        let half = Cuboid::new(PVec::splat(0.5 * h));
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        for t in 0..mesh.indices().len() as u32 {
+            let tri = mesh.triangle(t);
+            let (tlo, thi) = (
+                nv(tri.a.min(tri.b).min(tri.c)) - Vec3::repeat(margin),
+                nv(tri.a.max(tri.b).max(tri.c)) + Vec3::repeat(margin),
+            );
+            let first = [0, 1, 2].map(|k| (((tlo[k] - origin[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1));
+            let last = [0, 1, 2].map(|k| (((thi[k] - origin[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1));
+            for iz in first[2]..=last[2] {
+                for iy in first[1]..=last[1] {
+                    for ix in first[0]..=last[0] {
+                        let centre = origin
+                            + Vec3::new(ix as f64 + 0.5, iy as f64 + 0.5, iz as f64 + 0.5) * h;
+                        let d = parry3d_f64::query::distance(
+                            &PPose::from_translation(pv(&centre)),
+                            &half,
+                            &PPose::IDENTITY,
+                            &tri,
+                        )
+                        .map_or(0.0, |d| d.distance);
+                        if d <= margin {
+                            let cell = ix + dims[0] * (iy + dims[1] * iz);
+                            pairs.push((cell as u32, t));
+                        }
+                    }
+                }
+            }
+        }
+        pairs.sort_unstable();
+        let n = dims[0] * dims[1] * dims[2];
+        let mut offsets = vec![0u32; n + 1];
+        for (c, _) in &pairs {
+            offsets[*c as usize + 1] += 1;
+        }
+        for k in 0..n {
+            offsets[k + 1] += offsets[k];
+        }
+        CellIndex {
+            origin,
+            inv_h: 1.0 / h,
+            dims,
+            margin,
+            offsets,
+            triangles: pairs.into_iter().map(|(_, t)| t).collect(),
+        }
+    }
+
+    /// The triangles that a sphere centred at `x` (local) of radius ≤ `margin` can touch.
+    #[inline]
+    fn near(&self, x: &Vec3) -> &[u32] {
+        let mut cell = 0;
+        let mut stride = 1;
+        for k in 0..3 {
+            let f = (x[k] - self.origin[k]) * self.inv_h;
+            if !(f >= 0.0 && f < self.dims[k] as f64) {
+                return &[];
+            }
+            cell += f as usize * stride;
+            stride *= self.dims[k];
+        }
+        &self.triangles[self.offsets[cell] as usize..self.offsets[cell + 1] as usize]
+    }
+}
+
 /// A triangle mesh surface: the parry mesh and its topology in the local frame, and the
 /// current pose (local → world).
 #[derive(Clone, Serialize, Deserialize)]
@@ -120,6 +214,8 @@ pub struct MeshSurface {
     side: Side,
     local_min: Vec3,
     local_max: Vec3,
+    /// Cells of the local frame listing the triangles within reach (see [`CellIndex`]).
+    index: Option<CellIndex>,
     rotation: Matrix3<f64>,
     translation: Vec3,
     world_min: Vec3,
@@ -243,6 +339,7 @@ impl MeshSurface {
             side,
             local_min: nv(aabb.mins),
             local_max: nv(aabb.maxs),
+            index: None,
             rotation: Matrix3::identity(),
             translation: Vec3::zeros(),
             world_min: Vec3::zeros(),
@@ -250,6 +347,20 @@ impl MeshSurface {
         };
         s.set_pose(&UnitQuaternion::identity(), &Vec3::zeros());
         s
+    }
+
+    /// Builds the cell index for spheres of radius up to `max_radius` (m): contact queries
+    /// of such spheres then look up one cell instead of descending the BVH (larger spheres
+    /// still use the BVH).
+    pub fn build_index(&mut self, max_radius: f64) {
+        if max_radius > 0.0 && max_radius.is_finite() {
+            self.index = Some(CellIndex::build(
+                &self.mesh,
+                self.local_min,
+                self.local_max,
+                max_radius,
+            ));
+        }
     }
 
     /// Number of triangles.
@@ -315,16 +426,39 @@ impl MeshSurface {
             return;
         }
         let xl = self.rotation.tr_mul(&(x - self.translation));
-        let query = Aabb::new(
-            PVec::new(xl.x - r, xl.y - r, xl.z - r),
-            PVec::new(xl.x + r, xl.y + r, xl.z + r),
-        );
+        match &self.index {
+            Some(ix) if r <= ix.margin => {
+                let near = ix.near(&xl);
+                if !near.is_empty() {
+                    self.contacts_among(near.iter().copied(), &xl, r, &mut f);
+                }
+            }
+            _ => {
+                let query = Aabb::new(
+                    PVec::new(xl.x - r, xl.y - r, xl.z - r),
+                    PVec::new(xl.x + r, xl.y + r, xl.z + r),
+                );
+                self.contacts_among(self.mesh.bvh().intersect_aabb(&query), &xl, r, &mut f);
+            }
+        }
+    }
+
+    /// The contacts of a sphere at `xl` (local) of radius `r` with the triangles `near`.
+    #[inline]
+    fn contacts_among(
+        &self,
+        near: impl Iterator<Item = u32>,
+        xl: &Vec3,
+        r: f64,
+        f: &mut impl FnMut(MeshContact),
+    ) {
+        let xl = *xl;
         let r2 = r * r;
         let mut inline = [NO_CANDIDATE; INLINE];
         let mut spill: Vec<Candidate> = Vec::new();
         let mut n = 0;
         let px = pv(&xl);
-        for t in self.mesh.bvh().intersect_aabb(&query) {
+        for t in near {
             let tri = self.mesh.triangle(t);
             let (proj, loc) = tri.project_local_point_and_get_location(px, false);
             let p = nv(proj.point);
@@ -409,6 +543,15 @@ impl MeshSurface {
         {
             return false;
         }
+        if !matches!(c.feature, Feature::Face(_))
+            && taken.iter().any(|t| match t.feature {
+                Feature::Face(f) => self.on_face(f, &c.point, same),
+                _ => false,
+            })
+        {
+            // On a face already taken: the same smooth region, across an unwelded seam.
+            return false;
+        }
         let n = xl - c.point;
         let len = n.norm();
         match c.feature {
@@ -441,6 +584,15 @@ impl MeshSurface {
                     .all(|d| n.dot(d) <= DESCENT_COS * len)
             }
         }
+    }
+
+    /// Whether `p` (local) lies on triangle `f` to within √`tol2`.
+    fn on_face(&self, f: u32, p: &Vec3, tol2: f64) -> bool {
+        let (proj, _) = self
+            .mesh
+            .triangle(f)
+            .project_local_point_and_get_location(pv(p), false);
+        (nv(proj.point) - p).norm_squared() <= tol2
     }
 
     fn edge_faces(&self, e: u32) -> &[(u32, Vec3)] {

@@ -63,17 +63,12 @@ pub enum MeshError {
         scale: f64,
     },
     /// A vertex has a NaN or infinite coordinate.
-    #[error(
-        "mesh file {}: triangle {triangle} has a non-finite vertex ({}, {}, {})",
-        path.display(), vertex[0], vertex[1], vertex[2]
-    )]
+    #[error("mesh file {}: non-finite coordinate: {detail}", path.display())]
     NonFinite {
         /// The mesh file.
         path: PathBuf,
-        /// Index of the triangle in the file (0-based).
-        triangle: usize,
-        /// The offending vertex (after scaling).
-        vertex: [f64; 3],
+        /// Where (triangle and vertex, or the reader's words).
+        detail: String,
     },
     /// No triangle with a non-zero area is left.
     #[error(
@@ -119,9 +114,20 @@ fn read_stl(path: &Path) -> Result<Vec<[[f32; 3]; 3]>, MeshError> {
         path: path.to_path_buf(),
         message: e.to_string(),
     };
-    let parse_err = |e: std::io::Error| MeshError::Parse {
-        path: path.to_path_buf(),
-        message: e.to_string(),
+    // stl_io refuses NaN and infinite ASCII coordinates itself; say so in our words.
+    let parse_err = |e: std::io::Error| {
+        let message = e.to_string();
+        if message.contains("finite") {
+            MeshError::NonFinite {
+                path: path.to_path_buf(),
+                detail: message,
+            }
+        } else {
+            MeshError::Parse {
+                path: path.to_path_buf(),
+                message,
+            }
+        }
     };
     let file = std::fs::File::open(path).map_err(read_err)?;
     let mut reader = std::io::BufReader::new(file);
@@ -208,8 +214,10 @@ fn weld_corners(path: &Path, triangles: &[[Vec3; 3]]) -> Result<ImportedMesh, Me
         if let Some(bad) = corners.iter().find(|c| !c.iter().all(|x| x.is_finite())) {
             return Err(MeshError::NonFinite {
                 path: path.to_path_buf(),
-                triangle: t,
-                vertex: [bad.x, bad.y, bad.z],
+                detail: format!(
+                    "triangle {t} (0-based) has the vertex ({}, {}, {})",
+                    bad.x, bad.y, bad.z
+                ),
             });
         }
         let [a, b, c] = *corners;

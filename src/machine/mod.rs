@@ -161,11 +161,18 @@ impl Machine {
         m
     }
 
-    /// The part bodies at t = 0, to be appended to the simulation's bodies at index `first`.
+    /// The part bodies at t = 0, to be appended to the simulation's bodies at index `first`,
+    /// with their meshes' cell indices built for spheres up to `max_radius` (m).
     /// (Called once, by [`Simulation::attach_machine`](crate::solver::Simulation::attach_machine).)
-    pub fn take_bodies(&mut self, first: usize) -> Vec<Body> {
+    pub fn take_bodies(&mut self, first: usize, max_radius: f64) -> Vec<Body> {
         self.first_body = first;
-        std::mem::take(&mut self.initial)
+        let mut bodies = std::mem::take(&mut self.initial);
+        for b in &mut bodies {
+            if let Surface::Mesh(m) = &mut b.surface {
+                m.build_index(max_radius);
+            }
+        }
+        bodies
     }
 
     /// Names of the parts, in order.

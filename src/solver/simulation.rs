@@ -153,7 +153,8 @@ impl Simulation {
     /// Attaches a machine: its part bodies join `bodies` after the existing ones.
     pub fn attach_machine(&mut self, mut machine: Machine) {
         let first = self.bodies.len();
-        self.bodies.extend(machine.take_bodies(first));
+        let r_max = self.particles.max_radius();
+        self.bodies.extend(machine.take_bodies(first, r_max));
         machine.sync_bodies(&mut self.bodies);
         self.body_loads.resize(self.bodies.len(), BodyLoad::default());
         self.machine = Some(machine);

@@ -1,0 +1,94 @@
+//! The torque reported on a turning drum equals the sum of r × F over its contacts.
+
+mod machine_common;
+use arachis::machine::Drive;
+use arachis::particles::Sphere;
+use arachis::Vec3;
+use machine_common::*;
+
+#[test]
+fn reported_drum_torque_is_the_sum_of_r_cross_f_over_its_contacts() {
+    // Twelve spheres spread along the bottom of a 60 rpm drum (R = 50 mm, 32 segments), far
+    // enough apart never to touch one another during the 0.03 s checked. At every 10th step
+    // the force of the drum on each sphere is read back from the particle's total force
+    // (minus its weight: there are no pair contacts), its contact point is found again from
+    // the drum's surface, and Σ (p − c) × (−F) is compared with the reported torque vector and
+    // with the reported torque about the axis. Tolerance: 1e-9 of Σ |p − c| |F|.
+    let (rd, l) = (0.05, 0.04);
+    let r = 1.5e-3;
+    let it = interaction(0.5, 0.5);
+    let mut spheres = Vec::new();
+    for k in 0..12 {
+        let phi = -1.2 + 0.2 * k as f64; // angle from the bottom, rad
+        let y = 0.008 + 0.0022 * k as f64;
+        let d = rd - r * 0.999;
+        spheres.push(Sphere::new(Vec3::new(d * phi.sin(), y, -d * phi.cos()), r, 0));
+    }
+    let drive = Drive::Rotation {
+        rpm: 60.0,
+        axis: Vec3::y(),
+        centre: Vec3::zeros(),
+        ramp: 0.0,
+        start: 0.0,
+    };
+    let gravity = Vec3::new(0.0, 0.0, -9.81);
+    let mut sim = machine_sim(
+        &spheres,
+        &it,
+        vec![part("drum", &drum(rd, l, 32), drive)],
+        gravity,
+        1e-5,
+    );
+    sim.step_forces_only();
+    let mut compared = 0;
+    for step in 0..3000 {
+        sim.step();
+        if step % 10 != 0 {
+            continue;
+        }
+        assert_eq!(sim.pair_contacts(), 0, "spheres must not touch each other");
+        let body = &sim.bodies[0];
+        let c = body.reference;
+        let mut sum = Vec3::zeros();
+        let mut scale = 0.0;
+        let mut single = true;
+        for i in 0..sim.particles.len() {
+            let x = sim.particles.position[i];
+            let mut points = Vec::new();
+            body.surface
+                .for_each_contact(&x, sim.particles.radius[i], |sc| points.push(sc.point));
+            match points.len() {
+                0 => continue,
+                1 => {}
+                _ => {
+                    single = false;
+                    break;
+                }
+            }
+            let f = sim.particles.force[i] - gravity * sim.particles.mass[i];
+            sum += (points[0] - c).cross(&(-f));
+            scale += (points[0] - c).norm() * f.norm();
+        }
+        if !single || scale == 0.0 {
+            continue;
+        }
+        let load = sim.body_loads()[0];
+        assert!(
+            (load.torque - sum).norm() <= 1e-9 * scale,
+            "step {step}: reported {:?}, Σ r × F {:?}",
+            load.torque,
+            sum
+        );
+        let sample = sim
+            .machine
+            .as_ref()
+            .unwrap()
+            .samples(&sim.bodies, sim.body_loads())[0];
+        assert!((sample.axis_torque - sum.y).abs() <= 1e-9 * scale);
+        compared += 1;
+    }
+    assert!(compared >= 250, "only {compared} steps compared");
+    // The drum drags the spheres: a torque against the rotation (about −y).
+    let s = sim.machine.as_ref().unwrap().samples(&sim.bodies, sim.body_loads())[0];
+    assert!(s.axis_torque < 0.0, "{s:?}");
+}
