@@ -3,6 +3,7 @@
 use super::pair_forces::add_pair_loads;
 use crate::boundary::contacts::BoundaryPass;
 use crate::boundary::{Body, BodyLoad, BoundaryContacts};
+use crate::model::hertz_mindlin::hertz_normal_energy;
 use crate::model::{InteractionTable, Material};
 use crate::neighbors::PairList;
 use crate::particles::Particles;
@@ -145,6 +146,36 @@ impl Simulation {
     /// Number of particle–boundary contacts at the last force evaluation.
     pub fn boundary_contacts(&self) -> usize {
         self.boundary.len()
+    }
+
+    /// Elastic energy stored in the Hertz normal overlaps of all contacts (pairs and
+    /// boundaries), J. A diagnostic for energy balances; tangential springs are not included.
+    pub fn contact_energy(&self) -> f64 {
+        let p = &self.particles;
+        let pairs: f64 = (0..self.pairs.len())
+            .map(|k| {
+                let (i, j) = (self.pairs.owner[k] as usize, self.pairs.partner[k] as usize);
+                let d = (p.position[i] - p.position[j]).norm();
+                let overlap = p.radius[i] + p.radius[j] - d;
+                if overlap <= 0.0 {
+                    return 0.0;
+                }
+                let c = self.table.pair(p.material[i] as usize, p.material[j] as usize);
+                let r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+                hertz_normal_energy(c.e_star, r_eff, overlap)
+            })
+            .sum();
+        let mut walls = 0.0;
+        for i in 0..p.len() {
+            for b in &self.bodies {
+                let c = self.table.pair(p.material[i] as usize, b.material as usize);
+                b.surface
+                    .for_each_contact(&p.position[i], p.radius[i], |sc| {
+                        walls += hertz_normal_energy(c.e_star, p.radius[i], sc.overlap);
+                    });
+            }
+        }
+        pairs + walls
     }
 
     /// Number of neighbour-list rebuilds so far.

@@ -71,3 +71,22 @@ pub fn sim(
     let p = particles(spheres, &mats);
     Simulation::new(mats, table, p, bodies, gravity, dt, None)
 }
+
+/// Writes `text` to a scenario file in a fresh temporary directory and prepares it.
+pub fn prepare_scenario(text: &str) -> (tempfile::TempDir, arachis::scenario::Prepared) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scenario.ron");
+    std::fs::write(&path, text).unwrap();
+    let (sc, doc) = arachis::scenario::Scenario::load(&path, &[]).unwrap();
+    let prep = sc.prepare(&doc).unwrap();
+    (dir, prep)
+}
+
+/// Runs `f` on a thread pool of `threads` threads.
+pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
