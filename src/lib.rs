@@ -5,6 +5,7 @@
 //! other), [`solver`] (the time step), [`scenario`] (scenario files), [`run`] (running one with
 //! its outputs), [`io`] (documents, CSV, VTK, progress), [`doe`] (designed experiments).
 
+pub mod bonds;
 pub mod boundary;
 pub mod doe;
 pub mod error;

@@ -1,9 +1,11 @@
 //! Running a prepared scenario to its end, writing the time series and snapshots.
 
+use crate::bonds::BondTally;
 use crate::error::{Error, Result};
 use crate::io::progress::{Progress, ProgressMode};
 use crate::io::series::SeriesWriter;
 use crate::io::vtk::{Array, PvdIndex, Snapshot};
+use crate::particles::NO_CLUSTER;
 use crate::scenario::Prepared;
 use crate::solver::Simulation;
 use std::path::{Path, PathBuf};
@@ -83,6 +85,8 @@ impl Runner {
                 header.push(format!("{}_{c}", b.name));
             }
         }
+        header.push("bonds_intact".into());
+        header.push("bonds_broken".into());
         let series = SeriesWriter::create(&out.join("series.csv"), &header)?;
         let pvd = PvdIndex::new(&out.join("particles.pvd"));
         Ok(Runner {
@@ -108,6 +112,8 @@ impl Runner {
         for l in s.body_loads() {
             row.extend_from_slice(l.force.as_slice());
         }
+        row.push(s.bonds.intact() as f64);
+        row.push(s.bonds.broken.len() as f64);
         self.series.row(&row)
     }
 
@@ -142,6 +148,7 @@ impl Runner {
             }
         }
         self.series.flush()?;
+        write_bond_records(&self.sim, &self.out)?;
         progress.finish();
         let wall = progress.elapsed();
         let steps = self.sim.steps - start_step;
@@ -156,16 +163,100 @@ impl Runner {
     }
 }
 
-/// The particles as a VTK snapshot (id, radius, material, velocity, angular velocity).
+/// Writes `broken_bonds.csv` (every broken bond) and `bonds_by_pair.csv`,
+/// `bonds_by_cluster.csv` (formed and broken counts), when the run has bonds.
+pub fn write_bond_records(s: &Simulation, out: &Path) -> Result<()> {
+    if s.bonds.is_empty() {
+        return Ok(());
+    }
+    let p = &s.particles;
+    let name = |m: u16| s.materials[m as usize].name.clone();
+    let mut csv = String::from("time,id_i,id_j,x,y,z,mode,material_i,material_j,cluster\n");
+    for b in &s.bonds.broken {
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{:?},{},{},{}\n",
+            b.time,
+            b.id_i,
+            b.id_j,
+            b.position.x,
+            b.position.y,
+            b.position.z,
+            b.mode,
+            name(b.materials.0),
+            name(b.materials.1),
+            cluster_label(b.cluster)
+        ));
+    }
+    let path = out.join("broken_bonds.csv");
+    std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
+
+    let pair_of = |i: u32, j: u32| {
+        let (a, b) = (p.material[i as usize], p.material[j as usize]);
+        (a.min(b), a.max(b))
+    };
+    let by_pair = BondTally::new(
+        s.bonds.list.iter().map(|b| pair_of(b.i, b.j)),
+        s.bonds.broken.iter().map(|r| (r.materials, r.mode)),
+    );
+    let mut csv =
+        String::from("material_i,material_j,formed,broken_tension,broken_shear,broken_fraction\n");
+    for (k, (f, t, sh)) in &by_pair.counts {
+        csv.push_str(&format!(
+            "{},{},{f},{t},{sh},{}\n",
+            name(k.0),
+            name(k.1),
+            by_pair.broken_fraction(k)
+        ));
+    }
+    let path = out.join("bonds_by_pair.csv");
+    std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
+
+    let by_cluster = BondTally::new(
+        s.bonds.list.iter().map(|b| p.cluster[b.i as usize]),
+        s.bonds.broken.iter().map(|r| (r.cluster, r.mode)),
+    );
+    let mut csv = String::from("cluster,formed,broken_tension,broken_shear,broken_fraction\n");
+    for (k, (f, t, sh)) in &by_cluster.counts {
+        csv.push_str(&format!(
+            "{},{f},{t},{sh},{}\n",
+            cluster_label(*k),
+            by_cluster.broken_fraction(k)
+        ));
+    }
+    let path = out.join("bonds_by_cluster.csv");
+    std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))
+}
+
+fn cluster_label(c: u32) -> String {
+    if c == NO_CLUSTER {
+        "none".into()
+    } else {
+        c.to_string()
+    }
+}
+
+/// The particles as a VTK snapshot (id, radius, material, cluster, layer, velocity, angular
+/// velocity), with the intact bonds as line cells carrying their normal force (N, negative in
+/// tension), shear force magnitude (N) and tensile and shear stresses σ, τ (Pa).
 pub fn particle_snapshot(s: &Simulation) -> Snapshot<'static> {
     let p = &s.particles;
+    let intact: Vec<&crate::bonds::Bond> = s.bonds.list.iter().filter(|b| b.is_intact()).collect();
+    let stresses: Vec<(f64, f64)> = intact.iter().map(|b| b.load.stresses(&b.section)).collect();
     Snapshot {
         points: p.position.iter().map(|x| [x.x, x.y, x.z]).collect(),
-        lines: Vec::new(),
+        lines: intact.iter().map(|b| [b.i, b.j]).collect(),
         point_data: vec![
             Array::Int("id", p.id.iter().map(|&i| i as i32).collect()),
             Array::Scalar("radius", p.radius.clone()),
             Array::Int("material", p.material.iter().map(|&m| m as i32).collect()),
+            Array::Int(
+                "cluster",
+                p.cluster
+                    .iter()
+                    .map(|&c| if c == NO_CLUSTER { -1 } else { c as i32 })
+                    .collect(),
+            ),
+            Array::Int("layer", p.layer.iter().map(|&l| l as i32).collect()),
             Array::Vector(
                 "velocity",
                 p.velocity.iter().map(|v| [v.x, v.y, v.z]).collect(),
@@ -175,6 +266,17 @@ pub fn particle_snapshot(s: &Simulation) -> Snapshot<'static> {
                 p.omega.iter().map(|v| [v.x, v.y, v.z]).collect(),
             ),
         ],
-        line_data: Vec::new(),
+        line_data: vec![
+            Array::Scalar(
+                "bond_normal_force",
+                intact.iter().map(|b| b.load.normal_force).collect(),
+            ),
+            Array::Scalar(
+                "bond_shear_force",
+                intact.iter().map(|b| b.load.shear_force.norm()).collect(),
+            ),
+            Array::Scalar("bond_sigma", stresses.iter().map(|s| s.0).collect()),
+            Array::Scalar("bond_tau", stresses.iter().map(|s| s.1).collect()),
+        ],
     }
 }

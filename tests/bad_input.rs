@@ -70,12 +70,20 @@ fn the_good_scenario_runs() {
 
 #[test]
 fn ron_syntax_error() {
-    assert_error(&with("radius: 0.001),", "radius: 0.001,,),"), 10, &["Expected"]);
+    assert_error(
+        &with("radius: 0.001),", "radius: 0.001,,),"),
+        10,
+        &["Expected"],
+    );
 }
 
 #[test]
 fn unknown_field() {
-    assert_error(&with("friction: 0.5)", "friction: 0.5, stickiness: 2)"), 6, &["stickiness"]);
+    assert_error(
+        &with("friction: 0.5)", "friction: 0.5, stickiness: 2)"),
+        6,
+        &["stickiness"],
+    );
 }
 
 #[test]
@@ -129,7 +137,10 @@ fn step_above_the_stability_limit() {
 fn bad_override_is_named() {
     let (code, stderr, _) = run(GOOD, &["--set", "interactions.0.restitution=abc"]);
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("--set interactions.0.restitution=abc"), "{stderr}");
+    assert!(
+        stderr.contains("--set interactions.0.restitution=abc"),
+        "{stderr}"
+    );
     let (code, stderr, _) = run(GOOD, &["--set", "interactions.0.restitution=1.5"]);
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("interactions.0.restitution"), "{stderr}");
@@ -137,6 +148,14 @@ fn bad_override_is_named() {
 
 #[test]
 fn override_changes_the_run() {
-    let (code, stderr, _) = run(GOOD, &["--set", "interactions.0.restitution=0.7", "--set", "duration=0.0005"]);
+    let (code, stderr, _) = run(
+        GOOD,
+        &[
+            "--set",
+            "interactions.0.restitution=0.7",
+            "--set",
+            "duration=0.0005",
+        ],
+    );
     assert_eq!(code, 0, "{stderr}");
 }

@@ -68,7 +68,11 @@ fn gross_sliding_matches_coulomb_closed_form() {
             "vt/vn={ratio}: ω' {} vs {w_cf}",
             w.y
         );
-        assert!((v.z / (e * vn) - 1.0).abs() < 0.02, "normal rebound {}", v.z);
+        assert!(
+            (v.z / (e * vn) - 1.0).abs() < 0.02,
+            "normal rebound {}",
+            v.z
+        );
     }
 }
 
@@ -85,8 +89,14 @@ fn below_gross_sliding_the_contact_point_rebounds_backwards() {
         let vt = ratio * vn;
         let (v, w) = oblique(e, mu, vn, vt);
         let et = (v.x - w.y * r) / vt;
-        assert!(et < -0.1, "vt/vn={ratio}: tangential restitution {et} not negative");
-        assert!(et > -1.0, "vt/vn={ratio}: tangential restitution {et} gains energy");
+        assert!(
+            et < -0.1,
+            "vt/vn={ratio}: tangential restitution {et} not negative"
+        );
+        assert!(
+            et > -1.0,
+            "vt/vn={ratio}: tangential restitution {et} gains energy"
+        );
     }
     // Sticking throughout at a very small angle: the contact point comes back forwards, slower.
     let (v, w) = oblique(e, mu, vn, 0.05 * vn);
@@ -137,4 +147,3 @@ fn type_a_rolling_friction_decelerates_at_five_sevenths_mu_r_g() {
     let slip = s.particles.velocity[0].x - s.particles.omega[0].y * r;
     assert!(slip.abs() < 1e-3 * v0, "slip {slip}");
 }
-

@@ -26,7 +26,9 @@ fn elastic_frictionless_gas_keeps_its_energy() {
     let mut state = 12345u64;
     for v in s.particles.velocity.iter_mut() {
         for c in v.iter_mut() {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             *c = ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0;
         }
     }
@@ -44,7 +46,10 @@ fn elastic_frictionless_gas_keeps_its_energy() {
             max_dev = max_dev.max((energy(s) / e0 - 1.0).abs());
         }
     }
-    assert!(collisions > 1000, "too few collisions ({collisions}) to test anything");
+    assert!(
+        collisions > 1000,
+        "too few collisions ({collisions}) to test anything"
+    );
     assert!(max_dev < 1e-5, "energy drift {max_dev:e}");
 }
 
@@ -64,7 +69,10 @@ fn run_bed(threads: usize) -> Vec<u64> {
         let (_dir, mut prep) = prepare_scenario(BED);
         prep.sim.run_steps(3000);
         let p = &prep.sim.particles;
-        assert!(prep.sim.pair_contacts() > 500, "the bed should be in contact");
+        assert!(
+            prep.sim.pair_contacts() > 500,
+            "the bed should be in contact"
+        );
         p.position
             .iter()
             .chain(&p.velocity)

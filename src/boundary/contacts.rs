@@ -198,7 +198,9 @@ fn contact_force(
     contact: &mut BoundaryContact,
 ) -> (Vec3, Vec3, BodyLoad) {
     let p = pass.particles;
-    let coeffs = pass.table.pair(p.material[i] as usize, body.material as usize);
+    let coeffs = pass
+        .table
+        .pair(p.material[i] as usize, body.material as usize);
     if !coeffs.defined {
         return (Vec3::zeros(), Vec3::zeros(), BodyLoad::default());
     }

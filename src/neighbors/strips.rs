@@ -98,7 +98,22 @@ impl Strips {
                 .map(|&s| self.group(s).iter().map(|&k| f(k as usize)).sum::<usize>())
                 .sum::<usize>();
         }
-        total + self.group(n_strips).iter().map(|&k| f(k as usize)).sum::<usize>()
+        total
+            + self
+                .group(n_strips)
+                .iter()
+                .map(|&k| f(k as usize))
+                .sum::<usize>()
+    }
+
+    /// Number of items scheduled.
+    pub fn len(&self) -> usize {
+        self.order.len()
+    }
+
+    /// Whether nothing is scheduled.
+    pub fn is_empty(&self) -> bool {
+        self.order.is_empty()
     }
 
     /// Bytes held.

@@ -5,11 +5,13 @@ pub mod particle_sets;
 pub mod region;
 pub mod size;
 
+use crate::bonds::limits::{bond_limit, DEFAULT_BOND_FRACTION};
+use crate::bonds::{create_bonds, BondCreation};
 use crate::boundary::{Body, Surface};
 use crate::error::InputError;
 use crate::io::document::{self, Document, Override};
 use crate::model::{Interaction, InteractionTable, Material};
-use crate::particles::{Particles, Sphere};
+use crate::particles::{Particles, Sphere, NO_CLUSTER};
 use crate::solver::timestep::{rayleigh_limit, tightest, StepLimit, DEFAULT_RAYLEIGH_FRACTION};
 use crate::solver::Simulation;
 use crate::walls::Wall;
@@ -56,6 +58,12 @@ pub struct Scenario {
     /// Fraction of the Rayleigh limit used when `step` is absent.
     #[serde(default = "default_fraction")]
     pub step_fraction: f64,
+    /// Fraction of the bond limit used when `step` is absent.
+    #[serde(default = "default_bond_fraction")]
+    pub bond_step_fraction: f64,
+    /// When and how the bonded sets are bonded.
+    #[serde(default)]
+    pub bonds: BondCreation,
     /// Simulated time, s.
     pub duration: f64,
     /// Verlet skin, m (default 0.4 × smallest radius).
@@ -78,6 +86,10 @@ fn default_gravity() -> Vec3 {
 
 fn default_fraction() -> f64 {
     DEFAULT_RAYLEIGH_FRACTION
+}
+
+fn default_bond_fraction() -> f64 {
+    DEFAULT_BOND_FRACTION
 }
 
 /// A scenario ready to run: the simulation and how long and what to write.
@@ -222,6 +234,29 @@ impl Scenario {
                 return Err(doc.error("step", format!("must be positive, got {dt}")));
             }
         }
+        if !(self.bond_step_fraction > 0.0 && self.bond_step_fraction <= 1.0) {
+            return Err(doc.error(
+                "bond_step_fraction",
+                format!("must lie in (0, 1], got {}", self.bond_step_fraction),
+            ));
+        }
+        if !(self.bonds.time.is_finite() && self.bonds.time >= 0.0) {
+            return Err(doc.error(
+                "bonds.time",
+                format!("must be zero or positive, got {}", self.bonds.time),
+            ));
+        }
+        if !(self.bonds.contact_radius_factor.is_finite()
+            && self.bonds.contact_radius_factor >= 1.0)
+        {
+            return Err(doc.error(
+                "bonds.contact_radius_factor",
+                format!(
+                    "must be at least 1, got {}",
+                    self.bonds.contact_radius_factor
+                ),
+            ));
+        }
         if !(self.step_fraction > 0.0 && self.step_fraction <= 1.0) {
             return Err(doc.error(
                 "step_fraction",
@@ -273,18 +308,26 @@ impl Scenario {
         InteractionTable::new(&self.materials, &resolved)
     }
 
-    /// The particles of every set.
+    /// The particles of every set; each bonded set is a cluster of its own.
     pub fn particles(&self, doc: &Document) -> Result<Particles, InputError> {
         let mut p = Particles::default();
+        let mut clusters = 0u32;
         for (k, set) in self.particles.iter().enumerate() {
             let placed = set
                 .place(self.seed.wrapping_add(k as u64))
                 .map_err(|(f, msg)| doc.error(&format!("particles.{k}.{f}"), msg))?;
+            let cluster = if set.bonded() {
+                clusters += 1;
+                clusters - 1
+            } else {
+                NO_CLUSTER
+            };
             for s in placed {
                 let m = self.material_index(&s.material).unwrap();
                 let mut sphere = Sphere::new(s.position, s.radius, m);
                 sphere.velocity = s.velocity;
                 sphere.omega = s.omega;
+                sphere.cluster = cluster;
                 p.push(&sphere, self.materials[m as usize].density);
             }
         }
@@ -312,11 +355,18 @@ impl Scenario {
             .collect()
     }
 
-    /// Validates, places the particles, checks the step and builds the simulation.
+    /// Validates, places the particles, forms the bonds (or schedules them), checks the step
+    /// against the Rayleigh and bond limits and builds the simulation.
     pub fn prepare(&self, doc: &Document) -> Result<Prepared, InputError> {
         self.validate(doc)?;
         let particles = self.particles(doc)?;
-        let limit = tightest(rayleigh_limit(&particles, &self.materials));
+        let table = self.table();
+        // Bonds formed at t = 0 are real; later ones are predicted from the initial positions
+        // for the step check.
+        let bonds = create_bonds(&particles, &table, &self.bonds, self.seed);
+        let rayleigh = rayleigh_limit(&particles, &self.materials);
+        let bond = bond_limit(&bonds, &particles, &self.materials);
+        let limit = tightest(rayleigh.iter().chain(bond.iter()).cloned());
         let dt = match (self.step, &limit) {
             (Some(dt), Some(l)) if dt > l.step => {
                 return Err(doc.error(
@@ -328,14 +378,22 @@ impl Scenario {
                 ))
             }
             (Some(dt), _) => dt,
-            (None, Some(l)) => self.step_fraction * l.step,
+            (None, Some(_)) => {
+                let r = rayleigh
+                    .as_ref()
+                    .map_or(f64::INFINITY, |l| self.step_fraction * l.step);
+                let b = bond
+                    .as_ref()
+                    .map_or(f64::INFINITY, |l| self.bond_step_fraction * l.step);
+                r.min(b)
+            }
             (None, None) => {
                 return Err(doc.error("step", "no particles to derive a step from: give `step`"))
             }
         };
         let mut sim = Simulation::new(
             self.materials.clone(),
-            self.table(),
+            table,
             particles,
             self.bodies(),
             self.gravity,
@@ -343,6 +401,11 @@ impl Scenario {
             self.skin,
         );
         sim.damping = self.damping;
+        if self.bonds.time == 0.0 {
+            sim.bonds.extend(bonds);
+        } else {
+            sim.pending_bonds = Some((self.bonds.clone(), self.seed));
+        }
         Ok(Prepared {
             sim,
             duration: self.duration,

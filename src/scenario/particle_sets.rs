@@ -43,6 +43,47 @@ pub enum ParticleSet {
         material: String,
         /// The spheres.
         spheres: Vec<SphereSpec>,
+        /// Bond the set into one cluster at the bond creation time.
+        #[serde(default)]
+        bonded: bool,
+    },
+    /// `count` touching spheres of radius `radius` in a straight line from `start` along
+    /// `direction` (a chain; bonded by default).
+    Chain {
+        /// Material name.
+        material: String,
+        /// Centre of the first sphere, m.
+        start: Vec3,
+        /// Direction of the chain (normalised on use).
+        direction: Vec3,
+        /// Number of spheres.
+        count: usize,
+        /// Sphere radius, m.
+        radius: f64,
+        /// Initial velocity, m/s.
+        #[serde(default = "zero")]
+        velocity: Vec3,
+        /// Bond the set into one cluster.
+        #[serde(default = "yes")]
+        bonded: bool,
+    },
+    /// A simple-cubic block of touching spheres, `counts` along x, y, z from the centre
+    /// `corner` of its first sphere (beams are blocks with one long side; bonded by default).
+    Block {
+        /// Material name.
+        material: String,
+        /// Centre of the corner sphere, m.
+        corner: Vec3,
+        /// Spheres along x, y and z.
+        counts: (usize, usize, usize),
+        /// Sphere radius, m.
+        radius: f64,
+        /// Initial velocity, m/s.
+        #[serde(default = "zero")]
+        velocity: Vec3,
+        /// Bond the set into one cluster.
+        #[serde(default = "yes")]
+        bonded: bool,
     },
     /// Simple-cubic lattice points `origin + spacing·(i, j, k)` inside `region` (the points,
     /// as LIGGGHTS's `create_atoms` does), radii drawn from `radius`.
@@ -64,6 +105,9 @@ pub enum ParticleSet {
         /// Seed for the radii (defaults to the scenario seed).
         #[serde(default)]
         seed: Option<u64>,
+        /// Bond the set into one cluster at the bond creation time.
+        #[serde(default)]
+        bonded: bool,
     },
     /// `count` non-overlapping spheres at uniformly random places where they fit in `region`.
     Random {
@@ -81,7 +125,14 @@ pub enum ParticleSet {
         /// Seed (defaults to the scenario seed).
         #[serde(default)]
         seed: Option<u64>,
+        /// Bond the set into one cluster at the bond creation time.
+        #[serde(default)]
+        bonded: bool,
     },
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// A sphere a set produced: centre, radius, velocity, angular velocity, material name.
@@ -104,8 +155,21 @@ impl ParticleSet {
     pub fn material(&self) -> &str {
         match self {
             ParticleSet::List { material, .. }
+            | ParticleSet::Chain { material, .. }
+            | ParticleSet::Block { material, .. }
             | ParticleSet::Lattice { material, .. }
             | ParticleSet::Random { material, .. } => material,
+        }
+    }
+
+    /// Whether the set is bonded into one cluster.
+    pub fn bonded(&self) -> bool {
+        match self {
+            ParticleSet::List { bonded, .. }
+            | ParticleSet::Chain { bonded, .. }
+            | ParticleSet::Block { bonded, .. }
+            | ParticleSet::Lattice { bonded, .. }
+            | ParticleSet::Random { bonded, .. } => *bonded,
         }
     }
 
@@ -123,6 +187,36 @@ impl ParticleSet {
                     if !s.position.iter().all(|c| c.is_finite()) {
                         return Err((format!("spheres.{k}.position"), "must be finite".into()));
                     }
+                }
+            }
+            ParticleSet::Chain {
+                direction,
+                count,
+                radius,
+                ..
+            } => {
+                if !(direction.norm() > 0.0 && direction.iter().all(|c| c.is_finite())) {
+                    return Err(("direction".into(), "must be a non-zero vector".into()));
+                }
+                if *count == 0 {
+                    return Err(("count".into(), "must be at least 1".into()));
+                }
+                if !(radius.is_finite() && *radius > 0.0) {
+                    return Err((
+                        "radius".into(),
+                        format!("radius must be positive, got {radius}"),
+                    ));
+                }
+            }
+            ParticleSet::Block { counts, radius, .. } => {
+                if counts.0 == 0 || counts.1 == 0 || counts.2 == 0 {
+                    return Err(("counts".into(), "every count must be at least 1".into()));
+                }
+                if !(radius.is_finite() && *radius > 0.0) {
+                    return Err((
+                        "radius".into(),
+                        format!("radius must be positive, got {radius}"),
+                    ));
                 }
             }
             ParticleSet::Lattice {
@@ -170,7 +264,54 @@ impl ParticleSet {
     /// Places the set's spheres. `seed` is the scenario seed, used where the set has none.
     pub fn place(&self, seed: u64) -> Result<Vec<Placed>, (String, String)> {
         match self {
-            ParticleSet::List { material, spheres } => Ok(spheres
+            ParticleSet::Chain {
+                material,
+                start,
+                direction,
+                count,
+                radius,
+                velocity,
+                ..
+            } => {
+                let d = direction.normalize();
+                Ok((0..*count)
+                    .map(|k| Placed {
+                        position: start + d * (2.0 * radius * k as f64),
+                        radius: *radius,
+                        velocity: *velocity,
+                        omega: Vec3::zeros(),
+                        material: material.clone(),
+                    })
+                    .collect())
+            }
+            ParticleSet::Block {
+                material,
+                corner,
+                counts,
+                radius,
+                velocity,
+                ..
+            } => {
+                let mut out = Vec::with_capacity(counts.0 * counts.1 * counts.2);
+                for k in 0..counts.2 {
+                    for j in 0..counts.1 {
+                        for i in 0..counts.0 {
+                            out.push(Placed {
+                                position: corner
+                                    + Vec3::new(i as f64, j as f64, k as f64) * (2.0 * radius),
+                                radius: *radius,
+                                velocity: *velocity,
+                                omega: Vec3::zeros(),
+                                material: material.clone(),
+                            });
+                        }
+                    }
+                }
+                Ok(out)
+            }
+            ParticleSet::List {
+                material, spheres, ..
+            } => Ok(spheres
                 .iter()
                 .map(|s| Placed {
                     position: s.position,
@@ -188,6 +329,7 @@ impl ParticleSet {
                 radius,
                 velocity,
                 seed: own,
+                ..
             } => {
                 let mut rng = ChaCha8Rng::seed_from_u64(own.unwrap_or(seed));
                 let (lo, hi) = region.bounds();
@@ -219,6 +361,7 @@ impl ParticleSet {
                 radius,
                 velocity,
                 seed: own,
+                ..
             } => {
                 let mut rng = ChaCha8Rng::seed_from_u64(own.unwrap_or(seed));
                 let cell = 2.0 * radius.max();

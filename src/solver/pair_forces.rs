@@ -100,8 +100,8 @@ fn pair_load(
     let arm_j = rj - 0.5 * overlap;
     let lever_i = n * (-arm_i);
     let lever_j = n * arm_j;
-    let v_rel = (p.velocity[i] + p.omega[i].cross(&lever_i))
-        - (p.velocity[j] + p.omega[j].cross(&lever_j));
+    let v_rel =
+        (p.velocity[i] + p.omega[i].cross(&lever_i)) - (p.velocity[j] + p.omega[j].cross(&lever_j));
     let (mi, mj) = (p.mass[i], p.mass[j]);
     let state = ContactState {
         overlap,
@@ -127,8 +127,13 @@ fn pair_load(
             mass_i: mi,
             mass_j: mj,
         };
-        let (tri, trj) =
-            rolling_torque(coeffs.rolling, coeffs.rolling_friction, &roll_state, roll, dt);
+        let (tri, trj) = rolling_torque(
+            coeffs.rolling,
+            coeffs.rolling_friction,
+            &roll_state,
+            roll,
+            dt,
+        );
         ti += tri;
         tj += trj;
     }

@@ -1,6 +1,7 @@
 //! The simulation state and its time step.
 
 use super::pair_forces::add_pair_loads;
+use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
 use crate::boundary::contacts::BoundaryPass;
 use crate::boundary::{Body, BodyLoad, BoundaryContacts};
 use crate::model::hertz_mindlin::hertz_normal_energy;
@@ -49,6 +50,10 @@ pub struct Simulation {
     pub loads: Vec<PointLoad>,
     /// Verlet skin, m.
     pub skin: f64,
+    /// Bonds between particles.
+    pub bonds: Bonds,
+    /// Bonds still to be created (at their time, with the scatter seed).
+    pub pending_bonds: Option<(BondCreation, u64)>,
     pairs: PairList,
     boundary: BoundaryContacts,
     body_loads: Vec<BodyLoad>,
@@ -92,6 +97,8 @@ impl Simulation {
             damping: 0.0,
             loads: Vec::new(),
             skin,
+            bonds: Bonds::default(),
+            pending_bonds: None,
             pairs: PairList::default(),
             boundary: BoundaryContacts::default(),
             body_loads: vec![BodyLoad::default(); nb],
@@ -103,6 +110,14 @@ impl Simulation {
 
     /// Advances one step of `dt`.
     pub fn step(&mut self) {
+        if self
+            .pending_bonds
+            .as_ref()
+            .is_some_and(|(how, _)| self.time >= how.time)
+        {
+            let (how, seed) = self.pending_bonds.take().unwrap();
+            self.create_bonds(&how, seed);
+        }
         if !self.forces_valid {
             self.update_neighbors(true);
             self.compute_forces(false);
@@ -112,6 +127,16 @@ impl Simulation {
         self.steps += 1;
         self.update_neighbors(moved);
         self.compute_forces(true);
+    }
+
+    /// Bonds the clustered particles now (see [`crate::bonds::create_bonds`]); returns how
+    /// many bonds formed.
+    pub fn create_bonds(&mut self, how: &BondCreation, seed: u64) -> usize {
+        let new = create_bonds(&self.particles, &self.table, how, seed);
+        let n = new.len();
+        self.bonds.extend(new);
+        self.forces_valid = false;
+        n
     }
 
     /// Advances `n` steps.
@@ -160,7 +185,9 @@ impl Simulation {
                 if overlap <= 0.0 {
                     return 0.0;
                 }
-                let c = self.table.pair(p.material[i] as usize, p.material[j] as usize);
+                let c = self
+                    .table
+                    .pair(p.material[i] as usize, p.material[j] as usize);
                 let r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
                 hertz_normal_energy(c.e_star, r_eff, overlap)
             })
@@ -195,6 +222,7 @@ impl Simulation {
         n * (5 * 24 + 3 * 8 + 2 + 4 + 1 + 1 + 2 + 4)
             + self.pairs.memory_bytes()
             + self.boundary.memory_bytes()
+            + self.bonds.memory_bytes()
     }
 
     /// First half kick and drift, fused; returns whether some particle moved more than half
@@ -226,6 +254,7 @@ impl Simulation {
                 keep_roll,
                 |_, _| true,
             );
+            self.bonds.schedule(&self.pairs.labels);
             self.rebuilds += 1;
         }
     }
@@ -251,6 +280,10 @@ impl Simulation {
         self.particles.force = force;
         self.particles.torque = torque;
         self.contacts = add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt);
+        if self.bonds.strips.len() != self.bonds.len() {
+            self.bonds.schedule(&self.pairs.labels);
+        }
+        add_bond_loads(&mut self.bonds, &mut self.particles, self.dt, self.time);
         let body = BodyForces {
             gravity: self.gravity,
             damping: self.damping,

@@ -1,0 +1,108 @@
+//! Bonded particles (EDEM Bonding V2 / parallel bond): the bond store, bond creation, the
+//! per-step bond pass with breakage, and the record of every broken bond.
+
+pub mod creation;
+pub mod limits;
+pub mod pass;
+pub mod record;
+
+use crate::model::bond_law::{BondLoad, BondSection};
+use crate::model::BreakMode;
+use crate::neighbors::strips::Strips;
+use serde::{Deserialize, Serialize};
+
+pub use creation::{create_bonds, BondCreation};
+pub use pass::add_bond_loads;
+pub use record::{BondTally, BrokenBond};
+
+/// One bond between particles `i` and `j` (indices into the particle store).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct Bond {
+    /// First particle.
+    pub i: u32,
+    /// Second particle.
+    pub j: u32,
+    /// Section and per-bond constants.
+    pub section: BondSection,
+    /// Stored loads.
+    pub load: BondLoad,
+    /// Intact or broken (a broken bond never re-forms).
+    pub state: BondState,
+}
+
+/// The life of a bond.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BondState {
+    /// Carrying load.
+    Intact,
+    /// Broke during the current step (not yet recorded).
+    BrokeNow(BreakMode),
+    /// Broken and recorded.
+    Broken,
+}
+
+impl Bond {
+    /// Whether the bond still carries load.
+    pub fn is_intact(&self) -> bool {
+        self.state == BondState::Intact
+    }
+}
+
+/// All bonds of a simulation.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Bonds {
+    /// The bonds (broken ones stay, flagged).
+    pub list: Vec<Bond>,
+    /// Every bond that has broken, in the order it broke.
+    pub broken: Vec<BrokenBond>,
+    /// Parallel schedule, rebuilt with the neighbour list.
+    #[serde(skip)]
+    pub strips: Strips,
+}
+
+impl Bonds {
+    /// Number of bonds ever formed.
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+
+    /// Whether there are no bonds.
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    /// Number of intact bonds.
+    pub fn intact(&self) -> usize {
+        self.list.len() - self.broken.len()
+    }
+
+    /// Adds bonds (e.g. those of a pod being inserted); the schedule is rebuilt at the next
+    /// neighbour rebuild.
+    pub fn extend(&mut self, bonds: impl IntoIterator<Item = Bond>) {
+        self.list.extend(bonds);
+    }
+
+    /// Rebuilds the parallel schedule from the particles' strip labels.
+    pub fn schedule(&mut self, labels: &[u32]) {
+        let list = &self.list;
+        self.strips = Strips::new(list.len(), labels, |k| {
+            (list[k].i as usize, list[k].j as usize)
+        });
+    }
+
+    /// Elastic energy stored in the intact bonds, J.
+    pub fn energy(&self) -> f64 {
+        self.list
+            .iter()
+            .filter(|b| b.is_intact())
+            .map(|b| b.load.energy(&b.section))
+            .sum()
+    }
+
+    /// Bytes held.
+    pub fn memory_bytes(&self) -> usize {
+        self.list.capacity() * std::mem::size_of::<Bond>()
+            + self.broken.capacity() * std::mem::size_of::<BrokenBond>()
+            + self.strips.memory_bytes()
+    }
+}

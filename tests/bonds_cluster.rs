@@ -1,0 +1,160 @@
+//! Bonded clusters: energy conservation without damping, breakage rising with impact speed,
+//! and bad bond input.
+
+mod common;
+use arachis::Vec3;
+use common::*;
+
+fn block(restitution: f64, friction: f64, strength: &str, scatter: &str, extra: &str) -> String {
+    format!(
+        r#"Scenario(
+    materials: [
+        (name: "shell", density: 1400.0, shear_modulus: 1.589e7, poisson: 0.35),
+        (name: "steel", density: 7800.0, shear_modulus: 7.1e10, poisson: 0.3),
+    ],
+    interactions: [
+        (materials: ("shell", "shell"), restitution: {restitution}, friction: {friction},
+         bond: (normal_stiffness: 7.81e10, shear_stiffness: 9.0e8,
+                normal_strength: {strength}, shear_strength: {strength}, {scatter})),
+        (materials: ("shell", "steel"), restitution: 0.57, friction: 0.378),
+    ],
+    {extra}
+    duration: 1.0,
+)"#
+    )
+}
+
+#[test]
+fn undamped_bonded_cluster_keeps_its_energy() {
+    // Tolerance: kinetic + rotational + bond + contact energy within 1e-3 relative over
+    // 100 000 steps (no damping: e = 1, frictionless contacts, unbreakable bonds). The step is
+    // 2 % of the single-bond limit: velocity Verlet's bounded energy error scales as Δt²
+    // (measured 7.3e-3, 2.2e-3, 5.4e-4, 1.3e-4 at 10, 5, 2, 1 %).
+    let text = block(
+        1.0,
+        0.0,
+        "1e12",
+        "",
+        r#"particles: [Block(material: "shell", corner: (0, 0, 0), counts: (3, 3, 3), radius: 0.0002)],
+    gravity: (0, 0, 0), bond_step_fraction: 0.02,"#,
+    );
+    let (_dir, mut prep) = prepare_scenario(&text);
+    let s = &mut prep.sim;
+    assert_eq!(s.bonds.len(), 54);
+    // A seeded random vibration: ±0.05 m/s on every sphere, net momentum removed.
+    let mut state = 99u64;
+    let n = s.particles.len();
+    for v in s.particles.velocity.iter_mut() {
+        for c in v.iter_mut() {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            *c = 0.05 * (((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0);
+        }
+    }
+    let mean: Vec3 = s.particles.velocity.iter().sum::<Vec3>() / n as f64;
+    for v in s.particles.velocity.iter_mut() {
+        *v -= mean;
+    }
+    s.invalidate();
+    let energy = |s: &arachis::solver::Simulation| {
+        s.particles.kinetic_energy()
+            + s.particles.rotational_energy()
+            + s.bonds.energy()
+            + s.contact_energy()
+    };
+    s.step();
+    let e0 = energy(s);
+    let mut worst: f64 = 0.0;
+    for k in 0..100_000 {
+        s.step();
+        if k % 1000 == 0 {
+            worst = worst.max((energy(s) / e0 - 1.0).abs());
+        }
+    }
+    assert!(s.bonds.energy() > 0.1 * e0, "the bonds should be loaded");
+    assert!(worst < 1e-3, "energy drift {worst:e}");
+}
+
+/// An 8 × 8 × 8 block of shell spheres with the paper's shell–shell bonds (strength scattered
+/// ±30 %, so that the lattice does not fail layer by layer), dropped on a steel plate.
+fn broken_fraction(speed: f64) -> f64 {
+    let text = block(
+        0.38,
+        0.42,
+        "2.17e5",
+        "scatter: (stiffness: 0.1, strength: 0.3)",
+        &format!(
+            r#"particles: [Block(material: "shell", corner: (0, 0, 0.0004), counts: (8, 8, 8), radius: 0.0002)],
+    walls: [Plane(name: "plate", point: (0, 0, 0), normal: (0, 0, 1), material: "steel")],
+    gravity: (0, 0, -9.81),"#
+        ),
+    );
+    let (_dir, mut prep) = prepare_scenario(&text);
+    let s = &mut prep.sim;
+    for v in s.particles.velocity.iter_mut() {
+        *v = Vec3::new(0.0, 0.0, -speed);
+    }
+    s.invalidate();
+    let formed = s.bonds.len();
+    // Long enough for the impact to end at every speed.
+    while s.time < 2e-3 {
+        s.step();
+    }
+    s.bonds.broken.len() as f64 / formed as f64
+}
+
+#[test]
+fn broken_bond_fraction_rises_with_impact_speed() {
+    let f: Vec<f64> = [4.0, 8.0, 16.0]
+        .iter()
+        .map(|&v| broken_fraction(v))
+        .collect();
+    assert!(f[0] < f[1] && f[1] < f[2], "broken fractions {f:?}");
+    assert!(f[2] > 0.05, "the fastest impact should break bonds: {f:?}");
+}
+
+#[test]
+fn bad_bond_input_is_named() {
+    let cases = [
+        (
+            "normal_stiffness: 7.81e10",
+            "normal_stiffness: -1.0",
+            "bond.normal_stiffness",
+        ),
+        (
+            "normal_strength: 1e5",
+            "normal_strength: -2",
+            "bond.normal_strength",
+        ),
+        (
+            "shear_strength: 1e5,",
+            "shear_strength: 1e5, disk_scale: 0.0,",
+            "bond.disk_scale",
+        ),
+        (
+            "(materials: (\"shell\", \"shell\")",
+            "(materials: (\"shell\", \"kernel\")",
+            "unknown material 'kernel'",
+        ),
+    ];
+    for (from, to, expect) in cases {
+        let original = block(0.5, 0.5, "1e5", "", "");
+        let text = original.replacen(from, to, 1);
+        assert_ne!(text, original, "case {from} did not apply");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.ron");
+        std::fs::write(&path, &text).unwrap();
+        let (sc, doc) = arachis::scenario::Scenario::load(&path, &[]).unwrap();
+        let err = sc
+            .prepare(&doc)
+            .err()
+            .expect("should be refused")
+            .to_string();
+        assert!(err.contains(expect), "'{err}' should mention {expect}");
+        assert!(
+            err.contains("s.ron:"),
+            "'{err}' should name the file and line"
+        );
+    }
+}
