@@ -18,11 +18,14 @@ struct Cli {
 enum Command {
     /// Run a scenario file.
     Run(cli::run::RunArgs),
+    /// Benchmarks (throughput figures for README's performance section).
+    Bench(cli::bench::BenchArgs),
 }
 
 fn dispatch(command: Command) -> Result<(), Error> {
     match command {
         Command::Run(a) => cli::run::run(a),
+        Command::Bench(a) => cli::bench::run(a),
     }
 }
 

@@ -1,3 +1,4 @@
 //! Subcommands of the `arachis` binary; each is a thin layer over the library.
 
+pub mod bench;
 pub mod run;

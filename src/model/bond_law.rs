@@ -169,25 +169,31 @@ pub struct BondKinematics {
     pub omega_mean: Vec3,
 }
 
-/// Rotates `v` by the rotation that takes unit vector `from` onto unit vector `to`.
-#[inline]
-fn rotate_between(v: Vec3, from: &Vec3, to: &Vec3) -> Vec3 {
-    let axis = from.cross(to);
-    let s = axis.norm();
-    let c = from.dot(to);
-    if s < 1e-300 {
-        return v;
-    }
-    let k = axis / s;
-    // Rodrigues: v cos + (k × v) sin + k (k·v)(1 − cos).
-    v * c + k.cross(&v) * s + k * (k.dot(&v) * (1.0 - c))
+/// The rotation that takes unit vector `from` onto unit vector `to` (Rodrigues form), applied
+/// to several vectors at the cost of one.
+struct TurnBetween {
+    axis: Vec3,
+    sin: f64,
+    cos: f64,
 }
 
-/// Rotates `v` about unit axis `k` by angle `theta` (small angles are exact here too).
-#[inline]
-fn rotate_about(v: Vec3, k: &Vec3, theta: f64) -> Vec3 {
-    let (s, c) = theta.sin_cos();
-    v * c + k.cross(&v) * s + k * (k.dot(&v) * (1.0 - c))
+impl TurnBetween {
+    #[inline]
+    fn new(from: &Vec3, to: &Vec3) -> Option<Self> {
+        let axis = from.cross(to);
+        let sin = axis.norm();
+        (sin > 1e-300).then(|| TurnBetween {
+            axis: axis / sin,
+            sin,
+            cos: from.dot(to),
+        })
+    }
+
+    #[inline]
+    fn apply(&self, v: &Vec3) -> Vec3 {
+        let k = &self.axis;
+        v * self.cos + k.cross(v) * self.sin + k * (k.dot(v) * (1.0 - self.cos))
+    }
 }
 
 impl BondLoad {
@@ -195,13 +201,18 @@ impl BondLoad {
     #[inline]
     pub fn advance(&mut self, sec: &BondSection, k: &BondKinematics, dt: f64) {
         let n = k.normal;
-        // Turn the stored tangential vectors with the bond.
+        // Turn the stored tangential vectors with the bond: onto the new normal, then about
+        // it by the pair's mean spin (for vectors in the tangent plane, v cos θ + (n × v) sin θ).
+        let (mut ft, mut mt) = (self.shear_force, self.bending);
+        if let Some(turn) = TurnBetween::new(&self.normal, &n) {
+            ft = turn.apply(&ft);
+            mt = turn.apply(&mt);
+        }
         let spin = k.omega_mean.dot(&n) * dt;
-        let mut ft = rotate_between(self.shear_force, &self.normal, &n);
-        let mut mt = rotate_between(self.bending, &self.normal, &n);
         if spin != 0.0 {
-            ft = rotate_about(ft, &n, spin);
-            mt = rotate_about(mt, &n, spin);
+            let (s, c) = spin.sin_cos();
+            ft = ft * c + n.cross(&ft) * s;
+            mt = mt * c + n.cross(&mt) * s;
         }
         // Remove what round-off left along the normal.
         ft -= n * ft.dot(&n);
