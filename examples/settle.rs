@@ -17,8 +17,8 @@ fn main() -> ExitCode {
         .and_then(|(sc, doc)| Ok(sc.prepare(&doc)?))
         .and_then(|prep| Runner::new(prep, out))
         .and_then(|mut r| {
-            let s = r.run(ProgressMode::Auto, "settle")?;
-            let p = &r.sim.particles;
+            let s = r.run(ProgressMode::Auto)?;
+            let p = &r.sim().particles;
             let top = p
                 .position
                 .iter()
@@ -29,7 +29,7 @@ fn main() -> ExitCode {
                 "{} spheres settled for {:.3} s in {:.1} s ({:.2} M particle-steps/s); \
                  kinetic energy {:.3e} J; bed top {:.1} mm; outputs in {}",
                 s.particles,
-                r.sim.time,
+                r.sim().time,
                 s.wall_seconds,
                 s.particle_steps_per_second / 1e6,
                 p.kinetic_energy(),

@@ -70,9 +70,12 @@ pub enum Error {
         /// The cause.
         source: std::io::Error,
     },
-    /// A run was stopped or failed (guards, signals); the message says why and where.
+    /// A run failed (a guard tripped, a part failed); the message says why and where.
     #[error("{0}")]
     Run(String),
+    /// A run was stopped by a signal after writing a final checkpoint.
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 impl From<InputError> for Error {

@@ -5,10 +5,15 @@
 //! other), [`solver`] (the time step), [`scenario`] (scenario files), [`run`] (running one with
 //! its outputs), [`io`] (documents, CSV, VTK, progress), [`doe`] (designed experiments).
 
+// Validation writes `!(x > 0.0)` on purpose: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod bonds;
 pub mod boundary;
+pub mod checkpoint;
 pub mod doe;
 pub mod error;
+pub mod guards;
 pub mod io;
 pub mod model;
 pub mod neighbors;

@@ -18,6 +18,8 @@ struct Cli {
 enum Command {
     /// Run a scenario file.
     Run(cli::run::RunArgs),
+    /// Continue a run from its newest checkpoint.
+    Resume(cli::run::ResumeArgs),
     /// Benchmarks (throughput figures for README's performance section).
     Bench(cli::bench::BenchArgs),
 }
@@ -25,6 +27,7 @@ enum Command {
 fn dispatch(command: Command) -> Result<(), Error> {
     match command {
         Command::Run(a) => cli::run::run(a),
+        Command::Resume(a) => cli::run::resume(a),
         Command::Bench(a) => cli::bench::run(a),
     }
 }
@@ -43,6 +46,7 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             match e {
                 Error::Input(_) => ExitCode::from(2),
+                Error::Interrupted(_) => ExitCode::from(130),
                 _ => ExitCode::from(1),
             }
         }

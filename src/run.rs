@@ -1,14 +1,20 @@
 //! Running a prepared scenario to its end, writing the time series and snapshots.
 
 use crate::bonds::BondTally;
+use crate::checkpoint::{self, CheckpointSpec};
 use crate::error::{Error, Result};
+use crate::guards;
 use crate::io::progress::{Progress, ProgressMode};
 use crate::io::series::SeriesWriter;
 use crate::io::vtk::{Array, PvdIndex, Snapshot};
 use crate::particles::NO_CLUSTER;
 use crate::scenario::Prepared;
 use crate::solver::Simulation;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
 
 /// Records of the default time series over a run.
 const DEFAULT_SERIES_RECORDS: f64 = 1000.0;
@@ -18,7 +24,7 @@ const DEFAULT_SNAPSHOTS: f64 = 20.0;
 /// What a finished run reports.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunSummary {
-    /// Steps taken.
+    /// Steps taken in this invocation.
     pub steps: u64,
     /// Particles at the end.
     pub particles: usize,
@@ -30,16 +36,70 @@ pub struct RunSummary {
     pub particle_steps_per_second: f64,
 }
 
-/// A run in progress: the simulation and its writers.
-pub struct Runner {
+/// Limits that stop a run that has gone wrong, checked after every step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuardSpec {
+    /// Largest particle speed, m/s.
+    #[serde(default = "default_max_speed")]
+    pub max_speed: f64,
+    /// Largest pair overlap, as a fraction of the smaller radius.
+    #[serde(default = "default_max_overlap")]
+    pub max_overlap: f64,
+}
+
+fn default_max_speed() -> f64 {
+    100.0
+}
+
+fn default_max_overlap() -> f64 {
+    0.5
+}
+
+impl Default for GuardSpec {
+    fn default() -> Self {
+        GuardSpec {
+            max_speed: default_max_speed(),
+            max_overlap: default_max_overlap(),
+        }
+    }
+}
+
+/// Everything a run is, apart from its open files: what a checkpoint holds.
+#[derive(Serialize, Deserialize)]
+pub struct RunState {
     /// The simulation.
     pub sim: Simulation,
+    /// Label of the run (for progress).
+    pub label: String,
+    /// Steps of the whole run.
+    pub total_steps: u64,
+    /// Steps between series records.
+    pub series_every: u64,
+    /// Steps between snapshots (0: none).
+    pub snapshot_every: u64,
+    /// Checkpoint settings.
+    pub checkpoint: CheckpointSpec,
+    /// Guard settings.
+    pub guards: GuardSpec,
+    /// Header of series.csv.
+    pub series_header: Vec<String>,
+    /// Rows of series.csv written so far.
+    pub series_rows: u64,
+    /// Snapshots written so far: (time, file).
+    pub snapshots: Vec<(f64, String)>,
+}
+
+/// A run in progress: its state and its writers.
+pub struct Runner {
+    /// The state (simulation and output bookkeeping).
+    pub state: RunState,
     out: PathBuf,
-    total_steps: u64,
-    series_every: u64,
-    snapshot_every: u64,
     series: SeriesWriter,
     pvd: PvdIndex,
+    last_checkpoint: Option<PathBuf>,
+    last_checkpoint_at: Instant,
+    stop: Option<Arc<AtomicBool>>,
 }
 
 /// Steps between records for an interval `every` (s), at least 1; 0 disables.
@@ -52,7 +112,7 @@ fn steps_between(every: f64, dt: f64) -> u64 {
 }
 
 impl Runner {
-    /// Prepares the output directory and the writers.
+    /// Prepares the output directory and the writers of a new run.
     pub fn new(prep: Prepared, out: &Path) -> Result<Self> {
         std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
         let dt = prep.sim.dt;
@@ -89,19 +149,66 @@ impl Runner {
         header.push("bonds_broken".into());
         let series = SeriesWriter::create(&out.join("series.csv"), &header)?;
         let pvd = PvdIndex::new(&out.join("particles.pvd"));
+        // A fresh run replaces the checkpoints of an earlier one in the same directory.
+        for old in checkpoint::list(out)? {
+            let _ = std::fs::remove_file(old);
+        }
         Ok(Runner {
-            sim: prep.sim,
+            state: RunState {
+                sim: prep.sim,
+                label: prep.label,
+                total_steps,
+                series_every,
+                snapshot_every,
+                checkpoint: prep.checkpoint,
+                guards: prep.guards,
+                series_header: header,
+                series_rows: 0,
+                snapshots: Vec::new(),
+            },
             out: out.to_path_buf(),
-            total_steps,
-            series_every,
-            snapshot_every,
             series,
             pvd,
+            last_checkpoint: None,
+            last_checkpoint_at: Instant::now(),
+            stop: None,
         })
     }
 
+    /// Reopens the run in `out` at its newest checkpoint: the series and snapshot index are cut
+    /// back to what the checkpoint had written, so nothing is duplicated or missing.
+    pub fn resume(out: &Path) -> Result<Self> {
+        let (mut state, path): (RunState, PathBuf) = checkpoint::latest(out)?;
+        state.sim.restore_schedules();
+        let series = SeriesWriter::reopen(
+            &out.join("series.csv"),
+            &state.series_header,
+            state.series_rows,
+        )?;
+        let pvd = PvdIndex::from_entries(&out.join("particles.pvd"), state.snapshots.clone())?;
+        Ok(Runner {
+            state,
+            out: out.to_path_buf(),
+            series,
+            pvd,
+            last_checkpoint: Some(path),
+            last_checkpoint_at: Instant::now(),
+            stop: None,
+        })
+    }
+
+    /// Stops the run gracefully (final checkpoint) when `flag` becomes true (SIGINT, SIGTERM).
+    pub fn stop_on(&mut self, flag: Arc<AtomicBool>) {
+        self.stop = Some(flag);
+    }
+
+    /// The simulation.
+    pub fn sim(&self) -> &Simulation {
+        &self.state.sim
+    }
+
     fn record(&mut self) -> Result<()> {
-        let s = &self.sim;
+        let s = &self.state.sim;
         let mut row = vec![
             s.time,
             s.particles.kinetic_energy(),
@@ -114,50 +221,119 @@ impl Runner {
         }
         row.push(s.bonds.intact() as f64);
         row.push(s.bonds.broken.len() as f64);
-        self.series.row(&row)
+        self.series.row(&row)?;
+        self.state.series_rows += 1;
+        Ok(())
     }
 
     fn snapshot(&mut self) -> Result<()> {
-        let name = format!("particles_{:06}.vtu", self.pvd.len());
-        particle_snapshot(&self.sim).write(&self.out.join(&name))?;
-        self.pvd.push(self.sim.time, &name)
+        let name = format!("particles_{:06}.vtu", self.state.snapshots.len());
+        particle_snapshot(&self.state.sim).write(&self.out.join(&name))?;
+        self.state
+            .snapshots
+            .push((self.state.sim.time, name.clone()));
+        self.pvd.push(self.state.sim.time, &name)
     }
 
-    /// Runs to the end.
-    pub fn run(&mut self, mode: ProgressMode, label: &str) -> Result<RunSummary> {
-        let mut progress = Progress::new(mode, label, self.total_steps, self.sim.steps);
-        if self.sim.steps == 0 {
-            self.sim.step_forces_only();
+    /// Writes a checkpoint now.
+    pub fn checkpoint(&mut self) -> Result<PathBuf> {
+        self.series.flush()?;
+        let path = checkpoint::write(
+            &self.out,
+            self.state.sim.steps,
+            &self.state,
+            self.state.checkpoint.keep,
+        )?;
+        self.last_checkpoint = Some(path.clone());
+        self.last_checkpoint_at = Instant::now();
+        Ok(path)
+    }
+
+    fn checkpoint_due(&self) -> bool {
+        let c = &self.state.checkpoint;
+        let k = self.state.sim.steps;
+        c.every_steps.is_some_and(|n| n > 0 && k.is_multiple_of(n))
+            || c.every_minutes
+                .is_some_and(|m| self.last_checkpoint_at.elapsed().as_secs_f64() >= 60.0 * m)
+    }
+
+    /// Runs to the end (or until a guard trips or a stop is requested).
+    pub fn run(&mut self, mode: ProgressMode) -> Result<RunSummary> {
+        let mut progress = Progress::new(
+            mode,
+            &self.state.label,
+            self.state.total_steps,
+            self.state.sim.steps,
+        );
+        if self.state.sim.steps == 0 {
+            self.state.sim.step_forces_only();
             self.record()?;
-            if self.snapshot_every > 0 {
+            if self.state.snapshot_every > 0 {
                 self.snapshot()?;
             }
         }
-        let start_step = self.sim.steps;
-        while self.sim.steps < self.total_steps {
-            self.sim.step();
-            let k = self.sim.steps;
-            if k % self.series_every == 0 || k == self.total_steps {
+        let start_step = self.state.sim.steps;
+        while self.state.sim.steps < self.state.total_steps {
+            self.state.sim.step();
+            if let Some(trip) = guards::check(&self.state.sim, &self.state.guards) {
+                self.series.flush()?;
+                let report = guards::write_diagnostic(
+                    &self.state.sim,
+                    &trip,
+                    &self.out,
+                    self.last_checkpoint.as_deref(),
+                )?;
+                progress.finish();
+                return Err(Error::Run(format!(
+                    "{} at step {} (t = {:.6e} s); diagnostic in {}",
+                    trip.reason,
+                    self.state.sim.steps,
+                    self.state.sim.time,
+                    report.display()
+                )));
+            }
+            let k = self.state.sim.steps;
+            let last = k == self.state.total_steps;
+            if k.is_multiple_of(self.state.series_every) || last {
                 self.record()?;
             }
-            if self.snapshot_every > 0 && (k % self.snapshot_every == 0 || k == self.total_steps) {
+            if self.state.snapshot_every > 0
+                && (k.is_multiple_of(self.state.snapshot_every) || last)
+            {
                 self.snapshot()?;
             }
-            if k % 64 == 0 || k == self.total_steps {
-                progress.update(k, self.sim.particles.len());
+            if !last && self.checkpoint_due() {
+                self.checkpoint()?;
+            }
+            if self
+                .stop
+                .as_ref()
+                .is_some_and(|f| f.load(Ordering::Relaxed))
+            {
+                let path = self.checkpoint()?;
+                progress.finish();
+                return Err(Error::Interrupted(format!(
+                    "stopped at step {k} (t = {:.6e} s); checkpoint {}; continue with `arachis resume {}`",
+                    self.state.sim.time,
+                    path.display(),
+                    self.out.display()
+                )));
+            }
+            if k.is_multiple_of(64) || last {
+                progress.update(k, self.state.sim.particles.len());
             }
         }
         self.series.flush()?;
-        write_bond_records(&self.sim, &self.out)?;
+        write_bond_records(&self.state.sim, &self.out)?;
         progress.finish();
         let wall = progress.elapsed();
-        let steps = self.sim.steps - start_step;
+        let steps = self.state.sim.steps - start_step;
         Ok(RunSummary {
             steps,
-            particles: self.sim.particles.len(),
-            dt: self.sim.dt,
+            particles: self.state.sim.particles.len(),
+            dt: self.state.sim.dt,
             wall_seconds: wall,
-            particle_steps_per_second: steps as f64 * self.sim.particles.len() as f64
+            particle_steps_per_second: steps as f64 * self.state.sim.particles.len() as f64
                 / wall.max(1e-9),
         })
     }

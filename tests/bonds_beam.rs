@@ -80,7 +80,7 @@ fn axial_chain_is_a_series_of_kn_a_springs_and_breaks_at_sigma_c() {
         sim.step();
         let pull = sim.particles.force[0].x; // the bonds pull the clamped end towards +x
         peak = peak.max(pull);
-        if sim.steps % 50 == 0 {
+        if sim.steps.is_multiple_of(50) {
             samples.push((sim.particles.position[last].x - x0, pull));
         }
     }

@@ -84,11 +84,9 @@ fn broken_fraction(speed: f64) -> f64 {
         0.42,
         "2.17e5",
         "scatter: (stiffness: 0.1, strength: 0.3)",
-        &format!(
-            r#"particles: [Block(material: "shell", corner: (0, 0, 0.0004), counts: (8, 8, 8), radius: 0.0002)],
+        r#"particles: [Block(material: "shell", corner: (0, 0, 0.0004), counts: (8, 8, 8), radius: 0.0002)],
     walls: [Plane(name: "plate", point: (0, 0, 0), normal: (0, 0, 1), material: "steel")],
-    gravity: (0, 0, -9.81),"#
-        ),
+    gravity: (0, 0, -9.81),"#,
     );
     let (_dir, mut prep) = prepare_scenario(&text);
     let s = &mut prep.sim;

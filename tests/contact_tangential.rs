@@ -124,7 +124,7 @@ fn type_a_rolling_friction_decelerates_at_five_sevenths_mu_r_g() {
     let mut samples = Vec::new();
     while s.time < 0.1 {
         s.step();
-        if s.steps % 100 == 0 {
+        if s.steps.is_multiple_of(100) {
             samples.push((s.time, s.particles.velocity[0].x));
         }
     }

@@ -1,12 +1,14 @@
-//! `arachis run SCENARIO.ron --out DIR [--set path=value]…`
+//! `arachis run SCENARIO.ron --out DIR [--set path=value]…` and `arachis resume DIR`.
 
 use arachis::error::{Error, InputError};
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
-use arachis::run::Runner;
+use arachis::run::{RunSummary, Runner};
 use arachis::scenario::Scenario;
 use clap::Args;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// Arguments of `arachis run`.
 #[derive(Args)]
@@ -25,6 +27,16 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
+/// Arguments of `arachis resume`.
+#[derive(Args)]
+pub struct ResumeArgs {
+    /// Output directory of the run to continue (it holds `checkpoints/`).
+    pub out: PathBuf,
+    /// Plain log lines instead of a progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
 /// Parses the `--set` options.
 pub fn overrides(set: &[String]) -> Result<Vec<Override>, Error> {
     set.iter()
@@ -36,7 +48,37 @@ pub fn overrides(set: &[String]) -> Result<Vec<Override>, Error> {
         .collect()
 }
 
-/// Runs the command.
+/// A flag raised by SIGINT or SIGTERM, for a graceful stop with a final checkpoint.
+pub fn stop_flag() -> Result<Arc<AtomicBool>, Error> {
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, Arc::clone(&flag))
+            .map_err(|e| Error::Run(format!("cannot install the signal handler: {e}")))?;
+    }
+    Ok(flag)
+}
+
+fn mode(quiet: bool) -> ProgressMode {
+    if quiet {
+        ProgressMode::Lines
+    } else {
+        ProgressMode::Auto
+    }
+}
+
+fn report(s: &RunSummary, out: &Path) {
+    println!(
+        "{} particles, {} steps of {:.4e} s in {:.2} s: {:.3} M particle-steps/s; outputs in {}",
+        s.particles,
+        s.steps,
+        s.dt,
+        s.wall_seconds,
+        s.particle_steps_per_second / 1e6,
+        out.display()
+    );
+}
+
+/// Runs `arachis run`.
 pub fn run(a: RunArgs) -> Result<(), Error> {
     let ov = overrides(&a.set)?;
     let (scenario, doc) = Scenario::load(&a.scenario, &ov)?;
@@ -51,25 +93,22 @@ pub fn run(a: RunArgs) -> Result<(), Error> {
         );
     }
     let mut runner = Runner::new(prep, &a.out)?;
-    let mode = if a.quiet {
-        ProgressMode::Lines
-    } else {
-        ProgressMode::Auto
-    };
-    let label = a
-        .scenario
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let s = runner.run(mode, &label)?;
-    println!(
-        "{} particles, {} steps of {:.4e} s in {:.2} s: {:.3} M particle-steps/s; outputs in {}",
-        s.particles,
-        s.steps,
-        s.dt,
-        s.wall_seconds,
-        s.particle_steps_per_second / 1e6,
-        a.out.display()
+    runner.stop_on(stop_flag()?);
+    let s = runner.run(mode(a.quiet))?;
+    report(&s, &a.out);
+    Ok(())
+}
+
+/// Runs `arachis resume`.
+pub fn resume(a: ResumeArgs) -> Result<(), Error> {
+    let mut runner = Runner::resume(&a.out)?;
+    eprintln!(
+        "resuming at step {} (t = {:.6e} s)",
+        runner.sim().steps,
+        runner.sim().time
     );
+    runner.stop_on(stop_flag()?);
+    let s = runner.run(mode(a.quiet))?;
+    report(&s, &a.out);
     Ok(())
 }

@@ -27,6 +27,33 @@ impl SeriesWriter {
         Ok(w)
     }
 
+    /// Reopens `path` for a resumed run: keeps the header and the first `rows` rows, drops
+    /// anything written after them, and appends from there.
+    pub fn reopen(path: &Path, header: &[String], rows: u64) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let keep: Vec<&str> = text.lines().take(1 + rows as usize).collect();
+        if keep.len() != 1 + rows as usize || keep[0] != header.join(",") {
+            return Err(Error::Run(format!(
+                "{}: has {} rows, the checkpoint expects {rows} under the same header",
+                path.display(),
+                keep.len().saturating_sub(1)
+            )));
+        }
+        let mut body = keep.join("\n");
+        body.push('\n');
+        std::fs::write(path, body).map_err(|e| Error::io(path, e))?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| Error::io(path, e))?;
+        Ok(SeriesWriter {
+            path: path.to_path_buf(),
+            out: BufWriter::new(file),
+            columns: header.len(),
+            rows,
+        })
+    }
+
     /// Appends one row; it must have as many values as the header has columns.
     pub fn row(&mut self, values: &[f64]) -> Result<()> {
         debug_assert_eq!(values.len(), self.columns, "{}", self.path.display());

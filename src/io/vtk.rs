@@ -144,6 +144,32 @@ impl PvdIndex {
         }
     }
 
+    /// An index holding `entries`, rewritten now (a resumed run); snapshot files numbered
+    /// past them, left by the interrupted run, are removed.
+    pub fn from_entries(path: &Path, entries: Vec<(f64, String)>) -> Result<Self> {
+        let idx = PvdIndex {
+            path: path.to_path_buf(),
+            entries,
+        };
+        idx.write()?;
+        if let Some(dir) = path.parent() {
+            let keep: std::collections::HashSet<&str> =
+                idx.entries.iter().map(|e| e.1.as_str()).collect();
+            if let Ok(rd) = std::fs::read_dir(dir) {
+                for e in rd.flatten() {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    if name.starts_with("particles_")
+                        && name.ends_with(".vtu")
+                        && !keep.contains(name.as_str())
+                    {
+                        let _ = std::fs::remove_file(e.path());
+                    }
+                }
+            }
+        }
+        Ok(idx)
+    }
+
     /// Adds `file` (relative to the index) at `time` and rewrites the index.
     pub fn push(&mut self, time: f64, file: &str) -> Result<()> {
         self.entries.push((time, file.to_string()));

@@ -10,6 +10,9 @@ use serde::{Deserialize, Serialize};
 /// Particles per parallel work unit when building rows.
 const CHUNK: usize = 1024;
 
+/// Rows built by one chunk: pair counts per particle, partners, shear and rolling history.
+type ChunkRows = (Vec<u32>, Vec<u32>, Vec<Vec3>, Vec<Vec3>);
+
 /// The pair list with contact history.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PairList {
@@ -69,7 +72,7 @@ impl PairList {
         let old_has_roll = !old.roll.is_empty();
 
         // Rows, built in fixed chunks of particles and concatenated in order.
-        let chunks: Vec<(Vec<u32>, Vec<u32>, Vec<Vec3>, Vec<Vec3>)> = (0..n.div_ceil(CHUNK))
+        let chunks: Vec<ChunkRows> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
@@ -158,6 +161,14 @@ impl PairList {
             anchor: positions.to_vec(),
             skin,
         };
+    }
+
+    /// Rebuilds the strip schedule from the stored pairs and labels (after deserialising).
+    pub fn restore_schedule(&mut self) {
+        let (owner, partner) = (&self.owner, &self.partner);
+        self.strips = Strips::new(self.partner.len(), &self.labels, |k| {
+            (owner[k] as usize, partner[k] as usize)
+        });
     }
 
     /// Bytes held.

@@ -8,10 +8,12 @@ pub mod size;
 use crate::bonds::limits::{bond_limit, DEFAULT_BOND_FRACTION};
 use crate::bonds::{create_bonds, BondCreation};
 use crate::boundary::{Body, Surface};
+use crate::checkpoint::CheckpointSpec;
 use crate::error::InputError;
 use crate::io::document::{self, Document, Override};
 use crate::model::{Interaction, InteractionTable, Material};
 use crate::particles::{Particles, Sphere, NO_CLUSTER};
+use crate::run::GuardSpec;
 use crate::solver::timestep::{rayleigh_limit, tightest, StepLimit, DEFAULT_RAYLEIGH_FRACTION};
 use crate::solver::Simulation;
 use crate::walls::Wall;
@@ -78,6 +80,12 @@ pub struct Scenario {
     /// Outputs.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Checkpoints.
+    #[serde(default)]
+    pub checkpoint: CheckpointSpec,
+    /// Runaway guards.
+    #[serde(default)]
+    pub guards: GuardSpec,
 }
 
 fn default_gravity() -> Vec3 {
@@ -102,6 +110,12 @@ pub struct Prepared {
     pub output: OutputSpec,
     /// The limit the step was checked against.
     pub limit: Option<StepLimit>,
+    /// Label of the run (the scenario file's stem).
+    pub label: String,
+    /// Checkpoint settings.
+    pub checkpoint: CheckpointSpec,
+    /// Guard settings.
+    pub guards: GuardSpec,
 }
 
 impl Scenario {
@@ -277,6 +291,26 @@ impl Scenario {
         if !self.gravity.iter().all(|g| g.is_finite()) {
             return Err(doc.error("gravity", "must be finite"));
         }
+        if let Some(m) = self.checkpoint.every_minutes {
+            if !(m.is_finite() && m > 0.0) {
+                return Err(doc.error(
+                    "checkpoint.every_minutes",
+                    format!("must be positive, got {m}"),
+                ));
+            }
+        }
+        if !(self.guards.max_speed > 0.0) {
+            return Err(doc.error(
+                "guards.max_speed",
+                format!("must be positive, got {}", self.guards.max_speed),
+            ));
+        }
+        if !(self.guards.max_overlap > 0.0) {
+            return Err(doc.error(
+                "guards.max_overlap",
+                format!("must be positive, got {}", self.guards.max_overlap),
+            ));
+        }
         for (f, v) in [
             ("output.series_every", self.output.series_every),
             ("output.snapshot_every", self.output.snapshot_every),
@@ -411,6 +445,13 @@ impl Scenario {
             duration: self.duration,
             output: self.output.clone(),
             limit,
+            label: doc
+                .path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            checkpoint: self.checkpoint.clone(),
+            guards: self.guards.clone(),
         })
     }
 }

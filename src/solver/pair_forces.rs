@@ -8,6 +8,7 @@ use crate::neighbors::strips::SharedMut;
 use crate::neighbors::PairList;
 use crate::particles::Particles;
 use crate::Vec3;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Read-only particle state the contact law needs.
 pub struct Kinematics<'a> {
@@ -27,13 +28,17 @@ pub struct Kinematics<'a> {
     pub material: &'a [u16],
 }
 
-/// Adds every pair's contact loads to `force` and `torque`; returns the number of pairs touching.
+/// Adds every pair's contact loads to `force` and `torque`; returns the number of pairs
+/// touching and the largest overlap as a fraction of the smaller radius.
 pub fn add_pair_loads(
     pairs: &mut PairList,
     p: &mut Particles,
     table: &InteractionTable,
     dt: f64,
-) -> usize {
+) -> (usize, f64) {
+    // Largest overlap ratio: non-negative floats order like their bits, so an atomic max of
+    // the bits is exact and independent of the order the threads get there.
+    let worst = AtomicU64::new(0);
     let kin = Kinematics {
         position: &p.position,
         velocity: &p.velocity,
@@ -50,7 +55,7 @@ pub fn add_pair_loads(
     let shear = SharedMut::new(&mut pairs.shear);
     let has_roll = !pairs.roll.is_empty();
     let roll = SharedMut::new(&mut pairs.roll);
-    pairs.strips.run(|k| {
+    let touching = pairs.strips.run(|k| {
         let (i, j) = (owner[k] as usize, partner[k] as usize);
         // SAFETY: the strip schedule runs pair k once, and never concurrently with another
         // pair that shares particle i or j.
@@ -58,7 +63,8 @@ pub fn add_pair_loads(
             let mut no_roll = Vec3::zeros();
             let r = if has_roll { roll.get(k) } else { &mut no_roll };
             match pair_load(&kin, table, i, j, shear.get(k), r, dt) {
-                Some((f, ti, tj)) => {
+                Some((f, ti, tj, ratio)) => {
+                    worst.fetch_max(ratio.to_bits(), Ordering::Relaxed);
                     *force.get(i) += f;
                     *force.get(j) -= f;
                     *torque.get(i) += ti;
@@ -68,10 +74,11 @@ pub fn add_pair_loads(
                 None => 0,
             }
         }
-    })
+    });
+    (touching, f64::from_bits(worst.into_inner()))
 }
 
-/// Contact of pair (i, j): force on i, torque on i, torque on j. Resets the history and
+/// Contact of pair (i, j): force on i, torque on i, torque on j, overlap / min radius. Resets the history and
 /// returns `None` when the spheres do not touch.
 #[inline]
 fn pair_load(
@@ -82,7 +89,7 @@ fn pair_load(
     shear: &mut Vec3,
     roll: &mut Vec3,
     dt: f64,
-) -> Option<(Vec3, Vec3, Vec3)> {
+) -> Option<(Vec3, Vec3, Vec3, f64)> {
     let d = p.position[i] - p.position[j];
     let (ri, rj) = (p.radius[i], p.radius[j]);
     let r_sum = ri + rj;
@@ -137,5 +144,5 @@ fn pair_load(
         ti += tri;
         tj += trj;
     }
-    Some((cf.force, ti, tj))
+    Some((cf.force, ti, tj, overlap / ri.min(rj)))
 }

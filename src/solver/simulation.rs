@@ -10,12 +10,13 @@ use crate::neighbors::PairList;
 use crate::particles::Particles;
 use crate::Vec3;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Default Verlet skin as a fraction of the smallest radius.
 pub const DEFAULT_SKIN_FRACTION: f64 = 0.4;
 
 /// A constant external force and torque on one particle (test loads, probes).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PointLoad {
     /// Particle index.
     pub particle: usize,
@@ -25,7 +26,18 @@ pub struct PointLoad {
     pub torque: Vec3,
 }
 
-/// Everything that evolves in time, and the settings of the integration.
+/// What the guards read after each step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Health {
+    /// Largest squared particle speed, m²/s²; NaN when a position or velocity is not finite.
+    pub max_speed2: f64,
+    /// Largest pair overlap as a fraction of the smaller radius.
+    pub max_overlap: f64,
+}
+
+/// Everything that evolves in time, and the settings of the integration. Serialisable whole
+/// (checkpoints); call [`Simulation::restore_schedules`] after deserialising.
+#[derive(Serialize, Deserialize)]
 pub struct Simulation {
     /// Materials, by index.
     pub materials: Vec<Material>,
@@ -58,6 +70,7 @@ pub struct Simulation {
     boundary: BoundaryContacts,
     body_loads: Vec<BodyLoad>,
     contacts: usize,
+    health: Health,
     forces_valid: bool,
     rebuilds: u64,
 }
@@ -103,6 +116,7 @@ impl Simulation {
             boundary: BoundaryContacts::default(),
             body_loads: vec![BodyLoad::default(); nb],
             contacts: 0,
+            health: Health::default(),
             forces_valid: false,
             rebuilds: 0,
         }
@@ -151,6 +165,13 @@ impl Simulation {
     pub fn step_forces_only(&mut self) {
         self.update_neighbors(true);
         self.compute_forces(false);
+    }
+
+    /// Rebuilds the parallel schedules, which checkpoints do not store (they follow from the
+    /// stored pair list and strip labels, so a restored run takes the same steps bit for bit).
+    pub fn restore_schedules(&mut self) {
+        self.pairs.restore_schedule();
+        self.bonds.schedule(&self.pairs.labels);
     }
 
     /// Marks the forces stale (after positions or velocities were edited from outside).
@@ -203,6 +224,30 @@ impl Simulation {
             }
         }
         pairs + walls
+    }
+
+    /// Speeds and overlaps of the last step, for the runaway guards.
+    pub fn health(&self) -> Health {
+        self.health
+    }
+
+    /// Pairs in contact involving particle `i`: (partner index, overlap in m).
+    pub fn contacts_of(&self, i: usize) -> Vec<(usize, f64)> {
+        let p = &self.particles;
+        (0..self.pairs.len())
+            .filter_map(|k| {
+                let (a, b) = (self.pairs.owner[k] as usize, self.pairs.partner[k] as usize);
+                let other = if a == i {
+                    b
+                } else if b == i {
+                    a
+                } else {
+                    return None;
+                };
+                let overlap = p.radius[a] + p.radius[b] - (p.position[a] - p.position[b]).norm();
+                (overlap > 0.0).then_some((other, overlap))
+            })
+            .collect()
     }
 
     /// Number of neighbour-list rebuilds so far.
@@ -279,7 +324,10 @@ impl Simulation {
         }
         self.particles.force = force;
         self.particles.torque = torque;
-        self.contacts = add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt);
+        let (contacts, overlap) =
+            add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt);
+        self.contacts = contacts;
+        self.health.max_overlap = overlap;
         if self.bonds.strips.len() != self.bonds.len() {
             self.bonds.schedule(&self.pairs.labels);
         }
@@ -289,7 +337,7 @@ impl Simulation {
             damping: self.damping,
             half_step: if kick { 0.5 * self.dt } else { 0.0 },
         };
-        finish_forces_and_kick(&mut self.particles, &body);
+        self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
         self.forces_valid = true;
     }
 }
@@ -321,8 +369,9 @@ fn kick_drift_all(p: &mut Particles, h: f64, dt: f64, anchor: Option<&[Vec3]>) -
 
 /// Adds gravity and damping to each particle's force and torque, then kicks the velocities
 /// by `body.half_step`.
-fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) {
-    let (mass, inertia, fixity) = (&p.mass, &p.inertia, &p.fixity);
+/// Returns the largest squared speed, or NaN when some velocity or position is not finite.
+fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) -> f64 {
+    let (mass, inertia, fixity, position) = (&p.mass, &p.inertia, &p.fixity, &p.position);
     let (g, c, h) = (body.gravity, body.damping, body.half_step);
     p.force
         .par_iter_mut()
@@ -331,7 +380,7 @@ fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) {
         .zip(p.omega.par_iter_mut())
         .enumerate()
         .with_min_len(2048)
-        .for_each(|(i, (((f, t), v), w))| {
+        .map(|(i, (((f, t), v), w))| {
             let m = mass[i];
             *f += g * m;
             if c != 0.0 {
@@ -346,7 +395,27 @@ fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) {
                     *w += *t * (h / inertia[i]);
                 }
             }
-        });
+            let finite = position[i]
+                .iter()
+                .chain(v.iter())
+                .chain(w.iter())
+                .all(|c| c.is_finite());
+            if finite {
+                v.norm_squared()
+            } else {
+                f64::NAN
+            }
+        })
+        .reduce(
+            || 0.0,
+            |a, b| {
+                if a.is_nan() || b.is_nan() {
+                    f64::NAN
+                } else {
+                    a.max(b)
+                }
+            },
+        )
 }
 
 /// Loads that act on every particle's body: gravity and background damping.
