@@ -73,6 +73,9 @@ pub enum Error {
     /// A run failed (a guard tripped, a part failed); the message says why and where.
     #[error("{0}")]
     Run(String),
+    /// A designed-experiment analysis failed (bad table, aliased model, …).
+    #[error("{0}")]
+    Doe(#[from] crate::doe::DoeError),
     /// A run was stopped by a signal after writing a final checkpoint.
     #[error("{0}")]
     Interrupted(String),

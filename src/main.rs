@@ -20,6 +20,8 @@ enum Command {
     Run(cli::run::RunArgs),
     /// Continue a run from its newest checkpoint.
     Resume(cli::run::ResumeArgs),
+    /// Designed experiments: analyse a table of runs.
+    Doe(cli::doe::DoeArgs),
     /// Benchmarks (throughput figures for README's performance section).
     Bench(cli::bench::BenchArgs),
 }
@@ -29,6 +31,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
         Command::Run(a) => cli::run::run(a),
         Command::Resume(a) => cli::run::resume(a),
         Command::Bench(a) => cli::bench::run(a),
+        Command::Doe(a) => cli::doe::run(a),
     }
 }
 
@@ -45,7 +48,7 @@ fn main() -> ExitCode {
         Err(e) => {
             eprintln!("error: {e}");
             match e {
-                Error::Input(_) => ExitCode::from(2),
+                Error::Input(_) | Error::Doe(_) => ExitCode::from(2),
                 Error::Interrupted(_) => ExitCode::from(130),
                 _ => ExitCode::from(1),
             }

@@ -1,4 +1,5 @@
 //! Subcommands of the `arachis` binary; each is a thin layer over the library.
 
 pub mod bench;
+pub mod doe;
 pub mod run;
