@@ -21,6 +21,7 @@ pub mod particles;
 pub mod plot;
 pub mod run;
 pub mod scenario;
+pub mod sheller;
 pub mod solver;
 pub mod walls;
 

@@ -10,12 +10,14 @@ mod font;
 mod label;
 mod line;
 mod range;
+mod section;
 
 pub use bar::{bar_chart_horizontal, Bar, ReferenceLine};
 pub use contour::{contour_chart, Grid2d};
 pub use error::PlotError;
 pub use label::{sig_digits, trimmed};
 pub use line::{line_chart, scatter_with_line};
+pub use section::{section_view, Disk};
 
 /// Chart size in pixels (width, height).
 pub const SIZE: (u32, u32) = (1024, 768);

@@ -1,0 +1,4 @@
+//! The shelling machine: the AT60-type sheller's geometry and its generated meshes.
+
+pub mod at60;
+pub mod mesh_builder;
