@@ -27,13 +27,77 @@ pub enum BenchKind {
         #[arg(long, default_value_t = 200)]
         steps: u64,
     },
+    /// Memory per particle: a settling lattice bed of about `particles` spheres (the
+    /// `settle` scenario's spheres and spacing) after `steps` steps; reports the solver's own
+    /// accounting and the process's peak resident memory.
+    Memory {
+        /// Approximate number of particles.
+        #[arg(long, default_value_t = 1_000_000)]
+        particles: usize,
+        /// Steps to run before measuring.
+        #[arg(long, default_value_t = 20)]
+        steps: u64,
+    },
 }
 
 /// Runs the command.
 pub fn run(a: BenchArgs) -> Result<(), Error> {
     match a.what {
         BenchKind::Bonds { bonds, steps } => bench_bonds(bonds, steps),
+        BenchKind::Memory { particles, steps } => bench_memory(particles, steps),
     }
+}
+
+/// Builds the simulation of a scenario given as text.
+fn prepare(text: &str) -> Result<arachis::solver::Simulation, Error> {
+    let dir = std::env::temp_dir().join(format!("arachis-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let path = dir.join("bench.ron");
+    std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+    let loaded = Scenario::load(&path, &[] as &[Override]);
+    let _ = std::fs::remove_dir_all(&dir);
+    let (sc, doc) = loaded?;
+    Ok(sc.prepare(&doc)?.sim)
+}
+
+/// Peak resident memory of this process, bytes (Linux; 0 elsewhere).
+fn peak_rss() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<u64>().ok())
+        })
+        .map_or(0, |kb| kb * 1024)
+}
+
+fn bench_memory(particles: usize, steps: u64) -> Result<(), Error> {
+    // A square bed of the settle scenario's lattice (pitch 3.2 mm, 31 layers high).
+    let side = ((particles as f64 / 31.0).sqrt().ceil() as usize).max(2);
+    let w = 0.0032 * (side as f64 + 1.0);
+    let text = format!(
+        r#"Scenario(
+    materials: [(name: "glass", density: 2500.0, shear_modulus: 1.923076923076923e7, poisson: 0.3)],
+    interactions: [(materials: ("glass", "glass"), restitution: 0.5, friction: 0.5)],
+    particles: [Lattice(material: "glass", region: Box(min: (0.0016, 0.0016, 0.0016), max: ({m}, {m}, 0.1)),
+        spacing: 0.0032, radius: Fixed(0.0015), velocity: (0, 0, -0.1))],
+    walls: [Box(name: "box", min: (0, 0, 0), max: ({w}, {w}, 0.3), material: "glass")],
+    step: 2e-6, duration: 1.0, skin: 0.0006,
+)"#,
+        m = w - 0.0016
+    );
+    let mut sim = prepare(&text)?;
+    sim.run_steps(steps);
+    let n = sim.particles.len();
+    println!(
+        "BENCH memory particles={n} pairs={} solver_bytes_per_particle={:.0} peak_rss_bytes_per_particle={:.0}",
+        sim.pair_count(),
+        sim.memory_bytes() as f64 / n as f64,
+        peak_rss() as f64 / n as f64
+    );
+    Ok(())
 }
 
 fn bench_bonds(bonds: usize, steps: u64) -> Result<(), Error> {
@@ -58,13 +122,7 @@ fn bench_bonds(bonds: usize, steps: u64) -> Result<(), Error> {
     output: (snapshot_every: 0),
 )"#
     );
-    let dir = std::env::temp_dir().join(format!("arachis-bench-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-    let path = dir.join("bonded_block.ron");
-    std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
-    let (sc, doc) = Scenario::load(&path, &[] as &[Override])?;
-    let mut sim = sc.prepare(&doc)?.sim;
-    let _ = std::fs::remove_dir_all(&dir);
+    let mut sim = prepare(&text)?;
     sim.run_steps(10);
     let start = Instant::now();
     sim.run_steps(steps);

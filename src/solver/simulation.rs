@@ -395,11 +395,9 @@ fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) -> f64 {
                     *w += *t * (h / inertia[i]);
                 }
             }
-            let finite = position[i]
-                .iter()
-                .chain(v.iter())
-                .chain(w.iter())
-                .all(|c| c.is_finite());
+            // NaN and infinities propagate through the sum (finite values near f64::MAX,
+            // which could overflow it, are far beyond any guard anyway).
+            let finite = (position[i].sum() + v.sum() + w.sum()).is_finite();
             if finite {
                 v.norm_squared()
             } else {
