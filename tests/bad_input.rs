@@ -159,3 +159,21 @@ fn override_changes_the_run() {
     );
     assert_eq!(code, 0, "{stderr}");
 }
+
+#[test]
+fn the_peanut_material_file_loads() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("materials/peanut.ron");
+    let (set, _) = arachis::scenario::MaterialSet::load(&path, &[]).expect("valid material file");
+    let (shell, kernel, steel) = (
+        set.index("shell").unwrap(),
+        set.index("kernel").unwrap(),
+        set.index("steel").unwrap(),
+    );
+    for (a, b) in [(shell, steel), (kernel, steel), (shell, shell), (shell, kernel), (kernel, kernel)] {
+        assert!(set.has_pair(a, b));
+    }
+    let table = set.table();
+    assert!(table.bond(shell as usize, shell as usize).is_some());
+    assert!(table.bond(kernel as usize, kernel as usize).is_some());
+    assert!(table.bond(shell as usize, kernel as usize).is_none(), "no shell–kernel bonds");
+}

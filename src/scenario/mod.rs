@@ -1,6 +1,7 @@
 //! Scenario files (RON): materials, interactions, particle sets, walls, gravity, step,
 //! duration and outputs; loading, validation with located errors, and building a simulation.
 
+pub mod material_set;
 pub mod particle_sets;
 pub mod region;
 pub mod size;
@@ -21,6 +22,7 @@ use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+pub use material_set::MaterialSet;
 pub use particle_sets::{ParticleSet, SphereSpec};
 pub use region::Region;
 pub use size::SizeDistribution;
@@ -134,45 +136,11 @@ impl Scenario {
 
     /// Checks every value; errors name the field and its line.
     pub fn validate(&self, doc: &Document) -> Result<(), InputError> {
-        if self.materials.is_empty() {
-            return Err(doc.error("materials", "at least one material is needed"));
-        }
-        for (k, m) in self.materials.iter().enumerate() {
-            m.validate()
-                .map_err(|(f, msg)| doc.error(&format!("materials.{k}.{f}"), msg))?;
-            if self.materials[..k].iter().any(|o| o.name == m.name) {
-                return Err(doc.error(
-                    &format!("materials.{k}.name"),
-                    format!("material '{}' is defined twice", m.name),
-                ));
-            }
-        }
-        let known = |k: usize, slot: usize, name: &str| -> Result<u16, InputError> {
-            self.material_index(name).ok_or_else(|| {
-                doc.error(
-                    &format!("interactions.{k}.materials.{slot}"),
-                    format!("unknown material '{name}'"),
-                )
-            })
+        let set = MaterialSet {
+            materials: self.materials.clone(),
+            interactions: self.interactions.clone(),
         };
-        let mut seen = Vec::new();
-        for (k, it) in self.interactions.iter().enumerate() {
-            let a = known(k, 0, &it.materials.0)?;
-            let b = known(k, 1, &it.materials.1)?;
-            it.validate()
-                .map_err(|(f, msg)| doc.error(&format!("interactions.{k}.{f}"), msg))?;
-            let key = (a.min(b), a.max(b));
-            if seen.contains(&key) {
-                return Err(doc.error(
-                    &format!("interactions.{k}.materials"),
-                    format!(
-                        "interaction between '{}' and '{}' is defined twice",
-                        it.materials.0, it.materials.1
-                    ),
-                ));
-            }
-            seen.push(key);
-        }
+        let seen = set.validate(doc, "")?;
         let mut particle_materials = Vec::new();
         for (k, set) in self.particles.iter().enumerate() {
             let m = self.material_index(set.material()).ok_or_else(|| {
@@ -326,20 +294,11 @@ impl Scenario {
 
     /// The interaction table over this scenario's materials.
     pub fn table(&self) -> InteractionTable {
-        let resolved: Vec<((usize, usize), &Interaction)> = self
-            .interactions
-            .iter()
-            .map(|it| {
-                (
-                    (
-                        self.material_index(&it.materials.0).unwrap() as usize,
-                        self.material_index(&it.materials.1).unwrap() as usize,
-                    ),
-                    it,
-                )
-            })
-            .collect();
-        InteractionTable::new(&self.materials, &resolved)
+        MaterialSet {
+            materials: self.materials.clone(),
+            interactions: self.interactions.clone(),
+        }
+        .table()
     }
 
     /// The particles of every set; each bonded set is a cluster of its own.

@@ -1,0 +1,113 @@
+//! A set of materials with their interactions: the part of a scenario that a material file
+//! (`materials/peanut.ron`) also holds, validated the same way.
+
+use crate::error::InputError;
+use crate::io::document::{self, Document, Override};
+use crate::model::{Interaction, InteractionTable, Material};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Materials and the interactions between them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSet {
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// Interactions per unordered material pair.
+    pub interactions: Vec<Interaction>,
+}
+
+impl MaterialSet {
+    /// Loads a material file, with overrides.
+    pub fn load(path: &Path, overrides: &[Override]) -> Result<(Self, Document), InputError> {
+        let (set, doc): (MaterialSet, Document) = document::load(path, overrides, &[])?;
+        set.validate(&doc, "")?;
+        Ok((set, doc))
+    }
+
+    /// Index of the material called `name`.
+    pub fn index(&self, name: &str) -> Option<u16> {
+        self.materials
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| i as u16)
+    }
+
+    /// Checks every value; `prefix` is the dotted path of the set within its document
+    /// (empty for a material file, where the fields sit at the top).
+    pub fn validate(&self, doc: &Document, prefix: &str) -> Result<Vec<(u16, u16)>, InputError> {
+        let at = |p: String| {
+            if prefix.is_empty() {
+                p
+            } else {
+                format!("{prefix}.{p}")
+            }
+        };
+        if self.materials.is_empty() {
+            return Err(doc.error(&at("materials".into()), "at least one material is needed"));
+        }
+        for (k, m) in self.materials.iter().enumerate() {
+            m.validate()
+                .map_err(|(f, msg)| doc.error(&at(format!("materials.{k}.{f}")), msg))?;
+            if self.materials[..k].iter().any(|o| o.name == m.name) {
+                return Err(doc.error(
+                    &at(format!("materials.{k}.name")),
+                    format!("material '{}' is defined twice", m.name),
+                ));
+            }
+        }
+        let known = |k: usize, slot: usize, name: &str| -> Result<u16, InputError> {
+            self.index(name).ok_or_else(|| {
+                doc.error(
+                    &at(format!("interactions.{k}.materials.{slot}")),
+                    format!("unknown material '{name}'"),
+                )
+            })
+        };
+        let mut seen = Vec::new();
+        for (k, it) in self.interactions.iter().enumerate() {
+            let a = known(k, 0, &it.materials.0)?;
+            let b = known(k, 1, &it.materials.1)?;
+            it.validate()
+                .map_err(|(f, msg)| doc.error(&at(format!("interactions.{k}.{f}")), msg))?;
+            let key = (a.min(b), a.max(b));
+            if seen.contains(&key) {
+                return Err(doc.error(
+                    &at(format!("interactions.{k}.materials")),
+                    format!(
+                        "interaction between '{}' and '{}' is defined twice",
+                        it.materials.0, it.materials.1
+                    ),
+                ));
+            }
+            seen.push(key);
+        }
+        Ok(seen)
+    }
+
+    /// Whether an interaction is defined between materials `a` and `b`.
+    pub fn has_pair(&self, a: u16, b: u16) -> bool {
+        self.interactions.iter().any(|it| {
+            let (x, y) = (self.index(&it.materials.0), self.index(&it.materials.1));
+            (x, y) == (Some(a), Some(b)) || (x, y) == (Some(b), Some(a))
+        })
+    }
+
+    /// The interaction table (call after [`MaterialSet::validate`]).
+    pub fn table(&self) -> InteractionTable {
+        let resolved: Vec<((usize, usize), &Interaction)> = self
+            .interactions
+            .iter()
+            .map(|it| {
+                (
+                    (
+                        self.index(&it.materials.0).unwrap() as usize,
+                        self.index(&it.materials.1).unwrap() as usize,
+                    ),
+                    it,
+                )
+            })
+            .collect();
+        InteractionTable::new(&self.materials, &resolved)
+    }
+}
