@@ -2,9 +2,10 @@
 //! sampled every step; running work; mean and RMS over a time window.
 
 use crate::Vec3;
+use serde::{Deserialize, Serialize};
 
 /// One step's reading of a part.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PartSample {
     /// Force of the particles on the part, N.
     pub force: Vec3,
@@ -54,7 +55,7 @@ impl PartSample {
 }
 
 /// Running sums of one part's samples inside the window.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct WindowStats {
     /// Steps counted.
     pub steps: u64,
@@ -88,7 +89,7 @@ impl WindowStats {
 }
 
 /// Everything metered on one part.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PartMeter {
     /// The last step's sample.
     pub last: PartSample,

@@ -23,6 +23,7 @@ use crate::boundary::{Body, BodyLoad, Surface};
 use crate::geometry::{MeshSurface, Side, TriangleMesh};
 use crate::Vec3;
 use rapier3d_f64::prelude::{ImpulseJointHandle, RigidBodyHandle};
+use serde::{Deserialize, Serialize};
 use world::{BodyState, MotorSpec, World};
 
 pub use drive::Drive;
@@ -46,6 +47,7 @@ pub struct PartInput {
     pub drive: Drive,
 }
 
+#[derive(Serialize, Deserialize)]
 struct Part {
     name: String,
     drive: Drive,
@@ -59,6 +61,7 @@ struct Part {
 }
 
 /// A machine: its parts, their rapier bodies and their meters.
+#[derive(Serialize, Deserialize)]
 pub struct Machine {
     world: World,
     parts: Vec<Part>,

@@ -10,6 +10,18 @@ use crate::io::series::SeriesWriter;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+fn header(machine: &Machine) -> Vec<String> {
+    let mut header = vec!["time".to_string()];
+    for name in machine.part_names() {
+        for c in COLUMNS {
+            header.push(format!("{name}_{c}"));
+        }
+        header.push(format!("{name}_work"));
+        header.push(format!("{name}_motor_work"));
+    }
+    header
+}
+
 /// Writes `parts.csv` row by row.
 pub struct PartsWriter {
     series: SeriesWriter,
@@ -19,16 +31,15 @@ impl PartsWriter {
     /// Creates `dir/parts.csv` with a header naming each part's columns
     /// (`drum_fx … drum_motor_torque, drum_work, drum_motor_work`).
     pub fn create(dir: &Path, machine: &Machine) -> Result<Self> {
-        let mut header = vec!["time".to_string()];
-        for name in machine.part_names() {
-            for c in COLUMNS {
-                header.push(format!("{name}_{c}"));
-            }
-            header.push(format!("{name}_work"));
-            header.push(format!("{name}_motor_work"));
-        }
         Ok(PartsWriter {
-            series: SeriesWriter::create(&dir.join("parts.csv"), &header)?,
+            series: SeriesWriter::create(&dir.join("parts.csv"), &header(machine))?,
+        })
+    }
+
+    /// Reopens `dir/parts.csv` of a resumed run, cut back to its first `rows` rows.
+    pub fn reopen(dir: &Path, machine: &Machine, rows: u64) -> Result<Self> {
+        Ok(PartsWriter {
+            series: SeriesWriter::reopen(&dir.join("parts.csv"), &header(machine), rows)?,
         })
     }
 

@@ -8,6 +8,7 @@
 
 use crate::Vec3;
 use nalgebra::{Quaternion, UnitQuaternion};
+use serde::{Deserialize, Serialize};
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::{
     ImpulseJointHandle, JointAxis, MassProperties, MotorModel, PhysicsWorld,
@@ -70,7 +71,8 @@ fn n_rot(q: &Rotation) -> UnitQuaternion<f64> {
     UnitQuaternion::new_normalize(Quaternion::new(q.w, q.x, q.y, q.z))
 }
 
-/// The rapier world of a machine.
+/// The rapier world of a machine (serialisable with the simulation's checkpoints).
+#[derive(Serialize, Deserialize)]
 pub struct World {
     physics: PhysicsWorld,
     ground: RigidBodyHandle,

@@ -2,15 +2,20 @@
 //! duration and outputs; loading, validation with located errors, and building a simulation.
 
 pub mod machine;
+pub mod material_set;
 pub mod particle_sets;
 pub mod region;
 pub mod size;
 
+use crate::bonds::limits::{bond_limit, DEFAULT_BOND_FRACTION};
+use crate::bonds::{create_bonds, BondCreation};
 use crate::boundary::{Body, Surface};
+use crate::checkpoint::CheckpointSpec;
 use crate::error::InputError;
 use crate::io::document::{self, Document, Override};
 use crate::model::{Interaction, InteractionTable, Material};
-use crate::particles::{Particles, Sphere};
+use crate::particles::{Particles, Sphere, NO_CLUSTER};
+use crate::run::GuardSpec;
 use crate::solver::timestep::{rayleigh_limit, tightest, StepLimit, DEFAULT_RAYLEIGH_FRACTION};
 use crate::solver::Simulation;
 use crate::walls::Wall;
@@ -18,6 +23,7 @@ use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+pub use material_set::MaterialSet;
 pub use particle_sets::{ParticleSet, SphereSpec};
 pub use region::Region;
 pub use size::SizeDistribution;
@@ -57,6 +63,12 @@ pub struct Scenario {
     /// Fraction of the Rayleigh limit used when `step` is absent.
     #[serde(default = "default_fraction")]
     pub step_fraction: f64,
+    /// Fraction of the bond limit used when `step` is absent.
+    #[serde(default = "default_bond_fraction")]
+    pub bond_step_fraction: f64,
+    /// When and how the bonded sets are bonded.
+    #[serde(default)]
+    pub bonds: BondCreation,
     /// Simulated time, s.
     pub duration: f64,
     /// Verlet skin, m (default 0.4 × smallest radius).
@@ -71,6 +83,12 @@ pub struct Scenario {
     /// Outputs.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Checkpoints.
+    #[serde(default)]
+    pub checkpoint: CheckpointSpec,
+    /// Runaway guards.
+    #[serde(default)]
+    pub guards: GuardSpec,
     /// Machine file (RON, relative to this file) whose parts join the walls; `--set
     /// machine.…` overrides reach it.
     #[serde(default)]
@@ -88,6 +106,10 @@ fn default_fraction() -> f64 {
     DEFAULT_RAYLEIGH_FRACTION
 }
 
+fn default_bond_fraction() -> f64 {
+    DEFAULT_BOND_FRACTION
+}
+
 /// A scenario ready to run: the simulation and how long and what to write.
 pub struct Prepared {
     /// The simulation at t = 0.
@@ -98,6 +120,12 @@ pub struct Prepared {
     pub output: OutputSpec,
     /// The limit the step was checked against.
     pub limit: Option<StepLimit>,
+    /// Label of the run (the scenario file's stem).
+    pub label: String,
+    /// Checkpoint settings.
+    pub checkpoint: CheckpointSpec,
+    /// Guard settings.
+    pub guards: GuardSpec,
 }
 
 impl Scenario {
@@ -118,45 +146,11 @@ impl Scenario {
 
     /// Checks every value; errors name the field and its line.
     pub fn validate(&self, doc: &Document) -> Result<(), InputError> {
-        if self.materials.is_empty() {
-            return Err(doc.error("materials", "at least one material is needed"));
-        }
-        for (k, m) in self.materials.iter().enumerate() {
-            m.validate()
-                .map_err(|(f, msg)| doc.error(&format!("materials.{k}.{f}"), msg))?;
-            if self.materials[..k].iter().any(|o| o.name == m.name) {
-                return Err(doc.error(
-                    &format!("materials.{k}.name"),
-                    format!("material '{}' is defined twice", m.name),
-                ));
-            }
-        }
-        let known = |k: usize, slot: usize, name: &str| -> Result<u16, InputError> {
-            self.material_index(name).ok_or_else(|| {
-                doc.error(
-                    &format!("interactions.{k}.materials.{slot}"),
-                    format!("unknown material '{name}'"),
-                )
-            })
+        let set = MaterialSet {
+            materials: self.materials.clone(),
+            interactions: self.interactions.clone(),
         };
-        let mut seen = Vec::new();
-        for (k, it) in self.interactions.iter().enumerate() {
-            let a = known(k, 0, &it.materials.0)?;
-            let b = known(k, 1, &it.materials.1)?;
-            it.validate()
-                .map_err(|(f, msg)| doc.error(&format!("interactions.{k}.{f}"), msg))?;
-            let key = (a.min(b), a.max(b));
-            if seen.contains(&key) {
-                return Err(doc.error(
-                    &format!("interactions.{k}.materials"),
-                    format!(
-                        "interaction between '{}' and '{}' is defined twice",
-                        it.materials.0, it.materials.1
-                    ),
-                ));
-            }
-            seen.push(key);
-        }
+        let seen = set.validate(doc, "")?;
         let mut particle_materials = Vec::new();
         for (k, set) in self.particles.iter().enumerate() {
             let m = self.material_index(set.material()).ok_or_else(|| {
@@ -232,6 +226,29 @@ impl Scenario {
                 return Err(doc.error("step", format!("must be positive, got {dt}")));
             }
         }
+        if !(self.bond_step_fraction > 0.0 && self.bond_step_fraction <= 1.0) {
+            return Err(doc.error(
+                "bond_step_fraction",
+                format!("must lie in (0, 1], got {}", self.bond_step_fraction),
+            ));
+        }
+        if !(self.bonds.time.is_finite() && self.bonds.time >= 0.0) {
+            return Err(doc.error(
+                "bonds.time",
+                format!("must be zero or positive, got {}", self.bonds.time),
+            ));
+        }
+        if !(self.bonds.contact_radius_factor.is_finite()
+            && self.bonds.contact_radius_factor >= 1.0)
+        {
+            return Err(doc.error(
+                "bonds.contact_radius_factor",
+                format!(
+                    "must be at least 1, got {}",
+                    self.bonds.contact_radius_factor
+                ),
+            ));
+        }
         if !(self.step_fraction > 0.0 && self.step_fraction <= 1.0) {
             return Err(doc.error(
                 "step_fraction",
@@ -252,6 +269,26 @@ impl Scenario {
         if !self.gravity.iter().all(|g| g.is_finite()) {
             return Err(doc.error("gravity", "must be finite"));
         }
+        if let Some(m) = self.checkpoint.every_minutes {
+            if !(m.is_finite() && m > 0.0) {
+                return Err(doc.error(
+                    "checkpoint.every_minutes",
+                    format!("must be positive, got {m}"),
+                ));
+            }
+        }
+        if !(self.guards.max_speed > 0.0) {
+            return Err(doc.error(
+                "guards.max_speed",
+                format!("must be positive, got {}", self.guards.max_speed),
+            ));
+        }
+        if !(self.guards.max_overlap > 0.0) {
+            return Err(doc.error(
+                "guards.max_overlap",
+                format!("must be positive, got {}", self.guards.max_overlap),
+            ));
+        }
         for (f, v) in [
             ("output.series_every", self.output.series_every),
             ("output.snapshot_every", self.output.snapshot_every),
@@ -267,34 +304,33 @@ impl Scenario {
 
     /// The interaction table over this scenario's materials.
     pub fn table(&self) -> InteractionTable {
-        let resolved: Vec<((usize, usize), &Interaction)> = self
-            .interactions
-            .iter()
-            .map(|it| {
-                (
-                    (
-                        self.material_index(&it.materials.0).unwrap() as usize,
-                        self.material_index(&it.materials.1).unwrap() as usize,
-                    ),
-                    it,
-                )
-            })
-            .collect();
-        InteractionTable::new(&self.materials, &resolved)
+        MaterialSet {
+            materials: self.materials.clone(),
+            interactions: self.interactions.clone(),
+        }
+        .table()
     }
 
-    /// The particles of every set.
+    /// The particles of every set; each bonded set is a cluster of its own.
     pub fn particles(&self, doc: &Document) -> Result<Particles, InputError> {
         let mut p = Particles::default();
+        let mut clusters = 0u32;
         for (k, set) in self.particles.iter().enumerate() {
             let placed = set
                 .place(self.seed.wrapping_add(k as u64))
                 .map_err(|(f, msg)| doc.error(&format!("particles.{k}.{f}"), msg))?;
+            let cluster = if set.bonded() {
+                clusters += 1;
+                clusters - 1
+            } else {
+                NO_CLUSTER
+            };
             for s in placed {
                 let m = self.material_index(&s.material).unwrap();
                 let mut sphere = Sphere::new(s.position, s.radius, m);
                 sphere.velocity = s.velocity;
                 sphere.omega = s.omega;
+                sphere.cluster = cluster;
                 p.push(&sphere, self.materials[m as usize].density);
             }
         }
@@ -322,8 +358,9 @@ impl Scenario {
             .collect()
     }
 
-    /// Validates, places the particles, checks the step and builds the simulation (with its
-    /// machine, when the scenario names one).
+    /// Validates, places the particles, forms the bonds (or schedules them), checks the step
+    /// against the Rayleigh and bond limits and builds the simulation (with its machine, when
+    /// the scenario names one).
     pub fn prepare(&self, doc: &Document) -> Result<Prepared, InputError> {
         match &self.machine {
             Some(path) => machine::prepare_with_machine(self, doc, path),
@@ -334,7 +371,13 @@ impl Scenario {
     fn prepare_without_machine(&self, doc: &Document) -> Result<Prepared, InputError> {
         self.validate(doc)?;
         let particles = self.particles(doc)?;
-        let limit = tightest(rayleigh_limit(&particles, &self.materials));
+        let table = self.table();
+        // Bonds formed at t = 0 are real; later ones are predicted from the initial positions
+        // for the step check.
+        let bonds = create_bonds(&particles, &table, &self.bonds, self.seed);
+        let rayleigh = rayleigh_limit(&particles, &self.materials);
+        let bond = bond_limit(&bonds, &particles, &self.materials);
+        let limit = tightest(rayleigh.iter().chain(bond.iter()).cloned());
         let dt = match (self.step, &limit) {
             (Some(dt), Some(l)) if dt > l.step => {
                 return Err(doc.error(
@@ -346,14 +389,22 @@ impl Scenario {
                 ))
             }
             (Some(dt), _) => dt,
-            (None, Some(l)) => self.step_fraction * l.step,
+            (None, Some(_)) => {
+                let r = rayleigh
+                    .as_ref()
+                    .map_or(f64::INFINITY, |l| self.step_fraction * l.step);
+                let b = bond
+                    .as_ref()
+                    .map_or(f64::INFINITY, |l| self.bond_step_fraction * l.step);
+                r.min(b)
+            }
             (None, None) => {
                 return Err(doc.error("step", "no particles to derive a step from: give `step`"))
             }
         };
         let mut sim = Simulation::new(
             self.materials.clone(),
-            self.table(),
+            table,
             particles,
             self.bodies(),
             self.gravity,
@@ -361,11 +412,23 @@ impl Scenario {
             self.skin,
         );
         sim.damping = self.damping;
+        if self.bonds.time == 0.0 {
+            sim.bonds.extend(bonds);
+        } else {
+            sim.pending_bonds = Some((self.bonds.clone(), self.seed));
+        }
         Ok(Prepared {
             sim,
             duration: self.duration,
             output: self.output.clone(),
             limit,
+            label: doc
+                .path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            checkpoint: self.checkpoint.clone(),
+            guards: self.guards.clone(),
         })
     }
 }

@@ -8,6 +8,7 @@ use crate::neighbors::strips::SharedMut;
 use crate::neighbors::PairList;
 use crate::particles::Particles;
 use crate::Vec3;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Read-only particle state the contact law needs.
 pub struct Kinematics<'a> {
@@ -49,14 +50,16 @@ impl std::ops::Add for PairTotals {
     }
 }
 
-/// Adds every pair's contact loads to `force` and `torque`; returns the number of pairs touching.
+/// Adds every pair's contact loads to `force` and `torque`; returns the number of pairs
+/// touching and the largest overlap as a fraction of the smaller radius.
 pub fn add_pair_loads(
     pairs: &mut PairList,
     p: &mut Particles,
     table: &InteractionTable,
     dt: f64,
-) -> usize {
-    scatter::<false>(pairs, p, table, dt).contacts
+) -> (usize, f64) {
+    let (t, worst) = scatter::<false>(pairs, p, table, dt);
+    (t.contacts, worst)
 }
 
 /// [`add_pair_loads`], also summing the contacts' dissipation and stored elastic energy
@@ -66,7 +69,7 @@ pub fn add_pair_loads_tracked(
     p: &mut Particles,
     table: &InteractionTable,
     dt: f64,
-) -> PairTotals {
+) -> (PairTotals, f64) {
     scatter::<true>(pairs, p, table, dt)
 }
 
@@ -75,7 +78,10 @@ fn scatter<const TRACK: bool>(
     p: &mut Particles,
     table: &InteractionTable,
     dt: f64,
-) -> PairTotals {
+) -> (PairTotals, f64) {
+    // Largest overlap ratio: non-negative floats order like their bits, so an atomic max of
+    // the bits is exact and independent of the order the threads get there.
+    let worst = AtomicU64::new(0);
     let kin = Kinematics {
         position: &p.position,
         velocity: &p.velocity,
@@ -100,7 +106,8 @@ fn scatter<const TRACK: bool>(
             let mut no_roll = Vec3::zeros();
             let r = if has_roll { roll.get(k) } else { &mut no_roll };
             match pair_load::<TRACK>(&kin, table, i, j, shear.get(k), r, dt) {
-                Some((f, ti, tj, energy)) => {
+                Some((f, ti, tj, ratio, energy)) => {
+                    worst.fetch_max(ratio.to_bits(), Ordering::Relaxed);
                     *force.get(i) += f;
                     *force.get(j) -= f;
                     *torque.get(i) += ti;
@@ -115,18 +122,20 @@ fn scatter<const TRACK: bool>(
             }
         }
     };
-    if TRACK {
+    let totals = if TRACK {
         pairs.strips.run_fold(one)
     } else {
         PairTotals {
             contacts: pairs.strips.run(|k| one(k).contacts),
             ..Default::default()
         }
-    }
+    };
+    (totals, f64::from_bits(worst.into_inner()))
 }
 
-/// Contact of pair (i, j): force on i, torque on i, torque on j. Resets the history and
-/// returns `None` when the spheres do not touch.
+/// Contact of pair (i, j): force on i, torque on i, torque on j, overlap / min radius and
+/// (with `TRACK`) the contact's energy. Resets the history and returns `None` when the
+/// spheres do not touch.
 #[inline]
 fn pair_load<const TRACK: bool>(
     p: &Kinematics,
@@ -136,7 +145,7 @@ fn pair_load<const TRACK: bool>(
     shear: &mut Vec3,
     roll: &mut Vec3,
     dt: f64,
-) -> Option<(Vec3, Vec3, Vec3, ContactEnergy)> {
+) -> Option<(Vec3, Vec3, Vec3, f64, ContactEnergy)> {
     let d = p.position[i] - p.position[j];
     let (ri, rj) = (p.radius[i], p.radius[j]);
     let r_sum = ri + rj;
@@ -154,8 +163,8 @@ fn pair_load<const TRACK: bool>(
     let arm_j = rj - 0.5 * overlap;
     let lever_i = n * (-arm_i);
     let lever_j = n * arm_j;
-    let v_rel = (p.velocity[i] + p.omega[i].cross(&lever_i))
-        - (p.velocity[j] + p.omega[j].cross(&lever_j));
+    let v_rel =
+        (p.velocity[i] + p.omega[i].cross(&lever_i)) - (p.velocity[j] + p.omega[j].cross(&lever_j));
     let (mi, mj) = (p.mass[i], p.mass[j]);
     let state = ContactState {
         overlap,
@@ -186,13 +195,18 @@ fn pair_load<const TRACK: bool>(
             mass_i: mi,
             mass_j: mj,
         };
-        let (tri, trj) =
-            rolling_torque(coeffs.rolling, coeffs.rolling_friction, &roll_state, roll, dt);
+        let (tri, trj) = rolling_torque(
+            coeffs.rolling,
+            coeffs.rolling_friction,
+            &roll_state,
+            roll,
+            dt,
+        );
         if TRACK {
             energy.dissipated -= (tri.dot(&p.omega[i]) + trj.dot(&p.omega[j])) * dt;
         }
         ti += tri;
         tj += trj;
     }
-    Some((cf.force, ti, tj, energy))
+    Some((cf.force, ti, tj, overlap / ri.min(rj), energy))
 }

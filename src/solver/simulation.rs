@@ -1,20 +1,23 @@
 //! The simulation state and its time step.
 
 use super::pair_forces::{add_pair_loads, add_pair_loads_tracked};
+use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
 use crate::boundary::contacts::BoundaryPass;
 use crate::boundary::{Body, BodyLoad, BoundaryContacts};
 use crate::machine::Machine;
+use crate::model::hertz_mindlin::hertz_normal_energy;
 use crate::model::{InteractionTable, Material};
 use crate::neighbors::PairList;
 use crate::particles::Particles;
 use crate::Vec3;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Default Verlet skin as a fraction of the smallest radius.
 pub const DEFAULT_SKIN_FRACTION: f64 = 0.4;
 
 /// A constant external force and torque on one particle (test loads, probes).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PointLoad {
     /// Particle index.
     pub particle: usize,
@@ -24,7 +27,18 @@ pub struct PointLoad {
     pub torque: Vec3,
 }
 
-/// Everything that evolves in time, and the settings of the integration.
+/// What the guards read after each step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Health {
+    /// Largest squared particle speed, m²/s²; NaN when a position or velocity is not finite.
+    pub max_speed2: f64,
+    /// Largest pair overlap as a fraction of the smaller radius.
+    pub max_overlap: f64,
+}
+
+/// Everything that evolves in time, and the settings of the integration. Serialisable whole
+/// (checkpoints); call [`Simulation::restore_schedules`] after deserialising.
+#[derive(Serialize, Deserialize)]
 pub struct Simulation {
     /// Materials, by index.
     pub materials: Vec<Material>,
@@ -49,18 +63,27 @@ pub struct Simulation {
     pub loads: Vec<PointLoad>,
     /// Verlet skin, m.
     pub skin: f64,
+    /// Bonds between particles.
+    pub bonds: Bonds,
+    /// Bonds still to be created (at their time, with the scatter seed).
+    pub pending_bonds: Option<(BondCreation, u64)>,
     /// The machine whose parts are bodies from `machine.first_body()` on (see
     /// [`Simulation::attach_machine`]).
+    #[serde(default)]
     pub machine: Option<Machine>,
     /// Sum the contacts' dissipation and stored elastic energy at every force evaluation
-    /// (off by default; costs a few per cent).
+    /// (off by default; costs a few per cent). Bonds are not counted.
+    #[serde(default)]
     pub track_energy: bool,
+    #[serde(default)]
     dissipated: f64,
+    #[serde(default)]
     elastic: f64,
     pairs: PairList,
     boundary: BoundaryContacts,
     body_loads: Vec<BodyLoad>,
     contacts: usize,
+    health: Health,
     forces_valid: bool,
     rebuilds: u64,
 }
@@ -100,6 +123,8 @@ impl Simulation {
             damping: 0.0,
             loads: Vec::new(),
             skin,
+            bonds: Bonds::default(),
+            pending_bonds: None,
             machine: None,
             track_energy: false,
             dissipated: 0.0,
@@ -108,6 +133,7 @@ impl Simulation {
             boundary: BoundaryContacts::default(),
             body_loads: vec![BodyLoad::default(); nb],
             contacts: 0,
+            health: Health::default(),
             forces_valid: false,
             rebuilds: 0,
         }
@@ -115,6 +141,14 @@ impl Simulation {
 
     /// Advances one step of `dt`.
     pub fn step(&mut self) {
+        if self
+            .pending_bonds
+            .as_ref()
+            .is_some_and(|(how, _)| self.time >= how.time)
+        {
+            let (how, seed) = self.pending_bonds.take().unwrap();
+            self.create_bonds(&how, seed);
+        }
         if !self.forces_valid {
             self.update_neighbors(true);
             self.compute_forces(false);
@@ -131,6 +165,16 @@ impl Simulation {
         self.compute_forces(true);
     }
 
+    /// Bonds the clustered particles now (see [`crate::bonds::create_bonds`]); returns how
+    /// many bonds formed.
+    pub fn create_bonds(&mut self, how: &BondCreation, seed: u64) -> usize {
+        let new = create_bonds(&self.particles, &self.table, how, seed);
+        let n = new.len();
+        self.bonds.extend(new);
+        self.forces_valid = false;
+        n
+    }
+
     /// Advances `n` steps.
     pub fn run_steps(&mut self, n: u64) {
         for _ in 0..n {
@@ -143,6 +187,13 @@ impl Simulation {
     pub fn step_forces_only(&mut self) {
         self.update_neighbors(true);
         self.compute_forces(false);
+    }
+
+    /// Rebuilds the parallel schedules, which checkpoints do not store (they follow from the
+    /// stored pair list and strip labels, so a restored run takes the same steps bit for bit).
+    pub fn restore_schedules(&mut self) {
+        self.pairs.restore_schedule();
+        self.bonds.schedule(&self.pairs.labels);
     }
 
     /// Marks the forces stale (after positions or velocities were edited from outside).
@@ -197,6 +248,62 @@ impl Simulation {
         self.boundary.len()
     }
 
+    /// Elastic energy stored in the Hertz normal overlaps of all contacts (pairs and
+    /// boundaries), J. A diagnostic for energy balances; tangential springs are not included.
+    pub fn contact_energy(&self) -> f64 {
+        let p = &self.particles;
+        let pairs: f64 = (0..self.pairs.len())
+            .map(|k| {
+                let (i, j) = (self.pairs.owner[k] as usize, self.pairs.partner[k] as usize);
+                let d = (p.position[i] - p.position[j]).norm();
+                let overlap = p.radius[i] + p.radius[j] - d;
+                if overlap <= 0.0 {
+                    return 0.0;
+                }
+                let c = self
+                    .table
+                    .pair(p.material[i] as usize, p.material[j] as usize);
+                let r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+                hertz_normal_energy(c.e_star, r_eff, overlap)
+            })
+            .sum();
+        let mut walls = 0.0;
+        for i in 0..p.len() {
+            for b in &self.bodies {
+                let c = self.table.pair(p.material[i] as usize, b.material as usize);
+                b.surface
+                    .for_each_contact(&p.position[i], p.radius[i], |sc| {
+                        walls += hertz_normal_energy(c.e_star, p.radius[i], sc.overlap);
+                    });
+            }
+        }
+        pairs + walls
+    }
+
+    /// Speeds and overlaps of the last step, for the runaway guards.
+    pub fn health(&self) -> Health {
+        self.health
+    }
+
+    /// Pairs in contact involving particle `i`: (partner index, overlap in m).
+    pub fn contacts_of(&self, i: usize) -> Vec<(usize, f64)> {
+        let p = &self.particles;
+        (0..self.pairs.len())
+            .filter_map(|k| {
+                let (a, b) = (self.pairs.owner[k] as usize, self.pairs.partner[k] as usize);
+                let other = if a == i {
+                    b
+                } else if b == i {
+                    a
+                } else {
+                    return None;
+                };
+                let overlap = p.radius[a] + p.radius[b] - (p.position[a] - p.position[b]).norm();
+                (overlap > 0.0).then_some((other, overlap))
+            })
+            .collect()
+    }
+
     /// Number of neighbour-list rebuilds so far.
     pub fn rebuilds(&self) -> u64 {
         self.rebuilds
@@ -214,6 +321,7 @@ impl Simulation {
         n * (5 * 24 + 3 * 8 + 2 + 4 + 1 + 1 + 2 + 4)
             + self.pairs.memory_bytes()
             + self.boundary.memory_bytes()
+            + self.bonds.memory_bytes()
     }
 
     /// First half kick and drift, fused; returns whether some particle moved more than half
@@ -245,6 +353,7 @@ impl Simulation {
                 keep_roll,
                 |_, _| true,
             );
+            self.bonds.schedule(&self.pairs.labels);
             self.rebuilds += 1;
         }
     }
@@ -270,20 +379,31 @@ impl Simulation {
         }
         self.particles.force = force;
         self.particles.torque = torque;
-        self.contacts = if self.track_energy {
-            let t = add_pair_loads_tracked(&mut self.pairs, &mut self.particles, &self.table, self.dt);
-            self.dissipated += t.dissipated + self.body_loads.iter().map(|l| l.dissipated).sum::<f64>();
-            self.elastic = t.elastic + self.body_loads.iter().map(|l| l.elastic).sum::<f64>();
-            t.contacts
+        let (contacts, overlap) = if self.track_energy {
+            let (t, overlap) =
+                add_pair_loads_tracked(&mut self.pairs, &mut self.particles, &self.table, self.dt);
+            let walls = self
+                .body_loads
+                .iter()
+                .fold((0.0, 0.0), |(d, e), l| (d + l.dissipated, e + l.elastic));
+            self.dissipated += t.dissipated + walls.0;
+            self.elastic = t.elastic + walls.1;
+            (t.contacts, overlap)
         } else {
             add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt)
         };
+        self.contacts = contacts;
+        self.health.max_overlap = overlap;
+        if self.bonds.strips.len() != self.bonds.len() {
+            self.bonds.schedule(&self.pairs.labels);
+        }
+        add_bond_loads(&mut self.bonds, &mut self.particles, self.dt, self.time);
         let body = BodyForces {
             gravity: self.gravity,
             damping: self.damping,
             half_step: if kick { 0.5 * self.dt } else { 0.0 },
         };
-        finish_forces_and_kick(&mut self.particles, &body);
+        self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
         self.forces_valid = true;
     }
 }
@@ -315,8 +435,9 @@ fn kick_drift_all(p: &mut Particles, h: f64, dt: f64, anchor: Option<&[Vec3]>) -
 
 /// Adds gravity and damping to each particle's force and torque, then kicks the velocities
 /// by `body.half_step`.
-fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) {
-    let (mass, inertia, fixity) = (&p.mass, &p.inertia, &p.fixity);
+/// Returns the largest squared speed, or NaN when some velocity or position is not finite.
+fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) -> f64 {
+    let (mass, inertia, fixity, position) = (&p.mass, &p.inertia, &p.fixity, &p.position);
     let (g, c, h) = (body.gravity, body.damping, body.half_step);
     p.force
         .par_iter_mut()
@@ -325,7 +446,7 @@ fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) {
         .zip(p.omega.par_iter_mut())
         .enumerate()
         .with_min_len(2048)
-        .for_each(|(i, (((f, t), v), w))| {
+        .map(|(i, (((f, t), v), w))| {
             let m = mass[i];
             *f += g * m;
             if c != 0.0 {
@@ -340,7 +461,25 @@ fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) {
                     *w += *t * (h / inertia[i]);
                 }
             }
-        });
+            // NaN and infinities propagate through the sum (finite values near f64::MAX,
+            // which could overflow it, are far beyond any guard anyway).
+            let finite = (position[i].sum() + v.sum() + w.sum()).is_finite();
+            if finite {
+                v.norm_squared()
+            } else {
+                f64::NAN
+            }
+        })
+        .reduce(
+            || 0.0,
+            |a, b| {
+                if a.is_nan() || b.is_nan() {
+                    f64::NAN
+                } else {
+                    a.max(b)
+                }
+            },
+        )
 }
 
 /// Loads that act on every particle's body: gravity and background damping.
