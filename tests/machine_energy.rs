@@ -41,8 +41,7 @@ fn budget(sim: &Simulation, inertia: f64) -> Budget {
     }
 }
 
-#[test]
-fn motor_work_equals_dissipation_plus_particle_energy_change_over_a_revolution() {
+fn drum_run(torque_limit: Option<f64>, curve: Option<Vec<(f64, f64)>>) {
     // Tolerance: |W_motor − (D + ΔE_particles + ΔE_rotor)| < 5 % of W_motor, over the
     // revolution that follows 0.15 s of spin-up and settling. The dissipated energy must also
     // be most of the motor's work (the balance is not met by a trivial zero).
@@ -71,8 +70,8 @@ fn motor_work_equals_dissipation_plus_particle_energy_change_over_a_revolution()
         centre: Vec3::zeros(),
         inertia,
         mass: 1.0,
-        torque_limit: Some(0.5),
-        curve: None,
+        torque_limit,
+        curve: curve.clone(),
         initial_rpm: 0.0,
     };
     let it = interaction(0.5, 0.5);
@@ -85,11 +84,15 @@ fn motor_work_equals_dissipation_plus_particle_energy_change_over_a_revolution()
         dt,
     );
     sim.track_energy = true;
-    let settle = (0.15 / dt).round() as usize;
-    let revolution = (1.0 / dt).round() as usize; // 60 rpm
-    sim.run_steps(settle as u64);
+    let settle = (0.15 / dt).round() as u64;
+    sim.run_steps(settle);
     let b0 = budget(&sim, inertia);
-    sim.run_steps(revolution as u64);
+    // One full revolution of the drum, however fast the load lets it turn.
+    let mut turned = 0.0;
+    while turned < 2.0 * std::f64::consts::PI {
+        sim.step();
+        turned += sim.machine.as_ref().unwrap().state(0).omega.y * dt;
+    }
     let b1 = budget(&sim, inertia);
     let w = b1.motor - b0.motor;
     let d = b1.dissipated - b0.dissipated;
@@ -103,10 +106,28 @@ fn motor_work_equals_dissipation_plus_particle_energy_change_over_a_revolution()
         100.0 * (w - d - de - dr) / w
     );
     assert!(spheres.len() > 100);
-    assert!((speed / rpm_to_rad(60.0) - 1.0).abs() < 0.02, "speed {speed}");
+    if curve.is_none() {
+        assert!((speed / rpm_to_rad(60.0) - 1.0).abs() < 0.02, "speed {speed}");
+    } else {
+        // The curve's torque cannot hold 60 rpm against the load: the drum runs slower.
+        assert!(speed < 0.97 * rpm_to_rad(60.0), "speed {speed}");
+    }
     assert!(w > 0.0 && d > 0.5 * w, "motor {w}, dissipated {d}");
     assert!(
         (w - (d + de + dr)).abs() < 0.05 * w,
         "motor work {w} vs dissipated {d} + particles {de} + rotor {dr}"
     );
+}
+
+#[test]
+fn motor_work_equals_dissipation_plus_particle_energy_change_over_a_revolution() {
+    // The motor holds 60 rpm (its 0.5 N·m limit is far above the load).
+    drum_run(Some(0.5), None);
+}
+
+#[test]
+fn energy_balance_holds_when_the_load_slows_a_torque_speed_curve_motor() {
+    // A motor whose torque falls linearly from 0.05 N·m at stall to 0 at 60 rpm: the drum
+    // turns where the curve meets the load, below 60 rpm, and its speed follows the load.
+    drum_run(None, Some(vec![(0.0, 0.05), (60.0, 0.0)]));
 }

@@ -79,7 +79,7 @@ const SCENARIO: &str = r#"Scenario(
     ],
     machine: "machine.ron",
     step: 1e-5,
-    duration: 0.01,
+    duration: 0.03,
 )"#;
 
 fn machine(mesh: &str) -> String {
@@ -95,14 +95,14 @@ fn machine(mesh: &str) -> String {
     )
 }
 
-/// Final positions, velocities and the drum's load after 1000 steps, as bits.
+/// Final positions, velocities and the drum's load after 3000 steps, as bits.
 fn run(dir: &Path, mesh: &str) -> (Vec<[u64; 6]>, [u64; 6]) {
     std::fs::write(dir.join("scenario.ron"), SCENARIO).unwrap();
     std::fs::write(dir.join("machine.ron"), machine(mesh)).unwrap();
     let (s, doc) = Scenario::load(&dir.join("scenario.ron"), &[] as &[Override]).unwrap();
     let mut prep = s.prepare(&doc).unwrap();
     assert!(prep.sim.particles.len() > 100);
-    prep.sim.run_steps(1000);
+    prep.sim.run_steps(3000);
     let bits = |a: &Vec3, b: &Vec3| [a.x, a.y, a.z, b.x, b.y, b.z].map(f64::to_bits);
     let p = &prep.sim.particles;
     let l = prep.sim.body_loads()[0];

@@ -6,7 +6,7 @@
 //! nothing once the buffers have grown, and the per-body sums are thread-count independent.
 
 use super::{Body, BodyLoad, SurfaceContact};
-use crate::model::hertz_mindlin::{contact_energy, hertz_mindlin, ContactState};
+use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::particles::Particles;
@@ -73,7 +73,8 @@ pub struct BoundaryPass<'a> {
     pub table: &'a InteractionTable,
     /// Time step, s.
     pub dt: f64,
-    /// Sum each body's contact dissipation and elastic energy into its load.
+    /// Energy tracking: add each contact's non-conservative force and torque to the
+    /// particle's sums, and its elastic energy and wall power to the body's load.
     pub track_energy: bool,
 }
 
@@ -108,6 +109,22 @@ impl BoundaryContacts {
         force: &mut [Vec3],
         torque: &mut [Vec3],
     ) -> Vec<BodyLoad> {
+        self.evaluate_tracked(pass, force, torque, &mut [], &mut [])
+    }
+
+    /// [`BoundaryContacts::evaluate`]; with `pass.track_energy`, also adds each contact's
+    /// non-conservative force and torque to `nc_force` and `nc_torque` (one per particle).
+    pub fn evaluate_tracked(
+        &mut self,
+        pass: &BoundaryPass,
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+        nc_force: &mut [Vec3],
+        nc_torque: &mut [Vec3],
+    ) -> Vec<BodyLoad> {
+        let track = pass.track_energy && nc_force.len() == force.len();
+        let nc_force = crate::neighbors::strips::SharedMut::new(nc_force);
+        let nc_torque = crate::neighbors::strips::SharedMut::new(nc_torque);
         let nb = pass.bodies.len();
         let n_chunks = force.len().div_ceil(CHUNK);
         let mut next = std::mem::take(&mut self.spare);
@@ -142,9 +159,16 @@ impl BoundaryContacts {
                                 shear,
                                 roll,
                             };
-                            let (fi, ti, load) = contact_force(pass, i, body, &sc, &mut contact);
+                            let (fi, ti, load, nc) = contact_force(pass, i, body, &sc, &mut contact);
                             *f += fi;
                             *t += ti;
+                            if track {
+                                // SAFETY: chunks own disjoint particle ranges; i is in this one.
+                                unsafe {
+                                    *nc_force.get(i) += nc.0;
+                                    *nc_torque.get(i) += nc.1;
+                                }
+                            }
                             new.loads[b].add(&load);
                             new.list.push(contact);
                         });
@@ -198,13 +222,18 @@ fn contact_force(
     body: &Body,
     sc: &SurfaceContact,
     contact: &mut BoundaryContact,
-) -> (Vec3, Vec3, BodyLoad) {
+) -> (Vec3, Vec3, BodyLoad, (Vec3, Vec3)) {
     let p = pass.particles;
     let coeffs = pass
         .table
         .pair(p.material[i] as usize, body.material as usize);
     if !coeffs.defined {
-        return (Vec3::zeros(), Vec3::zeros(), BodyLoad::default());
+        return (
+            Vec3::zeros(),
+            Vec3::zeros(),
+            BodyLoad::default(),
+            (Vec3::zeros(), Vec3::zeros()),
+        );
     }
     let x = p.position[i];
     let lever = sc.point - x;
@@ -244,10 +273,13 @@ fn contact_force(
         contacts: 1,
         ..Default::default()
     };
+    let mut nc = (Vec3::zeros(), Vec3::zeros());
     if pass.track_energy {
-        let e = contact_energy(&cf, &state, &contact.shear, pass.dt);
-        load.dissipated = e.dissipated - t_roll.dot(&roll_state.omega_rel) * pass.dt;
-        load.elastic = e.elastic;
+        let f = cf.non_conservative(&sc.normal);
+        nc = (f, lever.cross(&f) + t_roll);
+        // The wall's share of the non-conservative power, at the wall's velocity now.
+        load.wall_work = (f.dot(&body.velocity_at(&sc.point)) + t_roll.dot(&body.omega)) * pass.dt;
+        load.elastic = cf.normal_energy(sc.overlap);
     }
-    (cf.force, torque, load)
+    (cf.force, torque, load, nc)
 }

@@ -112,9 +112,11 @@ pub struct BodyLoad {
     pub torque: Vec3,
     /// Number of particle contacts.
     pub contacts: usize,
-    /// Energy dissipated in this body's contacts over the evaluation, J (energy tracking).
-    pub dissipated: f64,
-    /// Elastic energy stored in this body's contacts, J (energy tracking).
+    /// Energy tracking: Σ (F_nc · v_wall + τ_roll · ω_body) Δt over this body's contacts, with
+    /// F_nc the non-conservative part of each contact force on the particle, J (see
+    /// [`Simulation::dissipated_energy`](crate::solver::Simulation::dissipated_energy)).
+    pub wall_work: f64,
+    /// Energy tracking: elastic energy of this body's contacts' normal overlaps, J.
     pub elastic: f64,
 }
 
@@ -124,7 +126,7 @@ impl BodyLoad {
         self.force += o.force;
         self.torque += o.torque;
         self.contacts += o.contacts;
-        self.dissipated += o.dissipated;
+        self.wall_work += o.wall_work;
         self.elastic += o.elastic;
     }
 }

@@ -306,7 +306,12 @@ impl Machine {
             samples.push(s);
         }
         self.world.step();
-        let in_window = self.window.is_none_or(|(a, b)| t >= a && t < b);
+        // Sample times are sums of steps: compare them with half a step of slack, so that
+        // the window [a, b) holds round((b − a) / Δt) samples.
+        let half = 0.5 * dt;
+        let in_window = self
+            .window
+            .is_none_or(|(a, b)| t >= a - half && t < b - half);
         for (k, mut s) in samples.into_iter().enumerate() {
             let p = &mut self.parts[k];
             if let (Some(j), Some(a)) = (p.joint, p.axis) {

@@ -41,8 +41,8 @@ pub struct MachineSpec {
     pub interactions: Vec<Interaction>,
     /// The parts.
     pub parts: Vec<PartSpec>,
-    /// Time window (start, end), s, of the mean and RMS of the per-part outputs (every step
-    /// inside counts); the whole run by default.
+    /// Time window (start, end), s, of the mean and RMS of the per-part outputs: every step's
+    /// loads at the times t with start ≤ t < end count; the whole run by default.
     #[serde(default)]
     pub window: Option<(f64, f64)>,
 }

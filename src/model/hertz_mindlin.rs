@@ -33,13 +33,22 @@ pub struct ContactForce {
     pub normal_stiffness: f64,
     /// Normal damping force on i along the normal, N (part of `normal_force`).
     pub normal_damping: f64,
-    /// Tangential force on i (spring + damping, after the Coulomb limit), N.
-    pub tangential_force: Vec3,
-    /// Tangential stiffness St = 8G*√(R*δn), N/m.
-    pub tangential_stiffness: f64,
-    /// |δt|² of the stored spring carried into this step's tangent plane, before this
-    /// step's increment, m².
-    pub spring_before: f64,
+}
+
+impl ContactForce {
+    /// The non-conservative part of the force on i — everything but the elastic normal force
+    /// (normal damping, and the whole tangential force: spring, damping and sliding), N.
+    /// Energy tracking sums its power on the relative motion as the contact's dissipation.
+    #[inline]
+    pub fn non_conservative(&self, normal: &Vec3) -> Vec3 {
+        self.force - normal * (self.normal_force - self.normal_damping)
+    }
+
+    /// Elastic energy of the normal overlap `overlap`, J: (8/15)E*√R* δn^{5/2} = (4/15) Sn δn².
+    #[inline]
+    pub fn normal_energy(&self, overlap: f64) -> f64 {
+        (4.0 / 15.0) * self.normal_stiffness * overlap * overlap
+    }
 }
 
 /// Evaluates the contact and updates the tangential spring `shear` (m), which is contact
@@ -95,37 +104,6 @@ pub fn hertz_mindlin(
         normal_force: fn_total,
         normal_stiffness: sn,
         normal_damping: fn_damping,
-        tangential_force: ft,
-        tangential_stiffness: st,
-        spring_before: old_len2,
-    }
-}
-
-/// Energy bookkeeping of one contact evaluation (energy tracking).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContactEnergy {
-    /// Energy dissipated over this step by the normal and tangential damping and by sliding
-    /// friction, J (≥ 0 up to rounding): −Fn,d vn Δt − Ft·vt Δt − Δ(½ St |δt|²).
-    pub dissipated: f64,
-    /// Elastic energy stored in the contact after this step, J: (8/15)E*√R* δn^{5/2}
-    /// + ½ St |δt|².
-    pub elastic: f64,
-}
-
-/// Dissipation and stored energy of a contact that [`hertz_mindlin`] just evaluated with
-/// `s`, leaving the tangential spring at `shear`.
-#[inline]
-pub fn contact_energy(cf: &ContactForce, s: &ContactState, shear: &Vec3, dt: f64) -> ContactEnergy {
-    let vn = s.v_rel.dot(&s.normal);
-    let vt = s.v_rel - s.normal * vn;
-    let spring_after = shear.norm_squared();
-    let half_st = 0.5 * cf.tangential_stiffness;
-    ContactEnergy {
-        dissipated: -(cf.normal_damping * vn + cf.tangential_force.dot(&vt)) * dt
-            - half_st * (spring_after - cf.spring_before),
-        // (8/15)E*√R δ^{5/2} = (4/15) Sn δ².
-        elastic: (4.0 / 15.0) * cf.normal_stiffness * s.overlap * s.overlap
-            + half_st * spring_after,
     }
 }
 

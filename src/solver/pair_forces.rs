@@ -1,7 +1,7 @@
 //! Particle–particle contacts, scattered straight into the particles' force and torque arrays
 //! on the strip schedule (deterministic and race-free, see [`crate::neighbors::strips`]).
 
-use crate::model::hertz_mindlin::{contact_energy, hertz_mindlin, ContactEnergy, ContactState};
+use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::neighbors::strips::SharedMut;
@@ -33,9 +33,7 @@ pub struct Kinematics<'a> {
 pub struct PairTotals {
     /// Pairs touching.
     pub contacts: usize,
-    /// Energy dissipated in pair contacts over this evaluation, J.
-    pub dissipated: f64,
-    /// Elastic energy stored in pair contacts, J.
+    /// Elastic energy of the pairs' normal overlaps, J.
     pub elastic: f64,
 }
 
@@ -44,10 +42,18 @@ impl std::ops::Add for PairTotals {
     fn add(self, o: PairTotals) -> PairTotals {
         PairTotals {
             contacts: self.contacts + o.contacts,
-            dissipated: self.dissipated + o.dissipated,
             elastic: self.elastic + o.elastic,
         }
     }
+}
+
+/// Per-particle sums of the non-conservative contact loads (energy tracking): force, and
+/// torque about the centre (levers and rolling), N and N·m.
+pub struct NonConservative<'a> {
+    /// Force on each particle.
+    pub force: &'a mut [Vec3],
+    /// Torque on each particle.
+    pub torque: &'a mut [Vec3],
 }
 
 /// Adds every pair's contact loads to `force` and `torque`; returns the number of pairs
@@ -58,19 +64,25 @@ pub fn add_pair_loads(
     table: &InteractionTable,
     dt: f64,
 ) -> (usize, f64) {
-    let (t, worst) = scatter::<false>(pairs, p, table, dt);
+    let mut none = NonConservative {
+        force: &mut [],
+        torque: &mut [],
+    };
+    let (t, worst) = scatter::<false>(pairs, p, table, dt, &mut none);
     (t.contacts, worst)
 }
 
-/// [`add_pair_loads`], also summing the contacts' dissipation and stored elastic energy
-/// (in the fixed strip order, so the sums are thread-count independent).
+/// [`add_pair_loads`], also adding each contact's non-conservative force and torque to `nc`
+/// and summing the elastic energy of the overlaps (in the fixed strip order, so the sums are
+/// thread-count independent).
 pub fn add_pair_loads_tracked(
     pairs: &mut PairList,
     p: &mut Particles,
     table: &InteractionTable,
     dt: f64,
+    nc: &mut NonConservative,
 ) -> (PairTotals, f64) {
-    scatter::<true>(pairs, p, table, dt)
+    scatter::<true>(pairs, p, table, dt, nc)
 }
 
 fn scatter<const TRACK: bool>(
@@ -78,6 +90,7 @@ fn scatter<const TRACK: bool>(
     p: &mut Particles,
     table: &InteractionTable,
     dt: f64,
+    nc: &mut NonConservative,
 ) -> (PairTotals, f64) {
     // Largest overlap ratio: non-negative floats order like their bits, so an atomic max of
     // the bits is exact and independent of the order the threads get there.
@@ -98,6 +111,8 @@ fn scatter<const TRACK: bool>(
     let shear = SharedMut::new(&mut pairs.shear);
     let has_roll = !pairs.roll.is_empty();
     let roll = SharedMut::new(&mut pairs.roll);
+    let nc_force = SharedMut::new(nc.force);
+    let nc_torque = SharedMut::new(nc.torque);
     let one = |k: usize| {
         let (i, j) = (owner[k] as usize, partner[k] as usize);
         // SAFETY: the strip schedule runs pair k once, and never concurrently with another
@@ -106,16 +121,21 @@ fn scatter<const TRACK: bool>(
             let mut no_roll = Vec3::zeros();
             let r = if has_roll { roll.get(k) } else { &mut no_roll };
             match pair_load::<TRACK>(&kin, table, i, j, shear.get(k), r, dt) {
-                Some((f, ti, tj, ratio, energy)) => {
+                Some((f, ti, tj, ratio, track)) => {
                     worst.fetch_max(ratio.to_bits(), Ordering::Relaxed);
                     *force.get(i) += f;
                     *force.get(j) -= f;
                     *torque.get(i) += ti;
                     *torque.get(j) += tj;
+                    if TRACK {
+                        *nc_force.get(i) += track.force;
+                        *nc_force.get(j) -= track.force;
+                        *nc_torque.get(i) += track.torque_i;
+                        *nc_torque.get(j) += track.torque_j;
+                    }
                     PairTotals {
                         contacts: 1,
-                        dissipated: energy.dissipated,
-                        elastic: energy.elastic,
+                        elastic: track.elastic,
                     }
                 }
                 None => PairTotals::default(),
@@ -133,8 +153,17 @@ fn scatter<const TRACK: bool>(
     (totals, f64::from_bits(worst.into_inner()))
 }
 
+/// The non-conservative loads and stored energy of one contact (energy tracking).
+#[derive(Clone, Copy, Debug, Default)]
+struct Tracked {
+    force: Vec3,
+    torque_i: Vec3,
+    torque_j: Vec3,
+    elastic: f64,
+}
+
 /// Contact of pair (i, j): force on i, torque on i, torque on j, overlap / min radius and
-/// (with `TRACK`) the contact's energy. Resets the history and returns `None` when the
+/// (with `TRACK`) its non-conservative loads. Resets the history and returns `None` when the
 /// spheres do not touch.
 #[inline]
 fn pair_load<const TRACK: bool>(
@@ -145,7 +174,7 @@ fn pair_load<const TRACK: bool>(
     shear: &mut Vec3,
     roll: &mut Vec3,
     dt: f64,
-) -> Option<(Vec3, Vec3, Vec3, f64, ContactEnergy)> {
+) -> Option<(Vec3, Vec3, Vec3, f64, Tracked)> {
     let d = p.position[i] - p.position[j];
     let (ri, rj) = (p.radius[i], p.radius[j]);
     let r_sum = ri + rj;
@@ -174,11 +203,16 @@ fn pair_load<const TRACK: bool>(
         v_rel,
     };
     let cf = hertz_mindlin(coeffs, &state, shear, dt);
-    let mut energy = if TRACK {
-        contact_energy(&cf, &state, shear, dt)
-    } else {
-        ContactEnergy::default()
-    };
+    let mut track = Tracked::default();
+    if TRACK {
+        let f = cf.non_conservative(&n);
+        track = Tracked {
+            force: f,
+            torque_i: lever_i.cross(&f),
+            torque_j: lever_j.cross(&(-f)),
+            elastic: cf.normal_energy(overlap),
+        };
+    }
     let mut ti = lever_i.cross(&cf.force);
     let mut tj = lever_j.cross(&(-cf.force));
     if coeffs.rolling_friction != 0.0 {
@@ -203,10 +237,11 @@ fn pair_load<const TRACK: bool>(
             dt,
         );
         if TRACK {
-            energy.dissipated -= (tri.dot(&p.omega[i]) + trj.dot(&p.omega[j])) * dt;
+            track.torque_i += tri;
+            track.torque_j += trj;
         }
         ti += tri;
         tj += trj;
     }
-    Some((cf.force, ti, tj, overlap / ri.min(rj), energy))
+    Some((cf.force, ti, tj, overlap / ri.min(rj), track))
 }

@@ -1,6 +1,7 @@
 //! The simulation state and its time step.
 
-use super::pair_forces::{add_pair_loads, add_pair_loads_tracked};
+use super::energy::EnergyMeter;
+use super::pair_forces::{add_pair_loads, add_pair_loads_tracked, NonConservative};
 use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
 use crate::boundary::contacts::BoundaryPass;
 use crate::boundary::{Body, BodyLoad, BoundaryContacts};
@@ -71,14 +72,12 @@ pub struct Simulation {
     /// [`Simulation::attach_machine`]).
     #[serde(default)]
     pub machine: Option<Machine>,
-    /// Sum the contacts' dissipation and stored elastic energy at every force evaluation
-    /// (off by default; costs a few per cent). Bonds are not counted.
+    /// Measure the contacts' dissipation and stored elastic energy at every force evaluation
+    /// (off by default; see [`super::energy`]). Bonds are not counted.
     #[serde(default)]
     pub track_energy: bool,
     #[serde(default)]
-    dissipated: f64,
-    #[serde(default)]
-    elastic: f64,
+    energy: EnergyMeter,
     pairs: PairList,
     boundary: BoundaryContacts,
     body_loads: Vec<BodyLoad>,
@@ -127,8 +126,7 @@ impl Simulation {
             pending_bonds: None,
             machine: None,
             track_energy: false,
-            dissipated: 0.0,
-            elastic: 0.0,
+            energy: EnergyMeter::default(),
             pairs: PairList::default(),
             boundary: BoundaryContacts::default(),
             body_loads: vec![BodyLoad::default(); nb],
@@ -212,15 +210,17 @@ impl Simulation {
         self.forces_valid = false;
     }
 
-    /// Energy dissipated by contact damping, sliding friction and rolling resistance since
-    /// energy tracking was switched on, J (see [`Simulation::track_energy`]).
+    /// Energy dissipated in the contacts (damping, sliding friction, rolling resistance)
+    /// since energy tracking was switched on, J (see [`Simulation::track_energy`] and
+    /// [`super::energy`]).
     pub fn dissipated_energy(&self) -> f64 {
-        self.dissipated
+        self.energy.dissipated
     }
 
-    /// Elastic energy stored in the contacts at the last force evaluation, J (energy tracking).
+    /// Elastic energy of the contacts' normal overlaps at the last force evaluation, J
+    /// (energy tracking).
     pub fn elastic_energy(&self) -> f64 {
-        self.elastic
+        self.energy.elastic
     }
 
     /// Gravitational potential energy −Σ m g·x, J.
@@ -372,22 +372,36 @@ impl Simulation {
             dt: self.dt,
             track_energy: self.track_energy,
         };
-        self.body_loads = self.boundary.evaluate(&pass, &mut force, &mut torque);
+        if self.track_energy {
+            self.energy.start(n);
+        }
+        self.body_loads = self.boundary.evaluate_tracked(
+            &pass,
+            &mut force,
+            &mut torque,
+            &mut self.energy.nc_force,
+            &mut self.energy.nc_torque,
+        );
         for l in &self.loads {
             force[l.particle] += l.force;
             torque[l.particle] += l.torque;
         }
         self.particles.force = force;
         self.particles.torque = torque;
+        let mut pair_elastic = 0.0;
         let (contacts, overlap) = if self.track_energy {
-            let (t, overlap) =
-                add_pair_loads_tracked(&mut self.pairs, &mut self.particles, &self.table, self.dt);
-            let walls = self
-                .body_loads
-                .iter()
-                .fold((0.0, 0.0), |(d, e), l| (d + l.dissipated, e + l.elastic));
-            self.dissipated += t.dissipated + walls.0;
-            self.elastic = t.elastic + walls.1;
+            let mut nc = NonConservative {
+                force: &mut self.energy.nc_force,
+                torque: &mut self.energy.nc_torque,
+            };
+            let (t, overlap) = add_pair_loads_tracked(
+                &mut self.pairs,
+                &mut self.particles,
+                &self.table,
+                self.dt,
+                &mut nc,
+            );
+            pair_elastic = t.elastic;
             (t.contacts, overlap)
         } else {
             add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt)
@@ -404,6 +418,11 @@ impl Simulation {
             half_step: if kick { 0.5 * self.dt } else { 0.0 },
         };
         self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
+        if self.track_energy {
+            let loads = &self.body_loads;
+            self.energy
+                .finish(&self.particles, loads, pair_elastic, self.dt, kick);
+        }
         self.forces_valid = true;
     }
 }
