@@ -71,7 +71,10 @@ fn prepare(dir: &Path, machine_text: &str, overrides: &[&str]) -> Result<Vec<Str
     std::fs::write(dir.join("scenario.ron"), SCENARIO).unwrap();
     std::fs::write(dir.join("good.stl"), GOOD_STL).unwrap();
     std::fs::write(dir.join("machine.ron"), machine_text).unwrap();
-    let ov: Vec<Override> = overrides.iter().map(|s| Override::parse(s).unwrap()).collect();
+    let ov: Vec<Override> = overrides
+        .iter()
+        .map(|s| Override::parse(s).unwrap())
+        .collect();
     let (s, doc) = Scenario::load(&dir.join("scenario.ron"), &ov)?;
     let prep = s.prepare(&doc)?;
     Ok(prep.sim.machine.unwrap().warnings().to_vec())
@@ -97,7 +100,12 @@ fn check(e: &InputError, dir: &Path, field: Option<&str>, words: &[&str]) {
 fn missing_mesh_file() {
     let dir = tempfile::tempdir().unwrap();
     let e = prepare(dir.path(), &machine("nowhere/drum.stl", ROTATION), &[]).unwrap_err();
-    check(&e, dir.path(), Some("parts.1.mesh"), &["drum.stl", "cannot read"]);
+    check(
+        &e,
+        dir.path(),
+        Some("parts.1.mesh"),
+        &["drum.stl", "cannot read"],
+    );
     // Line of the field: the second part's `mesh:`.
     assert_eq!(e.line, Some(12));
 }
@@ -112,7 +120,12 @@ fn mesh_with_nan() {
     )
     .unwrap();
     let e = prepare(dir.path(), &machine("nan.stl", ROTATION), &[]).unwrap_err();
-    check(&e, dir.path(), Some("parts.1.mesh"), &["nan.stl", "non-finite"]);
+    check(
+        &e,
+        dir.path(),
+        Some("parts.1.mesh"),
+        &["nan.stl", "non-finite"],
+    );
     let v = |x: f32, y: f32, z: f32| stl_io::Vertex::new([x, y, z]);
     let tris = [
         stl_io::Triangle {
@@ -171,7 +184,12 @@ fn unknown_drive_kind() {
         &[],
     )
     .unwrap_err();
-    check(&e, dir.path(), Some("parts.1.drive"), &["Spin", "drive", "Rotation", "Motor"]);
+    check(
+        &e,
+        dir.path(),
+        Some("parts.1.drive"),
+        &["Spin", "drive", "Rotation", "Motor"],
+    );
     assert_eq!(e.line, Some(15));
 }
 
@@ -184,7 +202,12 @@ fn negative_rpm_ramp() {
         "Rotation(rpm: 60.0, axis: (0, 1, 0), ramp: -0.5)",
     );
     let e = prepare(dir.path(), &bad, &[]).unwrap_err();
-    check(&e, dir.path(), Some("parts.1.drive.ramp"), &["ramp", "-0.5"]);
+    check(
+        &e,
+        dir.path(),
+        Some("parts.1.drive.ramp"),
+        &["ramp", "-0.5"],
+    );
     assert_eq!(e.line, Some(15));
     // The same through a command-line override of the machine file.
     let e = prepare(
@@ -193,7 +216,12 @@ fn negative_rpm_ramp() {
         &["machine.parts.1.drive.ramp=-0.5"],
     )
     .unwrap_err();
-    check(&e, dir.path(), Some("parts.1.drive.ramp"), &["ramp", "-0.5"]);
+    check(
+        &e,
+        dir.path(),
+        Some("parts.1.drive.ramp"),
+        &["ramp", "-0.5"],
+    );
     // And an override that is fine reaches the machine too.
     prepare(
         dir.path(),

@@ -96,7 +96,12 @@ fn a_large_sphere_on_a_fine_flat_mesh_gets_one_contact() {
         &mesh(&grid_plane(16, 0.02, &rotation(Vec3::x(), 0.0))),
         Side::Both,
     );
-    for (x, y) in [(0.0, 0.0), (0.000625, 0.0), (0.0003, 0.0011), (0.00125, 0.00125)] {
+    for (x, y) in [
+        (0.0, 0.0),
+        (0.000625, 0.0),
+        (0.0003, 0.0011),
+        (0.00125, 0.00125),
+    ] {
         let c = contacts(&s, Vec3::new(x, y, 0.9 * r), r);
         assert_eq!(c.len(), 1, "at ({x}, {y}): {c:?}");
         assert!((c[0].point - Vec3::new(x, y, 0.0)).norm() < 1e-15);
@@ -110,14 +115,16 @@ fn one_sided_parts_touch_from_the_front_only() {
     // `Back` from below only; `Both` from either side.
     let r = 1e-3;
     let m = mesh(&grid_plane(2, 0.01, &rotation(Vec3::x(), 0.0)));
-    for (side, above, below) in [
-        (Side::Both, 1, 1),
-        (Side::Front, 1, 0),
-        (Side::Back, 0, 1),
-    ] {
+    for (side, above, below) in [(Side::Both, 1, 1), (Side::Front, 1, 0), (Side::Back, 0, 1)] {
         let s = MeshSurface::new(&m, side);
-        assert_eq!(contacts(&s, Vec3::new(0.001, 0.002, 0.5 * r), r).len(), above);
-        assert_eq!(contacts(&s, Vec3::new(0.001, 0.002, -0.5 * r), r).len(), below);
+        assert_eq!(
+            contacts(&s, Vec3::new(0.001, 0.002, 0.5 * r), r).len(),
+            above
+        );
+        assert_eq!(
+            contacts(&s, Vec3::new(0.001, 0.002, -0.5 * r), r).len(),
+            below
+        );
     }
 }
 
@@ -141,7 +148,13 @@ fn sweep(tris: &[[Vec3; 3]], r: f64, delta: f64, from: Vec3, to: Vec3) -> Vec<(f
     s.velocity = (to - from) / (steps as f64 * dt);
     // Rolling without slip: ω × (−r ẑ) = −v.
     s.omega = Vec3::z().cross(&s.velocity) / r;
-    let mut sim = machine_sim(&[s], &it, vec![part("plate", tris, Drive::Fixed)], Vec3::zeros(), dt);
+    let mut sim = machine_sim(
+        &[s],
+        &it,
+        vec![part("plate", tris, Drive::Fixed)],
+        Vec3::zeros(),
+        dt,
+    );
     sim.particles.fixity[0].translation = true;
     sim.particles.fixity[0].rotation = true;
     sim.step_forces_only();

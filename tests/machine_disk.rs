@@ -61,6 +61,11 @@ fn a_block_on_a_turning_disk_moves_with_the_disk() {
     let x = sim.particles.position[0];
     let turned = x.y.atan2(x.x) - x0.y.atan2(x0.x);
     let disk_angle = rpm_to_rad(rpm) * (sim.time - 0.1);
-    let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
-    assert!(wrap(turned - disk_angle).abs() < 0.01, "turned {turned}, disk {disk_angle}");
+    let wrap = |a: f64| {
+        (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+    };
+    assert!(
+        wrap(turned - disk_angle).abs() < 0.01,
+        "turned {turned}, disk {disk_angle}"
+    );
 }

@@ -23,7 +23,11 @@ fn reported_drum_torque_is_the_sum_of_r_cross_f_over_its_contacts() {
         let phi = -1.2 + 0.2 * k as f64; // angle from the bottom, rad
         let y = 0.008 + 0.0022 * k as f64;
         let d = rd - r * 0.999;
-        spheres.push(Sphere::new(Vec3::new(d * phi.sin(), y, -d * phi.cos()), r, 0));
+        spheres.push(Sphere::new(
+            Vec3::new(d * phi.sin(), y, -d * phi.cos()),
+            r,
+            0,
+        ));
     }
     let drive = Drive::Rotation {
         rpm: 60.0,
@@ -92,6 +96,10 @@ fn reported_drum_torque_is_the_sum_of_r_cross_f_over_its_contacts() {
     // split its force among them and are skipped.
     assert!(compared >= 150, "only {compared} steps compared");
     // The drum drags the spheres: a torque against the rotation (about −y).
-    let s = sim.machine.as_ref().unwrap().samples(&sim.bodies, sim.body_loads())[0];
+    let s = sim
+        .machine
+        .as_ref()
+        .unwrap()
+        .samples(&sim.bodies, sim.body_loads())[0];
     assert!(s.axis_torque < 0.0, "{s:?}");
 }

@@ -107,7 +107,10 @@ fn drum_run(torque_limit: Option<f64>, curve: Option<Vec<(f64, f64)>>) {
     );
     assert!(spheres.len() > 100);
     if curve.is_none() {
-        assert!((speed / rpm_to_rad(60.0) - 1.0).abs() < 0.02, "speed {speed}");
+        assert!(
+            (speed / rpm_to_rad(60.0) - 1.0).abs() < 0.02,
+            "speed {speed}"
+        );
     } else {
         // The curve's torque cannot hold 60 rpm against the load: the drum runs slower.
         assert!(speed < 0.97 * rpm_to_rad(60.0), "speed {speed}");

@@ -34,7 +34,11 @@ fn an_unloaded_motor_spins_up_at_its_torque_limit_and_holds_its_target() {
     let mut sim = machine_sim(
         &[],
         &it,
-        vec![part("rotor", &drum(0.04, 0.02, 16), motor(60.0, inertia, Some(tau), None))],
+        vec![part(
+            "rotor",
+            &drum(0.04, 0.02, 16),
+            motor(60.0, inertia, Some(tau), None),
+        )],
         Vec3::zeros(),
         dt,
     );
@@ -46,13 +50,24 @@ fn an_unloaded_motor_spins_up_at_its_torque_limit_and_holds_its_target() {
         let t = k as f64 * dt;
         let expected = (tau * t / inertia).min(target);
         if (t - t_up).abs() > 2.0 * dt {
-            assert!((w - expected).abs() < 1e-3 * target, "t = {t}: ω {w} vs {expected}");
+            assert!(
+                (w - expected).abs() < 1e-3 * target,
+                "t = {t}: ω {w} vs {expected}"
+            );
         }
         let meter = m.meters()[0].1;
         let ke = 0.5 * inertia * w * w;
-        assert!((meter.motor_work - ke).abs() <= 1e-3 * ke + 1e-12, "t = {t}: work {} vs {ke}", meter.motor_work);
+        assert!(
+            (meter.motor_work - ke).abs() <= 1e-3 * ke + 1e-12,
+            "t = {t}: work {} vs {ke}",
+            meter.motor_work
+        );
         if t < t_up - 2.0 * dt {
-            assert!((meter.last.motor_torque - tau).abs() < 1e-9 * tau, "{}", meter.last.motor_torque);
+            assert!(
+                (meter.last.motor_torque - tau).abs() < 1e-9 * tau,
+                "{}",
+                meter.last.motor_torque
+            );
         }
     }
     // The body turned through the angle of the speed history, about the axis only.
@@ -74,7 +89,11 @@ fn a_loaded_drum_slows_to_where_the_torque_speed_curve_meets_the_load() {
     for iy in 0..3 {
         for iz in 0..7 {
             for ix in -7..=7 {
-                let p = Vec3::new(ix as f64 * pitch, 0.0045 + iy as f64 * pitch, -0.0026 - iz as f64 * pitch);
+                let p = Vec3::new(
+                    ix as f64 * pitch,
+                    0.0045 + iy as f64 * pitch,
+                    -0.0026 - iz as f64 * pitch,
+                );
                 if Vec3::new(p.x, 0.0, p.z).norm() < rd - r - 1e-4 {
                     spheres.push(Sphere::new(p, r, 0));
                 }
@@ -87,7 +106,11 @@ fn a_loaded_drum_slows_to_where_the_torque_speed_curve_meets_the_load() {
     let mut sim = machine_sim(
         &spheres,
         &it,
-        vec![part("drum", &drum(rd, l, 32), motor(60.0, 2e-4, None, Some(curve.clone())))],
+        vec![part(
+            "drum",
+            &drum(rd, l, 32),
+            motor(60.0, 2e-4, None, Some(curve.clone())),
+        )],
         Vec3::new(0.0, 0.0, -9.81),
         dt,
     );
@@ -107,8 +130,17 @@ fn a_loaded_drum_slows_to_where_the_torque_speed_curve_meets_the_load() {
     let rpm = speed * 60.0 / (2.0 * std::f64::consts::PI);
     eprintln!("motor {motor_t:.4e} N·m, load {load_t:.4e} N·m, {rpm:.2} rpm, power {power:.4e} W");
     assert!(rpm < 58.0 && rpm > 10.0, "{rpm} rpm");
-    assert!((motor_t + load_t).abs() < 0.05 * motor_t, "motor {motor_t} vs load {load_t}");
+    assert!(
+        (motor_t + load_t).abs() < 0.05 * motor_t,
+        "motor {motor_t} vs load {load_t}"
+    );
     let on_curve = 0.04 * (1.0 - rpm / 60.0);
-    assert!((motor_t - on_curve).abs() < 0.05 * on_curve, "motor {motor_t} vs curve {on_curve}");
-    assert!((power + motor_t * speed).abs() < 0.05 * motor_t * speed, "power {power}");
+    assert!(
+        (motor_t - on_curve).abs() < 0.05 * on_curve,
+        "motor {motor_t} vs curve {on_curve}"
+    );
+    assert!(
+        (power + motor_t * speed).abs() < 0.05 * motor_t * speed,
+        "power {power}"
+    );
 }

@@ -159,7 +159,8 @@ impl BoundaryContacts {
                                 shear,
                                 roll,
                             };
-                            let (fi, ti, load, nc) = contact_force(pass, i, body, &sc, &mut contact);
+                            let (fi, ti, load, nc) =
+                                contact_force(pass, i, body, &sc, &mut contact);
                             *f += fi;
                             *t += ti;
                             if track {

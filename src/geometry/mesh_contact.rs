@@ -123,7 +123,11 @@ impl CellIndex {
         let origin = lo - Vec3::repeat(margin);
         let ext = hi - lo + Vec3::repeat(2.0 * margin);
         let mut h = 2.0 * margin;
-        let cells = |h: f64| ext.iter().map(|e| (e / h).ceil().max(1.0) as usize).product::<usize>();
+        let cells = |h: f64| {
+            ext.iter()
+                .map(|e| (e / h).ceil().max(1.0) as usize)
+                .product::<usize>()
+        };
         while cells(h) > MAX_CELLS {
             h *= 1.25;
         }
@@ -136,8 +140,10 @@ impl CellIndex {
                 nv(tri.a.min(tri.b).min(tri.c)) - Vec3::repeat(margin),
                 nv(tri.a.max(tri.b).max(tri.c)) + Vec3::repeat(margin),
             );
-            let first = [0, 1, 2].map(|k| (((tlo[k] - origin[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1));
-            let last = [0, 1, 2].map(|k| (((thi[k] - origin[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1));
+            let first = [0, 1, 2]
+                .map(|k| (((tlo[k] - origin[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1));
+            let last = [0, 1, 2]
+                .map(|k| (((thi[k] - origin[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1));
             for iz in first[2]..=last[2] {
                 for iy in first[1]..=last[1] {
                     for ix in first[0]..=last[0] {
@@ -180,16 +186,18 @@ impl CellIndex {
     /// The triangles that a sphere centred at `x` (local) of radius ≤ `margin` can touch.
     #[inline]
     fn near(&self, x: &Vec3) -> &[u32] {
-        let mut cell = 0;
-        let mut stride = 1;
-        for k in 0..3 {
-            let f = (x[k] - self.origin[k]) * self.inv_h;
-            if !(f >= 0.0 && f < self.dims[k] as f64) {
-                return &[];
-            }
-            cell += f as usize * stride;
-            stride *= self.dims[k];
+        let f = (x - self.origin) * self.inv_h;
+        let d = &self.dims;
+        if !(f.x >= 0.0
+            && f.y >= 0.0
+            && f.z >= 0.0
+            && f.x < d[0] as f64
+            && f.y < d[1] as f64
+            && f.z < d[2] as f64)
+        {
+            return &[];
         }
+        let cell = f.x as usize + d[0] * (f.y as usize + d[1] * f.z as usize);
         &self.triangles[self.offsets[cell] as usize..self.offsets[cell + 1] as usize]
     }
 }
@@ -558,10 +566,9 @@ impl MeshSurface {
             Feature::Face(_) => true,
             Feature::Edge(e) => {
                 let faces = self.edge_faces(e);
-                if taken
-                    .iter()
-                    .any(|t| matches!(t.feature, Feature::Face(f) if faces.iter().any(|(g, _)| *g == f)))
-                {
+                if taken.iter().any(
+                    |t| matches!(t.feature, Feature::Face(f) if faces.iter().any(|(g, _)| *g == f)),
+                ) {
                     return false;
                 }
                 faces.iter().all(|(_, u)| n.dot(u) <= DESCENT_COS * len)

@@ -153,7 +153,10 @@ impl Drive {
             }
             Drive::Profile { points } => {
                 if points.is_empty() {
-                    return err("points", "a position profile needs at least one point".into());
+                    return err(
+                        "points",
+                        "a position profile needs at least one point".into(),
+                    );
                 }
                 for (k, (t, d)) in points.iter().enumerate() {
                     if !(t.is_finite() && finite(d)) {
@@ -384,9 +387,7 @@ impl Drive {
                 torque_limit: Some(t),
                 ..
             } => *t,
-            Drive::Motor {
-                curve: Some(c), ..
-            } => {
+            Drive::Motor { curve: Some(c), .. } => {
                 let rpm = omega * 60.0 / (2.0 * PI);
                 interpolate(c, rpm)
             }
@@ -451,10 +452,7 @@ mod tests {
 
     #[test]
     fn profile_interpolates_and_holds() {
-        let pts = vec![
-            (0.0, Vec3::zeros()),
-            (1.0, Vec3::new(0.0, 0.0, -1e-3)),
-        ];
+        let pts = vec![(0.0, Vec3::zeros()), (1.0, Vec3::new(0.0, 0.0, -1e-3))];
         assert_eq!(profile_at(&pts, -1.0), Vec3::zeros());
         assert!((profile_at(&pts, 0.25).z + 0.25e-3).abs() < 1e-15);
         assert_eq!(profile_at(&pts, 3.0).z, -1e-3);

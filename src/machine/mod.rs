@@ -90,11 +90,7 @@ impl Machine {
         let mut built = Vec::new();
         let mut initial = Vec::new();
         for p in parts {
-            let origin = p
-                .drive
-                .centre()
-                .or(p.reference)
-                .unwrap_or_else(Vec3::zeros);
+            let origin = p.drive.centre().or(p.reference).unwrap_or_else(Vec3::zeros);
             let local = TriangleMesh {
                 vertices: p.mesh.vertices.iter().map(|v| v - origin).collect(),
                 triangles: p.mesh.triangles.clone(),

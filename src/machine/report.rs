@@ -44,7 +44,13 @@ impl PartsWriter {
     }
 
     /// Appends the row at time `t` from the synced bodies and the last loads.
-    pub fn row(&mut self, t: f64, machine: &Machine, bodies: &[Body], loads: &[BodyLoad]) -> Result<()> {
+    pub fn row(
+        &mut self,
+        t: f64,
+        machine: &Machine,
+        bodies: &[Body],
+        loads: &[BodyLoad],
+    ) -> Result<()> {
         let mut row = vec![t];
         for (s, (_, m)) in machine.samples(bodies, loads).iter().zip(machine.meters()) {
             row.extend_from_slice(&s.values());

@@ -88,7 +88,10 @@ pub struct LoadedMachine {
 impl MachineSpec {
     /// Loads a machine file with `overrides` (paths relative to the machine document).
     /// Errors name the machine file, the line and, where it can be told, the part.
-    pub fn load(path: &Path, overrides: &[Override]) -> Result<(MachineSpec, Document), InputError> {
+    pub fn load(
+        path: &Path,
+        overrides: &[Override],
+    ) -> Result<(MachineSpec, Document), InputError> {
         document::load::<MachineSpec>(path, overrides, &[]).map_err(|e| name_part(path, e))
     }
 
@@ -108,7 +111,10 @@ impl MachineSpec {
         }
         for (k, p) in self.parts.iter().enumerate() {
             let part = |field: &str, msg: String| {
-                doc.error(&format!("parts.{k}.{field}"), format!("part '{}': {msg}", p.name))
+                doc.error(
+                    &format!("parts.{k}.{field}"),
+                    format!("part '{}': {msg}", p.name),
+                )
             };
             if self.parts[..k].iter().any(|o| o.name == p.name) {
                 return Err(part("name", format!("part '{}' is defined twice", p.name)));
@@ -144,7 +150,10 @@ impl MachineSpec {
             .map(|(k, p)| {
                 let path = doc.dir().join(&p.mesh);
                 load_mesh(&path, p.scale).map_err(|e| {
-                    doc.error(&format!("parts.{k}.mesh"), format!("part '{}': {e}", p.name))
+                    doc.error(
+                        &format!("parts.{k}.mesh"),
+                        format!("part '{}': {e}", p.name),
+                    )
                 })
             })
             .collect()

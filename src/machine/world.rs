@@ -8,12 +8,12 @@
 
 use crate::Vec3;
 use nalgebra::{Quaternion, UnitQuaternion};
-use serde::{Deserialize, Serialize};
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::{
-    ImpulseJointHandle, JointAxis, MassProperties, MotorModel, PhysicsWorld,
-    RevoluteJointBuilder, RigidBodyBuilder, RigidBodyHandle,
+    ImpulseJointHandle, JointAxis, MassProperties, MotorModel, PhysicsWorld, RevoluteJointBuilder,
+    RigidBodyBuilder, RigidBodyHandle,
 };
+use serde::{Deserialize, Serialize};
 
 /// Pose and velocity of a part's body.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,7 +107,10 @@ impl World {
     /// A part moved along a prescribed pose (its next pose set before every step).
     pub fn add_kinematic(&mut self, state: &BodyState) -> RigidBodyHandle {
         let rb = RigidBodyBuilder::kinematic_position_based()
-            .pose(Pose::from_parts(g(&state.translation), g_rot(&state.rotation)))
+            .pose(Pose::from_parts(
+                g(&state.translation),
+                g_rot(&state.rotation),
+            ))
             .linvel(g(&state.velocity))
             .angvel(g(&state.omega))
             .can_sleep(false)
@@ -152,8 +155,11 @@ impl World {
             for h in handles {
                 if let Some(j) = self.physics.impulse_joints.get_mut(h, false) {
                     let m = j.data.motors[JointAxis::AngX as usize];
-                    j.data
-                        .set_motor_velocity(JointAxis::AngX, m.target_vel, MOTOR_GAIN_PER_STEP / dt);
+                    j.data.set_motor_velocity(
+                        JointAxis::AngX,
+                        m.target_vel,
+                        MOTOR_GAIN_PER_STEP / dt,
+                    );
                 }
             }
         }
@@ -172,7 +178,12 @@ impl World {
     }
 
     /// The pose a kinematic body reaches at the end of the next step.
-    pub fn set_next_pose(&mut self, h: RigidBodyHandle, rotation: &UnitQuaternion<f64>, translation: &Vec3) {
+    pub fn set_next_pose(
+        &mut self,
+        h: RigidBodyHandle,
+        rotation: &UnitQuaternion<f64>,
+        translation: &Vec3,
+    ) {
         self.physics.bodies[h]
             .set_next_kinematic_position(Pose::from_parts(g(translation), g_rot(rotation)));
     }

@@ -60,12 +60,17 @@ pub fn prepare_with_machine(
             let (a, b) = (a.unwrap(), b.unwrap());
             (a.min(b), a.max(b))
         };
-        let clash = merged.interactions.iter().chain(&added).any(|o: &crate::model::Interaction| {
-            match (index(&o.materials.0), index(&o.materials.1)) {
-                (Some(x), Some(y)) => (x.min(y), x.max(y)) == key,
-                _ => false,
-            }
-        });
+        let clash =
+            merged
+                .interactions
+                .iter()
+                .chain(&added)
+                .any(|o: &crate::model::Interaction| {
+                    match (index(&o.materials.0), index(&o.materials.1)) {
+                        (Some(x), Some(y)) => (x.min(y), x.max(y)) == key,
+                        _ => false,
+                    }
+                });
         if clash {
             return Err(mdoc.error(
                 &format!("interactions.{k}.materials"),
@@ -121,7 +126,12 @@ pub fn prepare_with_machine(
         })
         .collect();
     let mut machine = Machine::new(parts, spec.window);
-    machine.add_warnings(loaded.meshes.iter().flat_map(|m| m.warnings.iter().cloned()));
+    machine.add_warnings(
+        loaded
+            .meshes
+            .iter()
+            .flat_map(|m| m.warnings.iter().cloned()),
+    );
     prep.sim.attach_machine(machine);
     Ok(prep)
 }

@@ -49,7 +49,14 @@ impl EnergyMeter {
     /// Closes an evaluation: `elastic` is the stored energy of the pairs' overlaps; with
     /// `kicked`, the particles hold their full-step velocities and the step's dissipation is
     /// added (an evaluation without a kick is the first, or a repeat of one).
-    pub fn finish(&mut self, p: &Particles, loads: &[BodyLoad], elastic: f64, dt: f64, kicked: bool) {
+    pub fn finish(
+        &mut self,
+        p: &Particles,
+        loads: &[BodyLoad],
+        elastic: f64,
+        dt: f64,
+        kicked: bool,
+    ) {
         self.elastic = elastic + loads.iter().map(|l| l.elastic).sum::<f64>();
         if !kicked {
             return;

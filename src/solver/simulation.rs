@@ -205,7 +205,8 @@ impl Simulation {
         let r_max = self.particles.max_radius();
         self.bodies.extend(machine.take_bodies(first, r_max));
         machine.sync_bodies(&mut self.bodies);
-        self.body_loads.resize(self.bodies.len(), BodyLoad::default());
+        self.body_loads
+            .resize(self.bodies.len(), BodyLoad::default());
         self.machine = Some(machine);
         self.forces_valid = false;
     }
