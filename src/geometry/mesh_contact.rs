@@ -467,6 +467,14 @@ impl MeshSurface {
         let mut n = 0;
         let px = pv(&xl);
         for t in near {
+            // The sphere must reach the triangle's plane (one dot product spares the
+            // projection for most of the triangles a cell lists).
+            let idx = self.mesh.indices()[t as usize];
+            let a = nv(self.mesh.vertices()[idx[0] as usize]);
+            let h = (xl - a).dot(&self.face_normal[t as usize]);
+            if h * h >= r2 {
+                continue;
+            }
             let tri = self.mesh.triangle(t);
             let (proj, loc) = tri.project_local_point_and_get_location(px, false);
             let p = nv(proj.point);
@@ -484,7 +492,6 @@ impl MeshSurface {
                     continue;
                 }
             }
-            let idx = self.mesh.indices()[t as usize];
             let feature = match loc {
                 TrianglePointLocation::OnVertex(i) => Feature::Vertex(idx[i as usize]),
                 TrianglePointLocation::OnEdge(e, _) => {
