@@ -114,6 +114,9 @@ struct CellIndex {
     inv_h: f64,
     dims: [usize; 3],
     margin: f64,
+    /// One bit per cell: whether it lists any triangle (small enough to stay in cache, so
+    /// the particles away from the walls never touch `offsets`).
+    occupied: Vec<u64>,
     offsets: Vec<u32>,
     triangles: Vec<u32>,
 }
@@ -170,6 +173,10 @@ impl CellIndex {
         for (c, _) in &pairs {
             offsets[*c as usize + 1] += 1;
         }
+        let mut occupied = vec![0u64; n.div_ceil(64)];
+        for (c, _) in &pairs {
+            occupied[*c as usize / 64] |= 1 << (*c % 64);
+        }
         for k in 0..n {
             offsets[k + 1] += offsets[k];
         }
@@ -178,6 +185,7 @@ impl CellIndex {
             inv_h: 1.0 / h,
             dims,
             margin,
+            occupied,
             offsets,
             triangles: pairs.into_iter().map(|(_, t)| t).collect(),
         }
@@ -198,6 +206,9 @@ impl CellIndex {
             return &[];
         }
         let cell = f.x as usize + d[0] * (f.y as usize + d[1] * f.z as usize);
+        if self.occupied[cell / 64] & (1 << (cell % 64)) == 0 {
+            return &[];
+        }
         &self.triangles[self.offsets[cell] as usize..self.offsets[cell + 1] as usize]
     }
 }

@@ -55,7 +55,7 @@ impl ContactForce {
 /// history: it is first rotated into the current tangent plane (keeping its length), then
 /// incremented by vt·Δt, then truncated so that the total tangential force sits on the
 /// Coulomb limit μs|Fn| when it would exceed it.
-#[inline]
+#[inline(always)]
 pub fn hertz_mindlin(
     c: &PairCoefficients,
     s: &ContactState,
