@@ -13,6 +13,7 @@ pub mod boundary;
 pub mod checkpoint;
 pub mod doe;
 pub mod error;
+pub mod experiments;
 pub mod guards;
 pub mod io;
 pub mod model;

@@ -1,0 +1,5 @@
+//! The paper's virtual tests: plate compression, and the shelling criterion they share with
+//! the sheller.
+
+pub mod compression;
+pub mod release;
