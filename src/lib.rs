@@ -13,6 +13,7 @@ pub mod model;
 pub mod neighbors;
 pub mod particles;
 pub mod plot;
+pub mod pod;
 pub mod run;
 pub mod scenario;
 pub mod solver;

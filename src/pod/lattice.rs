@@ -1,0 +1,44 @@
+//! The face-centred cubic lattice both packings start from.
+
+use crate::Vec3;
+
+/// FCC lattice sites whose nearest-neighbour distance is `spacing` (m), shifted by `offset`
+/// (m), inside the box [`lo`, `hi`] (m), in a fixed order (z slowest, then y, then x).
+///
+/// Sites are `offset + (i, j, k)·s/2` for integers with i + j + k even, where
+/// s = √2·spacing is the cube edge; twelve neighbours at `spacing`, six at `s`.
+pub fn fcc_sites(spacing: f64, offset: Vec3, lo: Vec3, hi: Vec3) -> Vec<Vec3> {
+    let half = 0.5 * std::f64::consts::SQRT_2 * spacing;
+    let range = |axis: usize| {
+        let a = ((lo[axis] - offset[axis]) / half).floor() as i64;
+        let b = ((hi[axis] - offset[axis]) / half).ceil() as i64;
+        a..=b
+    };
+    let mut out = Vec::new();
+    for k in range(2) {
+        for j in range(1) {
+            for i in range(0) {
+                if (i + j + k).rem_euclid(2) != 0 {
+                    continue;
+                }
+                let p = offset + Vec3::new(i as f64, j as f64, k as f64) * half;
+                if p.x >= lo.x
+                    && p.x <= hi.x
+                    && p.y >= lo.y
+                    && p.y <= hi.y
+                    && p.z >= lo.z
+                    && p.z <= hi.z
+                {
+                    out.push(p);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Distance between neighbouring lattice planes normal to a cube axis, for nearest-neighbour
+/// distance `spacing`: s/2 = spacing/√2.
+pub fn axis_plane_spacing(spacing: f64) -> f64 {
+    spacing / std::f64::consts::SQRT_2
+}

@@ -1,0 +1,75 @@
+//! The layered peanut pod: geometry of one pod as spheres and bonds (a template), with no
+//! dependence on the solver.
+//!
+//! Paper sections 2.1 and 2.2.3, Figures 1 and 3; PHYSICS.md §3 and §5. One concept per file:
+//!
+//! - [`shape`]: the analytic two-lobed outer surface ([`PodShape`]), exact extents L × W × T;
+//! - [`surface`]: the [`PodSurface`] trait the builders use, so a mesh (STL) surface can
+//!   replace the analytic one;
+//! - [`size`]: pod dimensions and their distribution over a batch;
+//! - [`shell`]: the shell by particle replacement (a lattice clipped to the shell layer);
+//! - [`kernel`]: the kernels, ellipsoids fitted into the lobes with a gap, filled by a seeded
+//!   packing;
+//! - [`template`]: spheres + layered bonds (shell–shell with a weaker suture, kernel–kernel
+//!   within a kernel, no shell–kernel), summary, instancing;
+//! - [`error`]: what can go wrong, naming the field.
+//!
+//! ```
+//! use arachis::pod::{PodParams, PodTemplate};
+//! let template = PodTemplate::build(&PodParams::default(), 7).unwrap();
+//! let s = template.summary();
+//! assert!(s.shell_spheres > 1000 && s.kernel_spheres.len() == 2);
+//! ```
+
+pub mod ellipsoid;
+pub mod error;
+pub mod kernel;
+pub mod lattice;
+pub mod shape;
+pub mod shell;
+pub mod size;
+pub mod surface;
+pub mod template;
+
+pub use ellipsoid::Ellipsoid;
+pub use error::PodError;
+pub use kernel::{KernelBody, KernelParams};
+pub use shape::{PodShape, ShapeParams};
+pub use shell::{ShellLayer, ShellParams};
+pub use size::{NormalDim, PodDims, SizeDistribution};
+pub use surface::{Aabb, PodSurface};
+pub use template::{PodSummary, PodTemplate, TemplateBond, TemplateSphere};
+
+use serde::{Deserialize, Serialize};
+
+/// Everything a pod template is built from. Every field has a default (the paper's values
+/// where it gives them, documented assumptions otherwise); in a RON file any subset may be
+/// given, e.g. `(shell: (sphere_radius: 0.0004))`. Unknown fields are refused.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PodParams {
+    /// The outer surface.
+    pub shape: ShapeParams,
+    /// The shell.
+    pub shell: ShellParams,
+    /// The kernels.
+    pub kernels: KernelParams,
+}
+
+impl PodParams {
+    /// Checks every field and the consistency of shape and shell (the analytic pod).
+    pub fn validate(&self) -> Result<(), PodError> {
+        self.shape.validate()?;
+        self.shell.validate()?;
+        self.kernels.validate()?;
+        let layer = ShellLayer::new(&self.shell)?;
+        let half_min = 0.5 * self.shape.width.min(self.shape.thickness);
+        if layer.model_thickness >= half_min {
+            return Err(PodError::ShellFillsPod {
+                thickness_mm: layer.model_thickness * 1e3,
+                half_min_mm: half_min * 1e3,
+            });
+        }
+        Ok(())
+    }
+}

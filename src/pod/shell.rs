@@ -1,0 +1,223 @@
+//! The shell by particle replacement: a close-packed lattice clipped to the shell layer.
+//!
+//! # Method
+//! Spheres of radius r sit on a face-centred cubic lattice whose nearest-neighbour distance
+//! is exactly 2r (touching neighbours, so bonds can use a tight contact tolerance). A site is
+//! kept when the **whole sphere lies in the modelled shell layer**: its depth below the outer
+//! surface is between r and t_m − r, where t_m is the modelled shell thickness (below). The
+//! outer envelope of the shell is thus tangent to the outer surface from inside and the
+//! extents of the pod are kept.
+//!
+//! # At least one full layer
+//! A slab of a lattice only forms a closed, connected sheet at every orientation if the
+//! band of centre depths is at least one sphere diameter wide (measured here: over 1000
+//! random orientations and offsets of an FCC slab, a band of 1.9r left a disconnected piece
+//! twice, 2r never). So the band is t − 2r wide when that is at least 2r, and 2r otherwise:
+//! t_m = max(t, 4r). A shell thinner than 4r is therefore modelled thicker than it is, inwards
+//! (the cavity shrinks accordingly); [`ShellLayer::model_thickness`] reports the value. With
+//! the defaults (t = 1 mm, r = 0.2 mm) t_m = t. A sphere radius above the thickness is
+//! refused ([`PodError::ShellSpheresTooLarge`]).
+//!
+//! # Lattice placement
+//! Cube axes along the pod axes, origin at the centre of the bounds; along each axis the
+//! lattice is shifted by 0 or a quarter of the axis plane spacing, whichever puts a lattice
+//! plane closest below depth r at the two extremes, so the envelope of the shell spheres is
+//! within √2·r (less than a diameter) of L, W and T.
+//!
+//! # Cost
+//! Exact distances are evaluated only for sites in coarse cells that can reach the band
+//! (the distance is 1-Lipschitz, so one evaluation at a cell centre bounds the whole cell).
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::error::{in_range, positive, PodError};
+use super::lattice::{axis_plane_spacing, fcc_sites};
+use super::surface::PodSurface;
+use crate::Vec3;
+
+/// Default shell (hull) thickness, m. The paper gives none. Schüler et al. (PLoS ONE 9(8)
+/// e102913, 2014, Table 1) measured a mean 1.2 mm on peanut pods 15.9 mm in diameter and
+/// 47.9 mm long; scaled by diameter to this variety's ≈ 13.5 mm (mean of width and thickness)
+/// that is 1.0 mm, which is also the middle of the commonly quoted 0.6–1.2 mm for hulls and
+/// five shell-sphere diameters at the paper's 0.2 mm radius.
+pub const DEFAULT_SHELL_THICKNESS: f64 = 1.0e-3;
+/// Default shell sphere radius, m (paper section 2.1: "uniform radius … 0.2 mm").
+pub const DEFAULT_SHELL_SPHERE_RADIUS: f64 = 0.2e-3;
+/// Default relative contact tolerance: a shell pair is bonded when its centre distance is at
+/// most (rᵢ + rⱼ)(1 + tol). The lattice neighbours touch to rounding error (~1e-16), next
+/// neighbours are √2 further, so anything from ~1e-12 to 0.4 gives the same bonds; 1e-3 is a
+/// comfortable middle.
+pub const DEFAULT_CONTACT_TOLERANCE: f64 = 1e-3;
+/// Default suture strength factor (bond strength multiplier of shell bonds crossing the
+/// suture plane). An assumption: the pod splits along the suture first, so its bonds are
+/// weaker; half strength is a moderate starting point (the paper does not model it
+/// separately).
+pub const DEFAULT_SUTURE_STRENGTH: f64 = 0.5;
+/// Shell density, kg/m³ (paper Table 1).
+pub const SHELL_DENSITY: f64 = 1400.0;
+
+/// Parameters of the shell.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ShellParams {
+    /// Physical shell thickness, m (default [`DEFAULT_SHELL_THICKNESS`]).
+    pub thickness: f64,
+    /// Shell sphere radius, m, at most the thickness (default [`DEFAULT_SHELL_SPHERE_RADIUS`]).
+    pub sphere_radius: f64,
+    /// Relative contact tolerance for shell bonds, in [0, 0.2]
+    /// (default [`DEFAULT_CONTACT_TOLERANCE`]).
+    pub contact_tolerance: f64,
+    /// Strength factor of suture bonds, > 0 (default [`DEFAULT_SUTURE_STRENGTH`]).
+    pub suture_strength: f64,
+    /// Density of shell spheres, kg/m³, used for the template's mass
+    /// (default [`SHELL_DENSITY`]).
+    pub density: f64,
+}
+
+impl Default for ShellParams {
+    fn default() -> Self {
+        ShellParams {
+            thickness: DEFAULT_SHELL_THICKNESS,
+            sphere_radius: DEFAULT_SHELL_SPHERE_RADIUS,
+            contact_tolerance: DEFAULT_CONTACT_TOLERANCE,
+            suture_strength: DEFAULT_SUTURE_STRENGTH,
+            density: SHELL_DENSITY,
+        }
+    }
+}
+
+impl ShellParams {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), PodError> {
+        positive("shell.thickness", self.thickness)?;
+        positive("shell.sphere_radius", self.sphere_radius)?;
+        if self.sphere_radius > self.thickness {
+            return Err(PodError::ShellSpheresTooLarge {
+                radius_mm: self.sphere_radius * 1e3,
+                thickness_mm: self.thickness * 1e3,
+            });
+        }
+        in_range(
+            "shell.contact_tolerance",
+            self.contact_tolerance,
+            0.0,
+            0.2,
+            "between 0 and 0.2",
+        )?;
+        positive("shell.suture_strength", self.suture_strength)?;
+        positive("shell.density", self.density)?;
+        Ok(())
+    }
+}
+
+/// The shell layer between the outer surface and the cavity, as modelled.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShellLayer {
+    /// Physical thickness t, m.
+    pub thickness: f64,
+    /// Modelled thickness t_m = max(t, 4r), m: the cavity starts this deep.
+    pub model_thickness: f64,
+    /// Sphere radius r, m.
+    pub sphere_radius: f64,
+    /// Depth range of sphere centres below the outer surface, m: [r, t_m − r].
+    pub centre_depths: (f64, f64),
+}
+
+impl ShellLayer {
+    /// The layer for validated shell parameters.
+    pub fn new(params: &ShellParams) -> Result<Self, PodError> {
+        params.validate()?;
+        let r = params.sphere_radius;
+        let model_thickness = params.thickness.max(4.0 * r);
+        Ok(ShellLayer {
+            thickness: params.thickness,
+            model_thickness,
+            sphere_radius: r,
+            centre_depths: (r, model_thickness - r),
+        })
+    }
+
+    /// Depth of `p` below the outer surface, m (negative outside).
+    pub fn depth(&self, surface: &(impl PodSurface + ?Sized), p: &Vec3) -> f64 {
+        -surface.outer_distance(p)
+    }
+
+    /// Signed distance to the inner (cavity) surface, m: negative inside the cavity.
+    pub fn inner_distance(&self, surface: &(impl PodSurface + ?Sized), p: &Vec3) -> f64 {
+        surface.outer_distance(p) + self.model_thickness
+    }
+
+    /// `true` strictly inside the inner (cavity) surface.
+    pub fn inside_inner(&self, surface: &(impl PodSurface + ?Sized), p: &Vec3) -> bool {
+        self.inner_distance(surface, p) < 0.0
+    }
+
+    /// `true` in the shell layer: inside the outer surface and outside the inner one.
+    pub fn in_layer(&self, surface: &(impl PodSurface + ?Sized), p: &Vec3) -> bool {
+        let d = self.depth(surface, p);
+        (0.0..=self.model_thickness).contains(&d)
+    }
+
+    /// Centres of the shell spheres, m, in a fixed order.
+    pub fn sphere_centres(&self, surface: &(impl PodSurface + ?Sized)) -> Vec<Vec3> {
+        let r = self.sphere_radius;
+        let spacing = 2.0 * r;
+        let plane = axis_plane_spacing(spacing);
+        let bounds = surface.bounds();
+        let centre = bounds.centre();
+        let half = 0.5 * bounds.extents();
+        // Per axis, shift by 0 or half the plane spacing (a quarter of the cube edge), whichever
+        // puts a plane closer below depth r at the extremes: then one lies within plane/2.
+        // Both choices keep the set of planes symmetric about the centre.
+        let mut offset = centre;
+        for axis in 0..3 {
+            let shortfall = |o: f64| (half[axis] - r - o).rem_euclid(plane);
+            let shift = 0.5 * plane;
+            if shortfall(shift) < shortfall(0.0) {
+                offset[axis] += shift;
+            }
+        }
+        let sites = fcc_sites(spacing, offset, bounds.min, bounds.max);
+
+        // Coarse cells, each classified by one exact distance at its centre.
+        let (lo_depth, hi_depth) = self.centre_depths;
+        let cell = 2.0 * spacing;
+        let dims = bounds.extents() / cell;
+        let n = [
+            dims.x.ceil().max(1.0) as usize,
+            dims.y.ceil().max(1.0) as usize,
+            dims.z.ceil().max(1.0) as usize,
+        ];
+        let reach = 0.5 * 3f64.sqrt() * cell;
+        let cell_of = |p: &Vec3| -> usize {
+            let c = (p - bounds.min) / cell;
+            let ix = (c.x.floor().max(0.0) as usize).min(n[0] - 1);
+            let iy = (c.y.floor().max(0.0) as usize).min(n[1] - 1);
+            let iz = (c.z.floor().max(0.0) as usize).min(n[2] - 1);
+            (iz * n[1] + iy) * n[0] + ix
+        };
+        let candidate: Vec<bool> = (0..n[0] * n[1] * n[2])
+            .into_par_iter()
+            .map(|idx| {
+                let ix = idx % n[0];
+                let iy = (idx / n[0]) % n[1];
+                let iz = idx / (n[0] * n[1]);
+                let c = bounds.min
+                    + Vec3::new(ix as f64 + 0.5, iy as f64 + 0.5, iz as f64 + 0.5) * cell;
+                let depth = -surface.outer_distance(&c);
+                depth + reach >= lo_depth && depth - reach <= hi_depth
+            })
+            .collect();
+        sites
+            .into_par_iter()
+            .filter(|p| {
+                if !candidate[cell_of(p)] {
+                    return false;
+                }
+                let depth = -surface.outer_distance(p);
+                depth >= lo_depth && depth <= hi_depth
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,85 @@
+//! The pod's outer surface as the shell and kernel builders see it.
+//!
+//! The builders need only the signed distance to the outer surface: the shell layer is the set
+//! of points less than the shell thickness below it, and the cavity is everything deeper (see
+//! [`ShellLayer`](super::ShellLayer)). The analytic [`PodShape`](super::PodShape) implements
+//! this trait; a surface read from a closed triangle mesh (STL) implements it with an exact
+//! point–mesh distance and an inside test (e.g. parry's `TriMesh` point projection), and is
+//! then passed to [`PodTemplate::build_with_surface`](super::PodTemplate::build_with_surface).
+
+use crate::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// Axis-aligned box, m.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aabb {
+    /// Lower corner, m.
+    pub min: Vec3,
+    /// Upper corner, m.
+    pub max: Vec3,
+}
+
+impl Aabb {
+    /// Edge lengths, m.
+    pub fn extents(&self) -> Vec3 {
+        self.max - self.min
+    }
+
+    /// Centre, m.
+    pub fn centre(&self) -> Vec3 {
+        0.5 * (self.min + self.max)
+    }
+
+    /// The smallest box holding `points` grown by `radius` each (None if empty).
+    pub fn of_spheres<'a>(spheres: impl IntoIterator<Item = (&'a Vec3, f64)>) -> Option<Aabb> {
+        let mut it = spheres.into_iter();
+        let (p, r) = it.next()?;
+        let mut b = Aabb {
+            min: p.add_scalar(-r),
+            max: p.add_scalar(r),
+        };
+        for (p, r) in it {
+            b.min = b.min.inf(&p.add_scalar(-r));
+            b.max = b.max.sup(&p.add_scalar(r));
+        }
+        Some(b)
+    }
+}
+
+/// A closed outer pod surface in the pod frame (m): length along x, width along y, thickness
+/// along z, centred on the origin.
+pub trait PodSurface: Sync {
+    /// Signed Euclidean distance from `p` to the outer surface, m: negative inside. It must be
+    /// the true distance (1-Lipschitz) within a few millimetres of the surface (the shell
+    /// layer, the kernel gap and one kernel sphere); deeper inside, any value at least that
+    /// deep will do.
+    fn outer_distance(&self, p: &Vec3) -> f64;
+
+    /// The bounding box of the outer surface, m.
+    fn bounds(&self) -> Aabb;
+
+    /// `true` strictly inside the outer surface.
+    fn inside_outer(&self, p: &Vec3) -> bool {
+        self.outer_distance(p) < 0.0
+    }
+
+    /// Where the kernels sit: `count` points inside the cavity, ordered along x, near which
+    /// kernel 1, 2, … are centred; neighbouring kernels are separated by the plane x = const
+    /// halfway between their seats. Default: evenly spaced along the x axis of the bounds
+    /// (the centres of `count` equal slices of the length).
+    fn kernel_seats(&self, count: usize) -> Vec<Vec3> {
+        let b = self.bounds();
+        let c = b.centre();
+        let len = b.extents().x;
+        (0..count)
+            .map(|k| Vec3::new(b.min.x + (k as f64 + 0.5) * len / count as f64, c.y, c.z))
+            .collect()
+    }
+
+    /// The suture plane (a point on it and its unit normal): the plane containing the length
+    /// axis that splits the pod into its two halves (valves). Shell bonds crossing it are the
+    /// suture. Default: the x–z plane y = 0 (normal +y).
+    fn suture_plane(&self) -> (Vec3, Vec3) {
+        (Vec3::zeros(), Vec3::y())
+    }
+}
