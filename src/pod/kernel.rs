@@ -232,8 +232,8 @@ pub fn fit_kernels(
                 gap_mm,
                 reason: format!(
                     "the room left by the shell ({:.3} mm as modelled) and the gap holds an \
-                     ellipsoid of semi-axes {:.3} × {:.3} × {:.3} mm, smaller than one kernel \
-                     sphere (kernels.sphere_radius = {:.3} mm)",
+                     ellipsoid of semi-axes {:.3} × {:.3} × {:.3} mm at most, thinner than one \
+                     kernel sphere (kernels.sphere_radius = {:.3} mm)",
                     layer.model_thickness * 1e3,
                     body.semi_axes.x * 1e3,
                     body.semi_axes.y * 1e3,

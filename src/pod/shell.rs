@@ -19,10 +19,11 @@
 //! refused ([`PodError::ShellSpheresTooLarge`]).
 //!
 //! # Lattice placement
-//! Cube axes along the pod axes, origin at the centre of the bounds; along each axis the
-//! lattice is shifted by 0 or a quarter of the axis plane spacing, whichever puts a lattice
-//! plane closest below depth r at the two extremes, so the envelope of the shell spheres is
-//! within √2·r (less than a diameter) of L, W and T.
+//! Cube axes along the pod axes, centred on the centre of the bounds up to a shift: of the 64
+//! shifts by multiples of half the axis plane spacing (r/√2) in each axis, the one whose kept
+//! spheres reach closest to all six faces of the bounds is used (judged on the sites near the
+//! faces only), so the envelope of the shell follows L, W and T as closely as the lattice
+//! allows.
 //!
 //! # Cost
 //! Exact distances are evaluated only for sites in coarse cells that can reach the band
@@ -167,21 +168,9 @@ impl ShellLayer {
         let bounds = surface.bounds();
         let centre = bounds.centre();
         let half = 0.5 * bounds.extents();
-        // Per axis, shift by 0 or half the plane spacing (a quarter of the cube edge), whichever
-        // puts a plane closer below depth r at the extremes: then one lies within plane/2.
-        // Both choices keep the set of planes symmetric about the centre.
-        let mut offset = centre;
-        for axis in 0..3 {
-            let shortfall = |o: f64| (half[axis] - r - o).rem_euclid(plane);
-            let shift = 0.5 * plane;
-            if shortfall(shift) < shortfall(0.0) {
-                offset[axis] += shift;
-            }
-        }
-        let sites = fcc_sites(spacing, offset, bounds.min, bounds.max);
+        let (lo_depth, hi_depth) = self.centre_depths;
 
         // Coarse cells, each classified by one exact distance at its centre.
-        let (lo_depth, hi_depth) = self.centre_depths;
         let cell = 2.0 * spacing;
         let dims = bounds.extents() / cell;
         let n = [
@@ -209,15 +198,55 @@ impl ShellLayer {
                 depth + reach >= lo_depth && depth - reach <= hi_depth
             })
             .collect();
-        sites
-            .into_par_iter()
-            .filter(|p| {
-                if !candidate[cell_of(p)] {
-                    return false;
-                }
+        let accept = |p: &Vec3| {
+            candidate[cell_of(p)] && {
                 let depth = -surface.outer_distance(p);
                 depth >= lo_depth && depth <= hi_depth
-            })
+            }
+        };
+
+        // The lattice offset: of the 64 shifts by multiples of half the plane spacing, the one
+        // whose kept spheres come closest to all six faces of the bounds. For each face only
+        // the sites in a slab a few planes deep are looked at, outermost first, until one is
+        // kept; a candidate is dropped as soon as it is no better than the best so far.
+        let slab = lo_depth + 3.0 * plane;
+        let mut best = (f64::INFINITY, centre);
+        for code in 0..64usize {
+            let (a, b, c) = (code % 4, (code / 4) % 4, code / 16);
+            let offset = centre + Vec3::new(a as f64, b as f64, c as f64) * (0.5 * plane);
+            let mut worst: f64 = 0.0;
+            'faces: for k in 0..3 {
+                for sign in [-1.0, 1.0] {
+                    let (mut lo, mut hi) = (bounds.min, bounds.max);
+                    if sign > 0.0 {
+                        lo[k] = hi[k] - slab;
+                    } else {
+                        hi[k] = lo[k] + slab;
+                    }
+                    let mut sites: Vec<(f64, Vec3)> = fcc_sites(spacing, offset, lo, hi)
+                        .into_iter()
+                        .filter(|p| candidate[cell_of(p)])
+                        .map(|p| (sign * (p[k] - centre[k]), p))
+                        .collect();
+                    sites.sort_by(|x, y| y.0.total_cmp(&x.0));
+                    let reach = sites
+                        .iter()
+                        .find(|(_, p)| accept(p))
+                        .map_or(half[k] - slab, |(h, _)| *h)
+                        + r;
+                    worst = worst.max(half[k] - reach);
+                    if worst >= best.0 {
+                        break 'faces;
+                    }
+                }
+            }
+            if worst < best.0 {
+                best = (worst, offset);
+            }
+        }
+        fcc_sites(spacing, best.1, bounds.min, bounds.max)
+            .into_par_iter()
+            .filter(|p| accept(p))
             .collect()
     }
 }
