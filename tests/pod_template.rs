@@ -251,7 +251,7 @@ fn suture_bonds_lie_on_the_suture_plane_and_cut_the_shell_in_two() {
 }
 
 #[test]
-fn same_seed_same_bits_other_seed_other_kernels() {
+fn same_seed_same_bits_any_thread_count_other_seed_other_kernels() {
     let a = template();
     let b = PodTemplate::build(&params(), SEED).unwrap();
     assert_eq!(a.spheres.len(), b.spheres.len());
@@ -263,6 +263,14 @@ fn same_seed_same_bits_other_seed_other_kernels() {
     }
     assert_eq!(a.bonds, b.bonds);
     assert_eq!(*a, b);
+
+    // Whatever the thread count.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| PodTemplate::build(&params(), SEED).unwrap());
+    assert_eq!(*a, one);
 
     let c = PodTemplate::build(&params(), SEED + 1).unwrap();
     let shell = |t: &PodTemplate| -> Vec<Vec3> {
@@ -315,15 +323,11 @@ fn summary_counts_and_mass() {
 #[test]
 fn instances_rotate_translate_and_scale_positions_only() {
     let t = template();
-    let id = t.instance(
-        &UnitQuaternion::identity(),
-        &Vec3::zeros(),
-        &Vec3::repeat(1.0),
-    );
+    let id = t.instance(UnitQuaternion::identity(), Vec3::zeros(), Vec3::repeat(1.0));
     assert_eq!(id, t.spheres);
     let rot = UnitQuaternion::from_euler_angles(0.3, -1.1, 2.0);
     let shift = Vec3::new(0.1, -0.2, 0.3);
-    let placed = t.instance(&rot, &shift, &Vec3::repeat(1.0));
+    let placed = t.instance(rot, shift, Vec3::repeat(1.0));
     for b in t.bonds.iter().step_by(97) {
         let d0 = (t.spheres[b.i as usize].position - t.spheres[b.j as usize].position).norm();
         let d1 = (placed[b.i as usize].position - placed[b.j as usize].position).norm();
@@ -337,13 +341,13 @@ fn instances_rotate_translate_and_scale_positions_only() {
     };
     let scale = t.scale_to(&dims);
     assert!((scale.x - 19.5 / 18.75).abs() < 1e-12);
-    let scaled = t.instance(&rot, &shift, &scale);
+    let scaled = t.instance(rot, shift, scale);
     for (a, b) in t.spheres.iter().zip(&scaled).step_by(53) {
         let want = rot * a.position.component_mul(&scale) + shift;
         assert!((b.position - want).norm() < 1e-15);
         assert_eq!((b.radius, b.layer, b.part), (a.radius, a.layer, a.part));
     }
-    let inst = t.instance(&UnitQuaternion::identity(), &Vec3::zeros(), &scale);
+    let inst = t.instance(UnitQuaternion::identity(), Vec3::zeros(), scale);
     let world = Aabb::of_spheres(inst.iter().map(|s| (&s.position, s.radius))).unwrap();
     let d = 2.0 * params().shell.sphere_radius;
     assert!((world.extents().x - dims.length).abs() < 1.5 * d);

@@ -5,10 +5,14 @@
 //! and confined to its **room**: points at least t_m + g below the outer surface (t_m the
 //! modelled shell thickness, g the gap) and at least g/2 from the plane x = const halfway to
 //! each neighbouring seat. The room's extents along ±x, ±y, ±z from the seat give a first
-//! ellipsoid (centred between them); it is shrunk uniformly until 512 evenly spread surface
-//! points lie in the room, then each semi-axis in turn is grown as far as the room allows
-//! (two rounds). The result is the largest axis-aligned ellipsoid found that fits the lobe's
-//! cavity with the gap all round — the "smooth ellipsoid-like body" of a kernel.
+//! ellipsoid (centred between them). Any candidate ellipsoid is made to fit by shrinking it
+//! about its centre until evenly spread surface points lie in the room; a pattern search over
+//! the two axis ratios and the centre's x then looks for the largest fitting one (it gains 9 %
+//! of volume over the first ellipsoid at the defaults, 19 % with 0.6 mm shell spheres: the
+//! axis rays overestimate the room where they run under the suture ridge or towards the
+//! waist). The result is an axis-aligned ellipsoid in the lobe's cavity with the gap all
+//! round — the "smooth ellipsoid-like body" of a kernel. It is checked on 512 surface points;
+//! the spheres that fill it are each checked exactly (below).
 //!
 //! # Filling
 //! A face-centred cubic lattice of nearest-neighbour distance 2r(1 + j) with a seeded random
@@ -19,7 +23,8 @@
 //! between 0 and 4j·r = 0.08r apart (never overlapping), next neighbours ≈ 0.88r: a surface
 //! gap of [`DEFAULT_KERNEL_BOND_GAP`]·r = 0.1r as the bond criterion (EDEM's contact radius
 //! 1.05 r) bonds exactly the lattice neighbours, so the kernel is one piece by construction
-//! (checked when the template is built).
+//! (checked when the template is built). The solid fraction of the body is about 0.5 at the
+//! defaults (0.69 for the expanded lattice, less the partial layer at the boundary).
 
 use nalgebra::{Quaternion, UnitQuaternion};
 use rand::{Rng, RngExt};

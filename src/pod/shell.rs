@@ -10,9 +10,9 @@
 //!
 //! # At least one full layer
 //! A slab of a lattice only forms a closed, connected sheet at every orientation if the
-//! band of centre depths is at least one sphere diameter wide (measured here: over 1000
-//! random orientations and offsets of an FCC slab, a band of 1.9r left a disconnected piece
-//! twice, 2r never). So the band is t − 2r wide when that is at least 2r, and 2r otherwise:
+//! band of centre depths is at least one sphere diameter wide (over 1000 random orientations
+//! and offsets of an FCC slab, a band of 1.9r left a disconnected piece twice, 2r never;
+//! `tests/pod_lattice.rs` checks 2r at 300 orientations). So the band is t − 2r wide when that is at least 2r, and 2r otherwise:
 //! t_m = max(t, 4r). A shell thinner than 4r is therefore modelled thicker than it is, inwards
 //! (the cavity shrinks accordingly); [`ShellLayer::model_thickness`] reports the value. With
 //! the defaults (t = 1 mm, r = 0.2 mm) t_m = t. A sphere radius above the thickness is

@@ -47,7 +47,7 @@ impl Aabb {
 }
 
 /// A closed outer pod surface in the pod frame (m): length along x, width along y, thickness
-/// along z, centred on the origin.
+/// along z, centred on the origin. `Sync` because the builders query it from several threads.
 pub trait PodSurface: Sync {
     /// Signed Euclidean distance from `p` to the outer surface, m: negative inside. It must be
     /// the true distance (1-Lipschitz) within a few millimetres of the surface (the shell
@@ -78,7 +78,11 @@ pub trait PodSurface: Sync {
 
     /// The suture plane (a point on it and its unit normal): the plane containing the length
     /// axis that splits the pod into its two halves (valves). Shell bonds crossing it are the
-    /// suture. Default: the x–z plane y = 0 (normal +y).
+    /// suture. Default: the x–z plane y = 0 (normal +y), so the halves are y > 0 and y < 0 and
+    /// the seam runs along the top and bottom (z = ±T/2) and round the tips. Of the two planes
+    /// containing the length axis this is the one across the larger cross-section dimension:
+    /// the suture ridges add to the thickness, and the paper's thickness (14.44 mm) exceeds its
+    /// width (12.54 mm).
     fn suture_plane(&self) -> (Vec3, Vec3) {
         (Vec3::zeros(), Vec3::y())
     }

@@ -310,14 +310,14 @@ impl PodTemplate {
     /// radii, layers and parts unchanged, same order (so `bonds` index the result).
     pub fn instance(
         &self,
-        rotation: &UnitQuaternion<f64>,
-        translation: &Vec3,
-        scale: &Vec3,
+        rotation: UnitQuaternion<f64>,
+        translation: Vec3,
+        scale: Vec3,
     ) -> Vec<TemplateSphere> {
         self.spheres
             .iter()
             .map(|s| TemplateSphere {
-                position: rotation * s.position.component_mul(scale) + translation,
+                position: rotation * s.position.component_mul(&scale) + translation,
                 ..*s
             })
             .collect()
