@@ -29,8 +29,14 @@
 //! # Distances
 //! [`PodShape::outer_distance`] is the exact Euclidean signed distance: the closest surface
 //! point is found by the foot-point iteration (Newton projection onto F = 0, then repeated
-//! tangent-plane steps until p − q is normal to the surface), started from the radial
-//! projection of p in its cross-section.
+//! tangent-plane steps, with a curvature correction of their length, until p − q is normal to
+//! the surface within 1e-8 m, which leaves a distance error of ~(1e-8 m)²/(2|d|), below a
+//! nanometre even 0.1 µm from the surface). It starts from
+//! the radial projection of p in its cross-section, and for points more than 0.2·min(W, T)/2
+//! from the surface also from the nearest of 530 coarse surface samples, keeping the closer
+//! result (deep inside, the radial start can sit on a stationary point that is not the
+//! minimum). `tests/pod_shape.rs` checks it against brute force over 700 000 surface points.
+//! Cost: about 1 µs near the surface, a few µs deep inside.
 
 use crate::Vec3;
 use serde::{Deserialize, Serialize};

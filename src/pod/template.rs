@@ -19,8 +19,12 @@
 //! (scale > 1) or overlaps (scale < 1) of up to |1 − s|·(rᵢ + rⱼ) between bonded spheres.
 //! Bonds are therefore always taken from the template, never recomputed from the scaled
 //! positions; bond forces start from zero at creation (PHYSICS.md §3) so a gap does not matter,
-//! but overlaps do add contact forces at creation. Building a template takes a fraction of a
-//! second, so for large size spreads the factory can build one template per drawn size instead.
+//! but overlaps do add contact forces at creation. With the default size distribution the
+//! per-axis scales reach ±15 % (2.5σ of the width), i.e. bonded neighbours overlapping by up to
+//! 15 % of their distance — far more than a Hertz contact should start with. Building a
+//! template takes a fraction of a second, so a pod factory should build one template per drawn
+//! size (set `shape.length/width/thickness` to the draw) and keep scaling to changes of a
+//! percent or so.
 
 use nalgebra::UnitQuaternion;
 use rand::SeedableRng;
