@@ -150,6 +150,10 @@ fn kernel_spheres_lie_in_the_cavity_with_the_gap() {
     let k2 = s.iter().filter(|s| s.part == 2).count();
     assert!(k1 > 200 && k2 > 200, "{k1} {k2}");
     assert!(t.kernels[0].centre.x < 0.0 && t.kernels[1].centre.x > 0.0);
+    // The pod is mirror-symmetric in x, and so are the fitted bodies (1e-9 m).
+    let (a, b) = (&t.kernels[0], &t.kernels[1]);
+    assert!((a.centre + b.centre).x.abs() < 1e-9 && (a.centre - b.centre).yz().norm() < 1e-9);
+    assert!((a.semi_axes - b.semi_axes).norm() < 1e-9, "{a:?} {b:?}");
 }
 
 #[test]

@@ -8,7 +8,7 @@
 //! ellipsoid (centred between them). Any candidate ellipsoid is made to fit by shrinking it
 //! about its centre until evenly spread surface points lie in the room; a pattern search over
 //! the two axis ratios and the centre's x then looks for the largest fitting one (it gains 9 %
-//! of volume over the first ellipsoid at the defaults, 19 % with 0.6 mm shell spheres: the
+//! of volume over the first ellipsoid at the defaults, 20 % with 0.6 mm shell spheres: the
 //! axis rays overestimate the room where they run under the suture ridge or towards the
 //! waist). The result is an axis-aligned ellipsoid in the lobe's cavity with the gap all
 //! round — the "smooth ellipsoid-like body" of a kernel. It is checked on 512 surface points;
@@ -191,7 +191,8 @@ pub fn fit_kernels(
     let seats = surface.kernel_seats(n);
     let depth = layer.model_thickness + params.gap;
     let gap_mm = params.gap * 1e3;
-    let dirs = fibonacci_directions(FIT_DIRECTIONS);
+    let dirs = mirrored_directions(FIT_DIRECTIONS);
+    let outward_of = surface.bounds().centre().x;
     let mut out = Vec::with_capacity(n);
     for (k, seat) in seats.iter().enumerate() {
         let kernel = (k + 1) as u8;
@@ -226,7 +227,8 @@ pub fn fit_kernels(
                 ),
             });
         }
-        let body = fit_one(&room, seat, &dirs).unwrap_or(Ellipsoid {
+        let outward = if seat.x >= outward_of { 1.0 } else { -1.0 };
+        let body = fit_one(&room, seat, outward, &dirs).unwrap_or(Ellipsoid {
             centre: *seat,
             semi_axes: Vec3::zeros(),
         });
@@ -336,9 +338,13 @@ fn shrink<S: PodSurface + ?Sized>(
 /// Fits one kernel (module docs): extents through the seat, then a pattern search over the
 /// axis ratios and the centre's x, each candidate shrunk to fit on [`SEARCH_DIRECTIONS`]
 /// directions, the winner on `dirs`.
+///
+/// The centre's shift is measured along `outward` (±1, away from the pod's centre) and the
+/// direction sets are mirror-symmetric in x, so mirror-image rooms give mirror-image kernels.
 fn fit_one<S: PodSurface + ?Sized>(
     room: &Room<'_, S>,
     seat: &Vec3,
+    outward: f64,
     dirs: &[Vec3],
 ) -> Option<Ellipsoid> {
     let mut centre = *seat;
@@ -354,12 +360,12 @@ fn fit_one<S: PodSurface + ?Sized>(
     if room.margin(&centre) >= 0.0 {
         centre = *seat;
     }
-    let few = fibonacci_directions(SEARCH_DIRECTIONS);
+    let few = mirrored_directions(SEARCH_DIRECTIONS);
     // p = (ln of the y/x ratio change, ln of the z/x ratio change, centre shift in x / size).
     let size = semi.max();
     let make = |p: [f64; 3]| {
         (
-            Vec3::new(centre.x + p[2] * size, centre.y, centre.z),
+            Vec3::new(centre.x + outward * p[2] * size, centre.y, centre.z),
             Vec3::new(semi.x, semi.y * p[0].exp(), semi.z * p[1].exp()),
         )
     };
@@ -390,4 +396,12 @@ fn fit_one<S: PodSurface + ?Sized>(
     }
     let (c, e) = make(best);
     shrink(room, &c, &e, dirs)
+}
+
+/// `n` (even) nearly uniform unit vectors, symmetric under x → −x: a Fibonacci set of n/2 and
+/// its mirror image.
+fn mirrored_directions(n: usize) -> Vec<Vec3> {
+    let half = fibonacci_directions(n / 2);
+    let mirror = half.iter().map(|u| Vec3::new(-u.x, u.y, u.z));
+    half.iter().copied().chain(mirror).collect()
 }
