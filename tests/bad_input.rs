@@ -169,11 +169,20 @@ fn the_peanut_material_file_loads() {
         set.index("kernel").unwrap(),
         set.index("steel").unwrap(),
     );
-    for (a, b) in [(shell, steel), (kernel, steel), (shell, shell), (shell, kernel), (kernel, kernel)] {
+    for (a, b) in [
+        (shell, steel),
+        (kernel, steel),
+        (shell, shell),
+        (shell, kernel),
+        (kernel, kernel),
+    ] {
         assert!(set.has_pair(a, b));
     }
     let table = set.table();
     assert!(table.bond(shell as usize, shell as usize).is_some());
     assert!(table.bond(kernel as usize, kernel as usize).is_some());
-    assert!(table.bond(shell as usize, kernel as usize).is_none(), "no shell–kernel bonds");
+    assert!(
+        table.bond(shell as usize, kernel as usize).is_none(),
+        "no shell–kernel bonds"
+    );
 }

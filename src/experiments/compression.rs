@@ -11,6 +11,7 @@ use crate::boundary::{Body, Surface};
 use crate::error::{Error, Result};
 use crate::experiments::release::{kernel_release, KernelRelease};
 use crate::particles::{Layer, Particles, Sphere};
+use crate::pod::template::{TemplateBond, TemplateSphere};
 use crate::scenario::MaterialSet;
 use crate::solver::timestep::{rayleigh_limit, DEFAULT_RAYLEIGH_FRACTION};
 use crate::solver::Simulation;
@@ -26,6 +27,40 @@ pub struct PodInstance {
     pub spheres: Vec<Sphere>,
     /// Bonds: (i, j, strength factor).
     pub bonds: Vec<(u32, u32, f64)>,
+}
+
+impl PodInstance {
+    /// The spheres and bonds of `spheres` (a template or an instance of it) with `bonds`,
+    /// as pod `cluster`, shell and kernel spheres of materials `shell` and `kernel`.
+    pub fn from_template(
+        spheres: &[TemplateSphere],
+        bonds: &[TemplateBond],
+        shell: u16,
+        kernel: u16,
+        cluster: u32,
+    ) -> Self {
+        PodInstance {
+            spheres: spheres
+                .iter()
+                .map(|t| {
+                    let material = if t.layer == Layer::Shell {
+                        shell
+                    } else {
+                        kernel
+                    };
+                    let mut s = Sphere::new(t.position, t.radius, material);
+                    s.cluster = cluster;
+                    s.layer = t.layer;
+                    s.part = t.part;
+                    s
+                })
+                .collect(),
+            bonds: bonds
+                .iter()
+                .map(|b| (b.i, b.j, b.strength_factor))
+                .collect(),
+        }
+    }
 }
 
 /// Settings of a compression test.
@@ -141,7 +176,12 @@ pub fn build(
     };
     let bodies = vec![
         plate("lower_plate", bottom, 1.0, 0.0),
-        plate("upper_plate", top + spec.initial_gap, -1.0, -spec.plate_speed),
+        plate(
+            "upper_plate",
+            top + spec.initial_gap,
+            -1.0,
+            -spec.plate_speed,
+        ),
     ];
     let bonds: Vec<_> = pod
         .bonds

@@ -108,6 +108,10 @@ pub struct BondSection {
     pub sigma_c: f64,
     /// Critical shear stress of this bond, Pa.
     pub tau_c: f64,
+    /// 1 / A, 1/m².
+    pub inv_area: f64,
+    /// R_B / I, 1/m³ (bending stress per unit moment; R_B / J is half of it).
+    pub radius_over_i: f64,
 }
 
 impl BondSection {
@@ -127,6 +131,8 @@ impl BondSection {
             kn_i: kn * i,
             sigma_c: p.normal_strength * strength,
             tau_c: p.shear_strength * strength,
+            inv_area: 1.0 / a,
+            radius_over_i: r / i,
         }
     }
 
@@ -169,30 +175,46 @@ pub struct BondKinematics {
     pub omega_mean: Vec3,
 }
 
-/// The rotation that takes unit vector `from` onto unit vector `to` (Rodrigues form), applied
-/// to several vectors at the cost of one.
+/// The rotation that takes unit vector `from` onto unit vector `to`, applied to several vectors
+/// at the cost of one. Rodrigues' formula with the unnormalised axis a = from × to (|a| = sin θ)
+/// and c = cos θ: v' = v c + a × v + a (a·v) / (1 + c) — exact, with no square root and no
+/// division by a small sine.
 struct TurnBetween {
     axis: Vec3,
-    sin: f64,
     cos: f64,
+    inv_one_plus_cos: f64,
 }
 
 impl TurnBetween {
     #[inline]
-    fn new(from: &Vec3, to: &Vec3) -> Option<Self> {
-        let axis = from.cross(to);
-        let sin = axis.norm();
-        (sin > 1e-300).then(|| TurnBetween {
-            axis: axis / sin,
-            sin,
-            cos: from.dot(to),
-        })
+    fn new(from: &Vec3, to: &Vec3) -> Self {
+        let cos = from.dot(to);
+        TurnBetween {
+            axis: from.cross(to),
+            cos,
+            inv_one_plus_cos: 1.0 / (1.0 + cos),
+        }
     }
 
     #[inline]
     fn apply(&self, v: &Vec3) -> Vec3 {
-        let k = &self.axis;
-        v * self.cos + k.cross(v) * self.sin + k * (k.dot(v) * (1.0 - self.cos))
+        let a = &self.axis;
+        v * self.cos + a.cross(v) + a * (a.dot(v) * self.inv_one_plus_cos)
+    }
+}
+
+/// sin θ and cos θ; Taylor series for the small spins of one step (error below 1e-17 for
+/// |θ| < 1e-3), the library call otherwise.
+#[inline]
+fn small_sin_cos(theta: f64) -> (f64, f64) {
+    if theta.abs() < 1e-3 {
+        let t2 = theta * theta;
+        (
+            theta * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0)),
+            1.0 - t2 / 2.0 * (1.0 - t2 / 12.0),
+        )
+    } else {
+        theta.sin_cos()
     }
 }
 
@@ -203,14 +225,12 @@ impl BondLoad {
         let n = k.normal;
         // Turn the stored tangential vectors with the bond: onto the new normal, then about
         // it by the pair's mean spin (for vectors in the tangent plane, v cos θ + (n × v) sin θ).
-        let (mut ft, mut mt) = (self.shear_force, self.bending);
-        if let Some(turn) = TurnBetween::new(&self.normal, &n) {
-            ft = turn.apply(&ft);
-            mt = turn.apply(&mt);
-        }
+        let turn = TurnBetween::new(&self.normal, &n);
+        let mut ft = turn.apply(&self.shear_force);
+        let mut mt = turn.apply(&self.bending);
         let spin = k.omega_mean.dot(&n) * dt;
         if spin != 0.0 {
-            let (s, c) = spin.sin_cos();
+            let (s, c) = small_sin_cos(spin);
             ft = ft * c + n.cross(&ft) * s;
             mt = mt * c + n.cross(&mt) * s;
         }
@@ -232,10 +252,9 @@ impl BondLoad {
     /// Tensile stress σ = −Fn/A + |Mt|R_B/I and shear stress τ = |Ft|/A + |Mn|R_B/J, Pa.
     #[inline]
     pub fn stresses(&self, sec: &BondSection) -> (f64, f64) {
-        let a = sec.area();
-        let i = sec.inertia();
-        let sigma = -self.normal_force / a + self.bending.norm() * sec.radius / i;
-        let tau = self.shear_force.norm() / a + self.twist.abs() * sec.radius / (2.0 * i);
+        let sigma = -self.normal_force * sec.inv_area + self.bending.norm() * sec.radius_over_i;
+        let tau =
+            self.shear_force.norm() * sec.inv_area + self.twist.abs() * 0.5 * sec.radius_over_i;
         (sigma, tau)
     }
 
@@ -243,11 +262,11 @@ impl BondLoad {
     #[inline]
     pub fn failure(&self, sec: &BondSection) -> Option<BreakMode> {
         let (sigma, tau) = self.stresses(sec);
-        let rs = sigma / sec.sigma_c;
-        let rt = tau / sec.tau_c;
-        if rs <= 1.0 && rt <= 1.0 {
-            None
-        } else if rs >= rt {
+        if sigma <= sec.sigma_c && tau <= sec.tau_c {
+            return None;
+        }
+        let (rs, rt) = (sigma / sec.sigma_c, tau / sec.tau_c);
+        if rs >= rt {
             Some(BreakMode::Tension)
         } else {
             Some(BreakMode::Shear)
