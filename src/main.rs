@@ -20,6 +20,8 @@ enum Command {
     Run(cli::run::RunArgs),
     /// Continue a run from its newest checkpoint.
     Resume(cli::run::ResumeArgs),
+    /// The virtual compression test of a pod between steel plates.
+    Compress(cli::compress::CompressArgs),
     /// Designed experiments: analyse a table of runs.
     Doe(cli::doe::DoeArgs),
     /// Benchmarks (throughput figures for README's performance section).
@@ -32,6 +34,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
         Command::Resume(a) => cli::run::resume(a),
         Command::Bench(a) => cli::bench::run(a),
         Command::Doe(a) => cli::doe::run(a),
+        Command::Compress(a) => cli::compress::run(a),
     }
 }
 

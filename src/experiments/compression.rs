@@ -128,14 +128,25 @@ pub struct CompressionResult {
     pub dt: f64,
 }
 
-/// The peak before the first drop below `(1 − drop) × peak`: (index of the peak point).
+/// Fraction of the curve's highest force a peak must reach to count as the failure peak (so
+/// that the jitter of the first contacts is not taken for the shell's failure).
+pub const FAILURE_PEAK_FRACTION: f64 = 0.5;
+
+/// The failure point: the first peak of at least [`FAILURE_PEAK_FRACTION`] of the curve's
+/// highest force that is followed by a drop below `(1 − drop) ×` that peak. Returns the index
+/// of the peak, or `None` when the force never drops so (no failure).
 pub fn critical_point(curve: &[CurvePoint], drop: f64) -> Option<usize> {
-    let mut peak = 0usize;
+    let highest = curve.iter().map(|c| c.force).fold(0.0, f64::max);
+    if highest <= 0.0 {
+        return None;
+    }
+    let mut peak: Option<usize> = None;
     for (k, c) in curve.iter().enumerate() {
-        if c.force > curve[peak].force {
-            peak = k;
-        } else if curve[peak].force > 0.0 && c.force < (1.0 - drop) * curve[peak].force {
-            return Some(peak);
+        match peak {
+            Some(p) if c.force < (1.0 - drop) * curve[p].force => return Some(p),
+            Some(p) if c.force > curve[p].force => peak = Some(k),
+            None if c.force >= FAILURE_PEAK_FRACTION * highest => peak = Some(k),
+            _ => {}
         }
     }
     None

@@ -2,4 +2,5 @@
 //! the sheller.
 
 pub mod compression;
+pub mod compression_config;
 pub mod release;

@@ -329,6 +329,11 @@ pub fn splice(text: &str, path: &str, value: &str) -> Result<String, String> {
     if field.parse::<usize>().is_ok() {
         return Err(format!("no element '{path}' (index out of range)"));
     }
+    if !parent.is_empty() && index.get(parent).is_none() {
+        // The enclosing struct is absent too (all its fields defaulted): add it with this one
+        // field.
+        return splice(text, parent, &format!("({field}: {value})"));
+    }
     match index.get(parent).and_then(|n| n.struct_end) {
         Some(end) => {
             let before = text[..end].trim_end();
@@ -382,5 +387,7 @@ mod tests {
         let t = splice(DOC, "gravity", "(0, 0, -9.81)").unwrap();
         assert!(t.trim_end().ends_with("gravity: (0, 0, -9.81))"), "{t}");
         assert!(splice(DOC, "materials.3.density", "1").is_err());
+        let t = splice(DOC, "output.checkpoint.every", "5").unwrap();
+        assert!(t.contains("output: (checkpoint: (every: 5))"), "{t}");
     }
 }

@@ -121,3 +121,19 @@ pub(crate) fn in_range(
         })
     }
 }
+
+impl PodError {
+    /// The dotted field of [`super::PodParams`] the error is about (for locating it in a file).
+    pub fn field(&self) -> String {
+        match self {
+            PodError::NotPositive { field, .. }
+            | PodError::OutOfRange { field, .. }
+            | PodError::Disconnected { field, .. } => field.to_string(),
+            PodError::LongerThanLength { field, .. } => format!("shape.{field}"),
+            PodError::RidgeTooTall { .. } => "shape.suture_ridge_height".into(),
+            PodError::ShellFillsPod { .. } => "shell.thickness".into(),
+            PodError::ShellSpheresTooLarge { .. } => "shell.sphere_radius".into(),
+            PodError::KernelDoesNotFit { .. } => "kernels.gap".into(),
+        }
+    }
+}

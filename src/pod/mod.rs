@@ -21,7 +21,9 @@
 //! assert!(s.shell_spheres > 1000 && s.kernel_spheres.len() == 2);
 //! ```
 
+pub mod coarse_graining;
 pub mod ellipsoid;
+pub mod factory;
 pub mod error;
 pub mod kernel;
 pub mod lattice;
@@ -31,7 +33,9 @@ pub mod size;
 pub mod surface;
 pub mod template;
 
+pub use coarse_graining::{CoarseGraining, ScaleFactors};
 pub use ellipsoid::Ellipsoid;
+pub use factory::{FedPod, FeedSpec, PodFactory};
 pub use error::PodError;
 pub use kernel::{KernelBody, KernelParams};
 pub use shape::{PodShape, ShapeParams};

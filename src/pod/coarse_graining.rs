@@ -1,0 +1,151 @@
+//! Coarse-graining: how bond stiffness, bond strength and density change with the shell
+//! sphere radius so that a coarser pod keeps the critical load (and stiffness and mass) of the
+//! reference pod (0.2 mm shell spheres, the paper's resolution).
+//!
+//! The shell is a thin plate loaded by the plates (or a drum's bars) at a few points. A
+//! bonded lattice of spheres of radius r behaves as a continuum of modulus E ≈ c·kn·2r and
+//! strength σ ≈ c'·σc (c, c' fixed by the packing and λ). A point-loaded thin shell of
+//! thickness t has a stiffness ∝ E t² and a first-failure load ∝ σ t² (Reissner; bending
+//! near the load). A coarse shell is modelled thicker, t_m = max(t, 4r) (the lattice needs
+//! a diameter of depth to form one sheet), so keeping E t_m² and σ t_m² gives:
+//!
+//! - kn, kt (shell–shell) × (r₀ / r) · (t / t_m)²;
+//! - σc, τc (shell–shell) × (t / t_m)²;
+//! - kn, kt (kernel–kernel) × (r_k₀ / r_k) (a solid body: keep E, strength unchanged);
+//! - shell and kernel densities × (reference mass / coarse mass) of their spheres, so the pod
+//!   weighs what the reference pod weighs.
+//!
+//! At the reference radii every factor is 1.
+
+use super::template::PodTemplate;
+use super::{PodError, PodParams};
+use crate::particles::Layer;
+use serde::{Deserialize, Serialize};
+
+/// Reference shell sphere radius (the paper's), m.
+pub const REFERENCE_SHELL_RADIUS: f64 = 0.2e-3;
+
+/// The reference resolution the rule keeps a coarse pod equivalent to.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CoarseGraining {
+    /// Apply the rule (off: use the material file's values as they are).
+    pub enabled: bool,
+    /// Reference shell sphere radius r₀, m.
+    pub reference_shell_radius: f64,
+    /// Reference kernel sphere radius r_k₀, m.
+    pub reference_kernel_radius: f64,
+}
+
+impl Default for CoarseGraining {
+    fn default() -> Self {
+        CoarseGraining {
+            enabled: true,
+            reference_shell_radius: REFERENCE_SHELL_RADIUS,
+            reference_kernel_radius: super::kernel::DEFAULT_KERNEL_SPHERE_RADIUS,
+        }
+    }
+}
+
+/// Multipliers the rule gives for one pod resolution.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScaleFactors {
+    /// Shell–shell kn and kt.
+    pub shell_stiffness: f64,
+    /// Shell–shell σc and τc.
+    pub shell_strength: f64,
+    /// Kernel–kernel kn and kt.
+    pub kernel_stiffness: f64,
+    /// Shell density.
+    pub shell_density: f64,
+    /// Kernel density.
+    pub kernel_density: f64,
+}
+
+impl ScaleFactors {
+    /// No change.
+    pub const IDENTITY: ScaleFactors = ScaleFactors {
+        shell_stiffness: 1.0,
+        shell_strength: 1.0,
+        kernel_stiffness: 1.0,
+        shell_density: 1.0,
+        kernel_density: 1.0,
+    };
+}
+
+fn masses(t: &PodTemplate) -> (f64, f64) {
+    let vol = |layer: Layer| -> f64 {
+        t.spheres
+            .iter()
+            .filter(|s| s.layer == layer)
+            .map(|s| s.radius.powi(3))
+            .sum()
+    };
+    (vol(Layer::Shell), vol(Layer::Kernel))
+}
+
+impl CoarseGraining {
+    /// The factors for a pod built with `params` (whose template is `template`): builds the
+    /// reference template of the same shape to match the masses.
+    pub fn factors(
+        &self,
+        params: &PodParams,
+        template: &PodTemplate,
+        seed: u64,
+    ) -> Result<ScaleFactors, PodError> {
+        if !self.enabled {
+            return Ok(ScaleFactors::IDENTITY);
+        }
+        let r = params.shell.sphere_radius;
+        let rk = params.kernels.sphere_radius;
+        let at_reference = (r - self.reference_shell_radius).abs() < 1e-12
+            && (rk - self.reference_kernel_radius).abs() < 1e-12;
+        let mut reference = params.clone();
+        reference.shell.sphere_radius = self.reference_shell_radius;
+        reference.kernels.sphere_radius = self.reference_kernel_radius;
+        let (ref_shell, ref_kernel) = if at_reference {
+            masses(template)
+        } else {
+            masses(&PodTemplate::build(&reference, seed)?)
+        };
+        let (shell, kernel) = masses(template);
+        let t = params.shell.thickness;
+        let tm = template.shell.model_thickness;
+        let thin = (t / tm).powi(2);
+        Ok(ScaleFactors {
+            shell_stiffness: self.reference_shell_radius / r * thin,
+            shell_strength: thin,
+            kernel_stiffness: self.reference_kernel_radius / rk,
+            shell_density: ref_shell / shell,
+            kernel_density: if kernel > 0.0 { ref_kernel / kernel } else { 1.0 },
+        })
+    }
+}
+
+impl ScaleFactors {
+    /// Applies the factors to the shell and kernel materials and their bonds in `set`.
+    pub fn apply(&self, set: &mut crate::scenario::MaterialSet, shell: &str, kernel: &str) {
+        for m in &mut set.materials {
+            if m.name == shell {
+                m.density *= self.shell_density;
+            } else if m.name == kernel {
+                m.density *= self.kernel_density;
+            }
+        }
+        for it in &mut set.interactions {
+            let (a, b) = (&it.materials.0, &it.materials.1);
+            let Some(bond) = it.bond.as_mut() else {
+                continue;
+            };
+            if a == shell && b == shell {
+                bond.normal_stiffness *= self.shell_stiffness;
+                bond.shear_stiffness *= self.shell_stiffness;
+                bond.normal_strength *= self.shell_strength;
+                bond.shear_strength *= self.shell_strength;
+            } else if a == kernel && b == kernel {
+                bond.normal_stiffness *= self.kernel_stiffness;
+                bond.shear_stiffness *= self.kernel_stiffness;
+            }
+        }
+    }
+}

@@ -1,0 +1,246 @@
+//! The pod factory: pods of drawn sizes, built once as templates and inserted into a running
+//! simulation over time at random places and orientations inside an insertion box, never
+//! overlapping what is already there. Every experiment that needs many pods uses it.
+
+use super::size::{PodDims, SizeDistribution};
+use super::template::PodTemplate;
+use super::{PodError, PodParams};
+use crate::bonds::creation::new_bond;
+use crate::particles::{Layer, Sphere};
+use crate::solver::Simulation;
+use crate::Vec3;
+use nalgebra::UnitQuaternion;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Placement attempts per pod per insertion time.
+const ATTEMPTS: usize = 200;
+
+/// Where, when and how many pods enter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeedSpec {
+    /// Number of pods.
+    pub count: usize,
+    /// Lower corner of the insertion box, m.
+    pub min: Vec3,
+    /// Upper corner of the insertion box, m.
+    pub max: Vec3,
+    /// Time of the first insertion, s.
+    #[serde(default)]
+    pub start: f64,
+    /// Interval between insertions, s.
+    pub interval: f64,
+    /// Pods inserted at each insertion time (at most).
+    #[serde(default = "one")]
+    pub per_insertion: usize,
+    /// Initial velocity of inserted pods, m/s.
+    #[serde(default)]
+    pub velocity: Vec3,
+    /// Size distribution.
+    #[serde(default)]
+    pub sizes: SizeDistribution,
+    /// Seed of sizes, places and orientations.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// A pod the factory placed: its index, drawn size and the range of its particles.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FedPod {
+    /// Pod (cluster) id.
+    pub id: u32,
+    /// Drawn size.
+    pub dims: PodDims,
+    /// Time of insertion, s.
+    pub time: f64,
+    /// First particle index.
+    pub first: usize,
+    /// Number of particles.
+    pub count: usize,
+    /// Number of kernels.
+    pub kernels: u8,
+}
+
+/// The factory's state (checkpointable).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PodFactory {
+    spec: FeedSpec,
+    shell_material: u16,
+    kernel_material: u16,
+    templates: Vec<PodTemplate>,
+    rng: ChaCha8Rng,
+    next_time: f64,
+    /// Pods placed so far.
+    pub fed: Vec<FedPod>,
+}
+
+impl PodFactory {
+    /// Draws the sizes and builds one template per pod (in parallel).
+    pub fn new(
+        spec: FeedSpec,
+        params: &PodParams,
+        shell_material: u16,
+        kernel_material: u16,
+    ) -> Result<Self, PodError> {
+        let dims = spec.sizes.sample_n(spec.seed, spec.count)?;
+        let templates = dims
+            .par_iter()
+            .enumerate()
+            .map(|(k, d)| {
+                let mut p = params.clone();
+                p.shape.length = d.length;
+                p.shape.width = d.width;
+                p.shape.thickness = d.thickness;
+                PodTemplate::build(&p, spec.seed.wrapping_add(k as u64))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(PodFactory {
+            rng: ChaCha8Rng::seed_from_u64(spec.seed ^ 0x9e37_79b9_7f4a_7c15),
+            next_time: spec.start,
+            spec,
+            shell_material,
+            kernel_material,
+            templates,
+            fed: Vec::new(),
+        })
+    }
+
+    /// The templates, one per pod in feeding order.
+    pub fn templates(&self) -> &[PodTemplate] {
+        &self.templates
+    }
+
+    /// Whether every pod has been placed.
+    pub fn done(&self) -> bool {
+        self.fed.len() >= self.spec.count
+    }
+
+    /// Inserts the pods due at the simulation's current time. Returns how many were placed.
+    pub fn feed(&mut self, sim: &mut Simulation) -> usize {
+        if self.done() || sim.time + 0.5 * sim.dt < self.next_time {
+            return 0;
+        }
+        self.next_time += self.spec.interval;
+        let mut placed = 0;
+        while placed < self.spec.per_insertion && !self.done() {
+            if !self.place_one(sim) {
+                break;
+            }
+            placed += 1;
+        }
+        placed
+    }
+
+    /// Places the next pod if a free spot is found.
+    fn place_one(&mut self, sim: &mut Simulation) -> bool {
+        let k = self.fed.len();
+        let t = &self.templates[k];
+        for _ in 0..ATTEMPTS {
+            let q = random_rotation(&mut self.rng);
+            let local = t.instance(q, Vec3::zeros(), Vec3::repeat(1.0));
+            let (lo, hi) = local.iter().fold(
+                (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+                |(lo, hi), s| {
+                    (
+                        lo.inf(&(s.position - Vec3::repeat(s.radius))),
+                        hi.sup(&(s.position + Vec3::repeat(s.radius))),
+                    )
+                },
+            );
+            let (bmin, bmax) = (self.spec.min - lo, self.spec.max - hi);
+            if (0..3).any(|a| bmax[a] < bmin[a]) {
+                return false;
+            }
+            let shift = Vec3::from_fn(|a, _| {
+                if bmax[a] > bmin[a] {
+                    self.rng.random_range(bmin[a]..bmax[a])
+                } else {
+                    bmin[a]
+                }
+            });
+            // Only particles within the pod's box (grown by the largest radius) can touch it.
+            let reach = sim.particles.max_radius();
+            let (blo, bhi) = (lo + shift - Vec3::repeat(reach), hi + shift + Vec3::repeat(reach));
+            let near: Vec<usize> = (0..sim.particles.len())
+                .filter(|&i| {
+                    let y = sim.particles.position[i];
+                    (0..3).all(|a| y[a] >= blo[a] && y[a] <= bhi[a])
+                })
+                .collect();
+            let free = local.iter().all(|s| {
+                let x = s.position + shift;
+                near.iter().all(|&i| {
+                    (x - sim.particles.position[i]).norm() >= s.radius + sim.particles.radius[i]
+                })
+            });
+            if !free {
+                continue;
+            }
+            let first = sim.particles.len();
+            let id = k as u32;
+            for s in &local {
+                let material = if s.layer == Layer::Shell {
+                    self.shell_material
+                } else {
+                    self.kernel_material
+                };
+                let mut sp = Sphere::new(s.position + shift, s.radius, material);
+                sp.velocity = self.spec.velocity;
+                sp.cluster = id;
+                sp.layer = s.layer;
+                sp.part = s.part;
+                let density = sim.materials[material as usize].density;
+                sim.particles.push(&sp, density);
+            }
+            let bonds: Vec<_> = t
+                .bonds
+                .iter()
+                .filter_map(|b| {
+                    new_bond(
+                        &sim.particles,
+                        &sim.table,
+                        first + b.i as usize,
+                        first + b.j as usize,
+                        1.0,
+                        b.strength_factor,
+                    )
+                })
+                .collect();
+            sim.bonds.extend(bonds);
+            sim.invalidate();
+            self.fed.push(FedPod {
+                id,
+                dims: t.dims,
+                time: sim.time,
+                first,
+                count: local.len(),
+                kernels: (t.parts() - 1) as u8,
+            });
+            return true;
+        }
+        false
+    }
+}
+
+/// A uniformly random rotation (Shoemake's method).
+fn random_rotation(rng: &mut ChaCha8Rng) -> UnitQuaternion<f64> {
+    let (u1, u2, u3): (f64, f64, f64) = (
+        rng.random_range(0.0..1.0),
+        rng.random_range(0.0..std::f64::consts::TAU),
+        rng.random_range(0.0..std::f64::consts::TAU),
+    );
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        b * u3.cos(),
+        a * u2.sin(),
+        a * u2.cos(),
+        b * u3.sin(),
+    ))
+}
