@@ -14,7 +14,11 @@ fn main() -> ExitCode {
     let mut overrides = Vec::new();
     let mut it = args.iter();
     while let Some(a) = it.next() {
-        let text = if a == "--set" { it.next().cloned().unwrap_or_default() } else { a.clone() };
+        let text = if a == "--set" {
+            it.next().cloned().unwrap_or_default()
+        } else {
+            a.clone()
+        };
         match Override::parse(&text) {
             Ok(o) => overrides.push(o),
             Err(e) => {
@@ -23,8 +27,16 @@ fn main() -> ExitCode {
             }
         }
     }
-    let run = || compress(&root.join("examples/compression.ron"), &overrides, Path::new("out/compression"));
-    let pool = rayon::ThreadPoolBuilder::new().build().expect("thread pool");
+    let run = || {
+        compress(
+            &root.join("examples/compression.ron"),
+            &overrides,
+            Path::new("out/compression"),
+        )
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .build()
+        .expect("thread pool");
     match pool.install(run) {
         Ok((prep, report)) => {
             print!("{}", prep.summary(&report));

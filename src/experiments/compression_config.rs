@@ -79,7 +79,8 @@ pub struct PreparedCompression {
 impl CompressionConfig {
     /// Loads a test file with overrides (`materials.…` overrides reach the material file).
     pub fn load(path: &Path, overrides: &[Override]) -> Result<(Self, Document)> {
-        let (c, doc): (CompressionConfig, Document) = document::load(path, overrides, &["materials"])?;
+        let (c, doc): (CompressionConfig, Document) =
+            document::load(path, overrides, &["materials"])?;
         c.validate(&doc)?;
         Ok((c, doc))
     }
@@ -98,11 +99,16 @@ impl CompressionConfig {
         }
         if !(t.drop_fraction > 0.0 && t.drop_fraction < 1.0) {
             return Err(doc
-                .error("test.drop_fraction", format!("must lie in (0, 1), got {}", t.drop_fraction))
+                .error(
+                    "test.drop_fraction",
+                    format!("must lie in (0, 1), got {}", t.drop_fraction),
+                )
                 .into());
         }
         if !(t.initial_gap >= 0.0) {
-            return Err(doc.error("test.initial_gap", "must be zero or positive").into());
+            return Err(doc
+                .error("test.initial_gap", "must be zero or positive")
+                .into());
         }
         self.pod
             .validate()
@@ -113,11 +119,15 @@ impl CompressionConfig {
     /// Builds the pod and the materials.
     pub fn prepare(self, doc: &Document, overrides: &[Override]) -> Result<PreparedCompression> {
         let mpath = doc.dir().join(&self.materials);
-        let (mut materials, mdoc) = MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
+        let (mut materials, mdoc) =
+            MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
         for name in ["shell", "kernel", "steel"] {
             if materials.index(name).is_none() {
                 return Err(mdoc
-                    .error("materials", format!("a pod test needs a material named '{name}'"))
+                    .error(
+                        "materials",
+                        format!("a pod test needs a material named '{name}'"),
+                    )
                     .into());
             }
         }
@@ -130,8 +140,12 @@ impl CompressionConfig {
         factors.apply(&mut materials, "shell", "kernel");
         let rotation = match self.axis {
             LoadAxis::Thickness => UnitQuaternion::identity(),
-            LoadAxis::Width => UnitQuaternion::from_axis_angle(&Vec3::x_axis(), std::f64::consts::FRAC_PI_2),
-            LoadAxis::Length => UnitQuaternion::from_axis_angle(&Vec3::y_axis(), std::f64::consts::FRAC_PI_2),
+            LoadAxis::Width => {
+                UnitQuaternion::from_axis_angle(&Vec3::x_axis(), std::f64::consts::FRAC_PI_2)
+            }
+            LoadAxis::Length => {
+                UnitQuaternion::from_axis_angle(&Vec3::y_axis(), std::f64::consts::FRAC_PI_2)
+            }
         };
         let spheres = template.instance(rotation, Vec3::zeros(), Vec3::repeat(1.0));
         let pod = PodInstance::from_template(
@@ -189,7 +203,9 @@ impl PreparedCompression {
         let mut next_snap = 0usize;
         let mut snap_err = None;
         let result = run(&self.pod, &self.materials, spec, |sim, pt| {
-            if snaps > 0 && pt.displacement >= spec.max_displacement * next_snap as f64 / snaps as f64 {
+            if snaps > 0
+                && pt.displacement >= spec.max_displacement * next_snap as f64 / snaps as f64
+            {
                 let name = format!("pod_{next_snap:04}.vtu");
                 let w = particle_snapshot(sim)
                     .write(&out.join(&name))
@@ -214,7 +230,9 @@ impl PreparedCompression {
             .collect();
         let crit = critical_point(&smooth_curve, spec.drop_fraction);
         let mut files = Vec::new();
-        let mut csv = String::from("displacement_mm,force_N,force_smoothed_N,broken_shell_bonds,broken_kernel_bonds\n");
+        let mut csv = String::from(
+            "displacement_mm,force_N,force_smoothed_N,broken_shell_bonds,broken_kernel_bonds\n",
+        );
         for (p, f) in result.curve.iter().zip(&smooth) {
             let _ = writeln!(
                 csv,
@@ -231,18 +249,37 @@ impl PreparedCompression {
         files.push(path);
         let png = out.join("compression.png");
         let mut series = vec![
-            Series::new("force", result.curve.iter().map(|p| (p.displacement * 1e3, p.force)).collect()),
+            Series::new(
+                "force",
+                result
+                    .curve
+                    .iter()
+                    .map(|p| (p.displacement * 1e3, p.force))
+                    .collect(),
+            ),
             Series::new(
                 format!("smoothed (±{SMOOTH_MM} mm)"),
-                smooth_curve.iter().map(|p| (p.displacement * 1e3, p.force)).collect(),
+                smooth_curve
+                    .iter()
+                    .map(|p| (p.displacement * 1e3, p.force))
+                    .collect(),
             ),
         ];
         if let Some(k) = crit {
             let (d, f) = (smooth_curve[k].displacement * 1e3, smooth_curve[k].force);
-            series.push(Series::new(format!("critical load {f:.3} N at {d:.3} mm"), vec![(d, 0.0), (d, f)]));
+            series.push(Series::new(
+                format!("critical load {f:.3} N at {d:.3} mm"),
+                vec![(d, 0.0), (d, f)],
+            ));
         }
-        line_chart(&png, "Pod compression between steel plates", "displacement (mm)", "force (N)", &series)
-            .map_err(|e| Error::Run(e.to_string()))?;
+        line_chart(
+            &png,
+            "Pod compression between steel plates",
+            "displacement (mm)",
+            "force (N)",
+            &series,
+        )
+        .map_err(|e| Error::Run(e.to_string()))?;
         files.push(png);
         let report = CompressionReport {
             critical_load: crit.map(|k| smooth_curve[k].force),
@@ -265,7 +302,11 @@ impl PreparedCompression {
     pub fn summary(&self, r: &CompressionReport) -> String {
         let mut s = String::new();
         let c = &self.config;
-        let _ = writeln!(s, "pod compression between steel plates ({:?} axis)", c.axis);
+        let _ = writeln!(
+            s,
+            "pod compression between steel plates ({:?} axis)",
+            c.axis
+        );
         let _ = writeln!(
             s,
             "pod: {:.2} × {:.2} × {:.2} mm, shell spheres {:.3} mm (model shell {:.2} mm), kernel spheres {:.3} mm",
@@ -280,14 +321,27 @@ impl PreparedCompression {
         let _ = writeln!(
             s,
             "particles {}, bonds {}, steps {} of {:.3e} s, plate {} m/s, wall time {:.1} s",
-            r.result.particles, r.result.bonds, r.result.steps, r.result.dt, c.test.plate_speed, r.wall_seconds
+            r.result.particles,
+            r.result.bonds,
+            r.result.steps,
+            r.result.dt,
+            c.test.plate_speed,
+            r.wall_seconds
         );
         match (r.critical_load, r.failure_displacement) {
             (Some(f), Some(d)) => {
-                let _ = writeln!(s, "critical load {f:.4} N at {:.4} mm (paper: 41.85 N at about 1.2 mm)", d * 1e3);
+                let _ = writeln!(
+                    s,
+                    "critical load {f:.4} N at {:.4} mm (paper: 41.85 N at about 1.2 mm)",
+                    d * 1e3
+                );
             }
             _ => {
-                let _ = writeln!(s, "no failure within {:.3} mm", c.test.max_displacement * 1e3);
+                let _ = writeln!(
+                    s,
+                    "no failure within {:.3} mm",
+                    c.test.max_displacement * 1e3
+                );
             }
         }
         for k in &r.result.kernels {
@@ -304,7 +358,11 @@ impl PreparedCompression {
 }
 
 /// Loads, prepares and runs a test file.
-pub fn compress(path: &Path, overrides: &[Override], out: &Path) -> Result<(PreparedCompression, CompressionReport)> {
+pub fn compress(
+    path: &Path,
+    overrides: &[Override],
+    out: &Path,
+) -> Result<(PreparedCompression, CompressionReport)> {
     let (c, doc) = CompressionConfig::load(path, overrides)?;
     let prep = c.prepare(&doc, overrides)?;
     let report = prep.run(out)?;

@@ -17,7 +17,7 @@ pub use contour::{contour_chart, Grid2d};
 pub use error::PlotError;
 pub use label::{sig_digits, trimmed};
 pub use line::{line_chart, scatter_with_line};
-pub use section::{section_view, Disk};
+pub use section::{section_view, Disk, Segment};
 
 /// Chart size in pixels (width, height).
 pub const SIZE: (u32, u32) = (1024, 768);

@@ -21,6 +21,9 @@ pub struct Disk {
     pub color: (u8, u8, u8),
 }
 
+/// A line segment between two points (plot units).
+pub type Segment = ((f64, f64), (f64, f64));
+
 /// Width of a section view in pixels; the height follows the bounds' aspect ratio.
 const WIDTH: u32 = 1024;
 
@@ -28,7 +31,7 @@ const WIDTH: u32 = 1024;
 pub fn section_view(
     path: &Path,
     title: &str,
-    segments: &[((f64, f64), (f64, f64))],
+    segments: &[Segment],
     disks: &[Disk],
     legend: &[(String, (u8, u8, u8))],
     bounds: ((f64, f64), (f64, f64)),

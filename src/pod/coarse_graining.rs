@@ -100,7 +100,7 @@ impl CoarseGraining {
         let rk = params.kernels.sphere_radius;
         let at_reference = (r - self.reference_shell_radius).abs() < 1e-12
             && (rk - self.reference_kernel_radius).abs() < 1e-12;
-        let mut reference = params.clone();
+        let mut reference = *params;
         reference.shell.sphere_radius = self.reference_shell_radius;
         reference.kernels.sphere_radius = self.reference_kernel_radius;
         let (ref_shell, ref_kernel) = if at_reference {
@@ -117,7 +117,11 @@ impl CoarseGraining {
             shell_strength: thin,
             kernel_stiffness: self.reference_kernel_radius / rk,
             shell_density: ref_shell / shell,
-            kernel_density: if kernel > 0.0 { ref_kernel / kernel } else { 1.0 },
+            kernel_density: if kernel > 0.0 {
+                ref_kernel / kernel
+            } else {
+                1.0
+            },
         })
     }
 }

@@ -94,7 +94,7 @@ impl PodFactory {
             .par_iter()
             .enumerate()
             .map(|(k, d)| {
-                let mut p = params.clone();
+                let mut p = *params;
                 p.shape.length = d.length;
                 p.shape.width = d.width;
                 p.shape.thickness = d.thickness;
@@ -167,7 +167,10 @@ impl PodFactory {
             });
             // Only particles within the pod's box (grown by the largest radius) can touch it.
             let reach = sim.particles.max_radius();
-            let (blo, bhi) = (lo + shift - Vec3::repeat(reach), hi + shift + Vec3::repeat(reach));
+            let (blo, bhi) = (
+                lo + shift - Vec3::repeat(reach),
+                hi + shift + Vec3::repeat(reach),
+            );
             let near: Vec<usize> = (0..sim.particles.len())
                 .filter(|&i| {
                     let y = sim.particles.position[i];

@@ -23,8 +23,8 @@
 
 pub mod coarse_graining;
 pub mod ellipsoid;
-pub mod factory;
 pub mod error;
+pub mod factory;
 pub mod kernel;
 pub mod lattice;
 pub mod shape;
@@ -35,8 +35,8 @@ pub mod template;
 
 pub use coarse_graining::{CoarseGraining, ScaleFactors};
 pub use ellipsoid::Ellipsoid;
-pub use factory::{FedPod, FeedSpec, PodFactory};
 pub use error::PodError;
+pub use factory::{FedPod, FeedSpec, PodFactory};
 pub use kernel::{KernelBody, KernelParams};
 pub use shape::{PodShape, ShapeParams};
 pub use shell::{ShellLayer, ShellParams};

@@ -2,6 +2,7 @@
 //! writing them as binary STL, for the generated machine parts.
 
 use crate::error::{Error, Result};
+use crate::plot::Segment;
 use crate::Vec3;
 use std::path::Path;
 
@@ -144,7 +145,7 @@ impl MeshBuilder {
     }
 
     /// Segments where the plane y = `y` cuts the mesh, as (x, z) pairs.
-    pub fn section_y(&self, y: f64) -> Vec<((f64, f64), (f64, f64))> {
+    pub fn section_y(&self, y: f64) -> Vec<Segment> {
         section_y(
             self.triangles
                 .iter()
@@ -180,10 +181,7 @@ impl MeshBuilder {
 }
 
 /// Segments where the plane y = `y` cuts `triangles`, as (x, z) pairs.
-pub fn section_y(
-    triangles: impl Iterator<Item = [Vec3; 3]>,
-    y: f64,
-) -> Vec<((f64, f64), (f64, f64))> {
+pub fn section_y(triangles: impl Iterator<Item = [Vec3; 3]>, y: f64) -> Vec<Segment> {
     let mut out = Vec::new();
     for t in triangles {
         let d = t.map(|v| v.y - y);

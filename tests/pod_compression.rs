@@ -1,0 +1,101 @@
+//! The virtual compression test at a coarse resolution (0.6 mm shell spheres, with the
+//! coarse-graining rule): rate independence, the effect of the shell's bond strength, the
+//! release of both kernels after failure, and bad pod input.
+
+use arachis::experiments::compression_config::compress;
+use arachis::io::document::Override;
+use std::path::{Path, PathBuf};
+
+fn config(dir: &Path, pod: &str) -> PathBuf {
+    let materials = Path::new(env!("CARGO_MANIFEST_DIR")).join("materials/peanut.ron");
+    let text = format!(
+        r#"Compression(
+    materials: "{}",
+    pod: {pod},
+    test: (plate_speed: 0.1, max_displacement: 0.002, drop_fraction: 0.3,
+           initial_gap: 0.00002, bond_step_fraction: 0.1, records_per_mm: 400.0),
+    snapshots: 0,
+)"#,
+        materials.display()
+    );
+    let path = dir.join("compression.ron");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn critical_load(set: &[&str]) -> (f64, Vec<bool>) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = config(dir.path(), "(shell: (sphere_radius: 0.0006))");
+    let ov: Vec<Override> = set.iter().map(|s| Override::parse(s).unwrap()).collect();
+    let (_, r) = compress(&path, &ov, &dir.path().join("out")).unwrap();
+    (
+        r.critical_load.expect("the shell should fail within 2 mm"),
+        r.result.kernels.iter().map(|k| k.released).collect(),
+    )
+}
+
+#[test]
+fn plate_speed_does_not_change_the_critical_load() {
+    // Tolerance: 3 % between 0.05 and 0.1 m/s (the paper's 2 mm/min is too slow to simulate).
+    let (slow, _) = critical_load(&["test.plate_speed=0.05"]);
+    let (fast, _) = critical_load(&["test.plate_speed=0.1"]);
+    assert!(
+        (fast / slow - 1.0).abs() < 0.03,
+        "0.05 m/s: {slow} N, 0.1 m/s: {fast} N"
+    );
+}
+
+#[test]
+fn critical_load_rises_with_the_shell_bond_strength() {
+    let loads: Vec<f64> = ["1.085e5", "2.17e5", "4.34e5"]
+        .iter()
+        .map(|s| {
+            critical_load(&[
+                &format!("materials.interactions.2.bond.normal_strength={s}"),
+                &format!("materials.interactions.2.bond.shear_strength={s}"),
+            ])
+            .0
+        })
+        .collect();
+    assert!(
+        loads[0] < loads[1] && loads[1] < loads[2],
+        "critical loads {loads:?}"
+    );
+}
+
+#[test]
+fn both_kernels_are_released_after_failure() {
+    let (_, released) = critical_load(&[]);
+    assert_eq!(released, vec![true, true]);
+}
+
+#[test]
+fn bad_pod_input_is_refused_with_file_line_and_field() {
+    let cases = [
+        (
+            "(shell: (thickness: 0.001, sphere_radius: 0.0015))",
+            "shell.sphere_radius",
+        ),
+        (
+            "(shell: (sphere_radius: 0.0006), shape: (length: 0.01, width: 0.012))",
+            "shape.width",
+        ),
+        (
+            "(shell: (sphere_radius: 0.0006), kernels: (gap: 0.005))",
+            "kernels.gap",
+        ),
+    ];
+    for (pod, field) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let path = config(dir.path(), pod);
+        let err = compress(&path, &[], &dir.path().join("out"))
+            .err()
+            .expect("should be refused")
+            .to_string();
+        assert!(
+            err.contains("compression.ron:3"),
+            "'{err}' should name the file and line"
+        );
+        assert!(err.contains(field), "'{err}' should name {field}");
+    }
+}
