@@ -18,6 +18,24 @@ pub struct DoeArgs {
 pub enum DoeCommand {
     /// Fit a model to a CSV table and write the ANOVA report (Markdown, CSV, PNG).
     Analyze(AnalyzeArgs),
+    /// Run a study: every design point as a simulation, then the analysis and report.
+    Run(StudyArgs),
+}
+
+/// Arguments of `arachis doe run`.
+#[derive(Args)]
+pub struct StudyArgs {
+    /// Study file (RON).
+    pub study: PathBuf,
+    /// Output directory (finished points are kept; a rerun continues).
+    #[arg(long, default_value = "out/study")]
+    pub out: PathBuf,
+    /// Override a value of the study file.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// How the factor columns are given.
@@ -59,6 +77,31 @@ pub struct AnalyzeArgs {
 pub fn run(a: DoeArgs) -> Result<(), Error> {
     match a.what {
         DoeCommand::Analyze(a) => analyze(a),
+        DoeCommand::Run(a) => study(a),
+    }
+}
+
+fn study(a: StudyArgs) -> Result<(), Error> {
+    let ov = super::run::overrides(&a.set)?;
+    let o = arachis::experiments::study::run_study(&a.study, &ov, &a.out, a.quiet)?;
+    let done = o.points.iter().filter(|p| p.is_some()).count();
+    println!("{done}/{} points finished", o.points.len());
+    for (k, msg) in &o.failures {
+        println!("point {k} failed: {msg}");
+    }
+    if let Some(an) = &o.analysis {
+        print!("{}", report::terminal_summary(an));
+    }
+    for f in &o.files {
+        println!("wrote {}", f.display());
+    }
+    if o.failures.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Run(format!(
+            "{} point(s) failed; rerun the same command to retry only those",
+            o.failures.len()
+        )))
     }
 }
 

@@ -4,3 +4,4 @@
 pub mod compression;
 pub mod compression_config;
 pub mod release;
+pub mod study;

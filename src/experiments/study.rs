@@ -1,0 +1,340 @@
+//! Designed-experiment studies that drive real simulations (`arachis doe run STUDY.ron`):
+//! factors (override paths into an experiment file, with low and high levels), a design, and
+//! the response of each point — the critical load of the compression test. Points run several
+//! at once; each finished point is written to disk at once (atomically), so a rerun continues
+//! where a study stopped and retries only the failed and missing points. Then the analysis
+//! and the report (Markdown, CSV, PNG).
+
+use super::compression_config::compress;
+use crate::doe::{
+    analyze_factors, box_behnken, fractional_factorial, full_factorial, plackett_burman, report,
+    Analysis, Dataset, Design, Factor, Goal, Levels, ModelKind,
+};
+use crate::error::{Error, InputError, Result};
+use crate::io::document::{self, Document, Override};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// One factor of a study.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFactor {
+    /// Name in the tables and equations (e.g. "A1").
+    pub name: String,
+    /// Override path into the experiment file (e.g.
+    /// `materials.interactions.2.bond.normal_stiffness`); several paths move together when
+    /// separated by `+` (e.g. critical normal and shear stress as one factor).
+    pub path: String,
+    /// Real value at coded −1.
+    pub low: f64,
+    /// Real value at coded +1.
+    pub high: f64,
+}
+
+/// The design of a study.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum StudyDesign {
+    /// Plackett–Burman screening with this many runs (8, 12, 16, 20).
+    PlackettBurman {
+        /// Runs.
+        runs: usize,
+    },
+    /// Two-level full factorial.
+    FullFactorial,
+    /// Two-level fractional factorial from generators such as "D=ABC".
+    Fractional {
+        /// Generators.
+        generators: Vec<String>,
+    },
+    /// Box–Behnken response surface with centre points.
+    BoxBehnken {
+        /// Centre points.
+        centre_points: usize,
+    },
+    /// Explicit points in coded units (e.g. a steepest-ascent path).
+    Points(Vec<Vec<f64>>),
+}
+
+/// A study file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Study")]
+pub struct Study {
+    /// Experiment file (a compression test), relative to the study file.
+    pub experiment: String,
+    /// Overrides applied to every point (`path=value`).
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// The factors.
+    pub factors: Vec<StudyFactor>,
+    /// The design.
+    pub design: StudyDesign,
+    /// Model fitted to the results.
+    pub model: String,
+    /// Factors in the model (default: all).
+    #[serde(default)]
+    pub model_factors: Vec<String>,
+    /// Target response for the optimisation (the physical critical load, N).
+    #[serde(default)]
+    pub target: Option<f64>,
+    /// Points simulated at once.
+    #[serde(default = "two")]
+    pub concurrent: usize,
+}
+
+fn two() -> usize {
+    2
+}
+
+/// The outcome of one point, as stored on disk.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PointResult {
+    /// Coded levels.
+    pub coded: Vec<f64>,
+    /// Real levels.
+    pub real: Vec<f64>,
+    /// Response (critical load, N).
+    pub response: f64,
+    /// Wall time, s.
+    pub wall_seconds: f64,
+}
+
+/// What a study run reports.
+pub struct StudyOutcome {
+    /// Results by point (None: failed).
+    pub points: Vec<Option<PointResult>>,
+    /// Failures: (point, message).
+    pub failures: Vec<(usize, String)>,
+    /// The analysis, when every point succeeded.
+    pub analysis: Option<Analysis>,
+    /// Files of the report.
+    pub files: Vec<PathBuf>,
+}
+
+impl Study {
+    /// Loads a study file.
+    pub fn load(path: &Path, overrides: &[Override]) -> Result<(Self, Document)> {
+        let (s, doc): (Study, Document) = document::load(path, overrides, &[])?;
+        s.validate(&doc)?;
+        Ok((s, doc))
+    }
+
+    fn validate(&self, doc: &Document) -> Result<()> {
+        if self.factors.is_empty() {
+            return Err(doc.error("factors", "at least one factor is needed").into());
+        }
+        for (k, f) in self.factors.iter().enumerate() {
+            if !(f.low.is_finite() && f.high.is_finite() && f.high != f.low) {
+                return Err(doc
+                    .error(&format!("factors.{k}.high"), "low and high must be finite and differ")
+                    .into());
+            }
+            if f.path.split('+').any(|p| p.trim().is_empty()) {
+                return Err(doc.error(&format!("factors.{k}.path"), "empty path").into());
+            }
+        }
+        self.model
+            .parse::<ModelKind>()
+            .map_err(|m| Error::Input(doc.error("model", m)))?;
+        for s in &self.set {
+            Override::parse(s).map_err(|m| Error::Input(doc.error("set", m)))?;
+        }
+        if self.concurrent == 0 {
+            return Err(doc.error("concurrent", "must be at least 1").into());
+        }
+        Ok(())
+    }
+
+    /// The design in coded units.
+    pub fn design(&self, doc: &Document) -> Result<Design> {
+        let k = self.factors.len();
+        let d = match &self.design {
+            StudyDesign::PlackettBurman { runs } => plackett_burman(*runs, k),
+            StudyDesign::FullFactorial => full_factorial(k),
+            StudyDesign::Fractional { generators } => {
+                let g: Vec<&str> = generators.iter().map(|s| s.as_str()).collect();
+                fractional_factorial(k, &g)
+            }
+            StudyDesign::BoxBehnken { centre_points } => box_behnken(k, *centre_points),
+            StudyDesign::Points(p) => {
+                if p.iter().any(|r| r.len() != k) {
+                    return Err(doc
+                        .error("design", format!("every point needs {k} coded levels"))
+                        .into());
+                }
+                Ok(Design { runs: p.clone() })
+            }
+        };
+        d.map_err(|e| Error::Input(doc.error("design", e.to_string())))
+    }
+
+    fn doe_factors(&self) -> Vec<Factor> {
+        self.factors
+            .iter()
+            .map(|f| Factor::new(&f.name, f.low, f.high).expect("validated"))
+            .collect()
+    }
+}
+
+/// The overrides of one point: the study's `set`, then each factor's path(s) at its level.
+pub fn point_overrides(study: &Study, real: &[f64]) -> Vec<Override> {
+    let mut ov: Vec<Override> = study
+        .set
+        .iter()
+        .map(|s| Override::parse(s).expect("validated"))
+        .collect();
+    for (f, v) in study.factors.iter().zip(real) {
+        for p in f.path.split('+') {
+            ov.push(Override {
+                path: p.trim().to_string(),
+                value: format!("{v:e}"),
+            });
+        }
+    }
+    ov
+}
+
+fn point_dir(out: &Path, k: usize) -> PathBuf {
+    out.join("points").join(format!("{k:03}"))
+}
+
+fn read_point(out: &Path, k: usize) -> Option<PointResult> {
+    let text = std::fs::read_to_string(point_dir(out, k).join("result.ron")).ok()?;
+    ron::from_str(&text).ok()
+}
+
+/// Runs (or continues) a study and writes its report into `out`.
+pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -> Result<StudyOutcome> {
+    let (study, doc) = Study::load(path, overrides)?;
+    let design = study.design(&doc)?;
+    let factors = study.doe_factors();
+    let real = design
+        .to_real(&factors)
+        .map_err(|e| Error::Input(doc.error("design", e.to_string())))?;
+    let experiment = doc.dir().join(&study.experiment);
+    if !experiment.exists() {
+        return Err(InputError::field(
+            &doc.path,
+            doc.index.line("experiment"),
+            "experiment",
+            format!("no such file {}", experiment.display()),
+        )
+        .into());
+    }
+    // Check every factor path against the experiment file before running anything.
+    let probe = point_overrides(&study, &real[0]);
+    if let Err(e) = super::compression_config::CompressionConfig::load(&experiment, &probe)
+        .and_then(|(c, d)| c.prepare(&d, &probe).map(|_| ()))
+    {
+        return Err(Error::Input(doc.error(
+            "factors",
+            format!("a factor's path does not fit the experiment: {e}"),
+        )));
+    }
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let todo: Vec<usize> = (0..design.len()).filter(|&k| read_point(out, k).is_none()).collect();
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(design.len() as u64);
+        b.set_style(
+            ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} points, ETA {eta} {msg}")
+                .expect("static template")
+                .progress_chars("=> "),
+        );
+        b.set_prefix("study");
+        b.set_position((design.len() - todo.len()) as u64);
+        b
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(study.concurrent.min(rayon::current_num_threads().max(1)))
+        .build()
+        .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
+    let failures: Vec<(usize, String)> = pool.install(|| {
+        todo.par_iter()
+            .with_max_len(1)
+            .filter_map(|&k| {
+                let dir = point_dir(out, k);
+                let ov = point_overrides(&study, &real[k]);
+                let start = std::time::Instant::now();
+                let r = compress(&experiment, &ov, &dir).and_then(|(_, rep)| {
+                    rep.critical_load.ok_or_else(|| {
+                        Error::Run(format!(
+                            "no failure within the test's displacement (highest force {:.4} N)",
+                            rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max)
+                        ))
+                    })
+                });
+                bar.inc(1);
+                match r {
+                    Ok(response) => {
+                        let res = PointResult {
+                            coded: design.runs[k].clone(),
+                            real: real[k].clone(),
+                            response,
+                            wall_seconds: start.elapsed().as_secs_f64(),
+                        };
+                        let text = ron::ser::to_string_pretty(&res, Default::default()).unwrap();
+                        let tmp = dir.join("result.ron.tmp");
+                        let ok = std::fs::write(&tmp, text)
+                            .and_then(|_| std::fs::rename(&tmp, dir.join("result.ron")));
+                        let _ = std::fs::remove_file(dir.join("error.txt"));
+                        ok.err().map(|e| (k, format!("cannot write the result: {e}")))
+                    }
+                    Err(e) => {
+                        let msg = e.to_string();
+                        let _ = std::fs::create_dir_all(&dir);
+                        let _ = std::fs::write(dir.join("error.txt"), &msg);
+                        Some((k, msg))
+                    }
+                }
+            })
+            .collect()
+    });
+    bar.finish();
+    let points: Vec<Option<PointResult>> = (0..design.len()).map(|k| read_point(out, k)).collect();
+    let mut failures = failures;
+    failures.sort();
+    let mut files = Vec::new();
+    // The data table, whatever happened.
+    let mut csv = String::new();
+    csv.push_str(&study.factors.iter().map(|f| f.name.clone()).collect::<Vec<_>>().join(","));
+    csv.push_str(",critical_load_N\n");
+    for p in points.iter().flatten() {
+        let row: Vec<String> = p.real.iter().map(|v| format!("{v:e}")).collect();
+        csv.push_str(&format!("{},{}\n", row.join(","), p.response));
+    }
+    let data_path = out.join("data.csv");
+    std::fs::write(&data_path, &csv).map_err(|e| Error::io(&data_path, e))?;
+    files.push(data_path.clone());
+    let analysis = if failures.is_empty() && points.iter().all(|p| p.is_some()) {
+        let data = Dataset {
+            path: data_path,
+            factor_names: study.factors.iter().map(|f| f.name.clone()).collect(),
+            response_name: "critical_load_N".into(),
+            x: points.iter().flatten().map(|p| p.real.clone()).collect(),
+            y: points.iter().flatten().map(|p| p.response).collect(),
+        };
+        let names: Vec<&str> = if study.model_factors.is_empty() {
+            data.factor_names.iter().map(|s| s.as_str()).collect()
+        } else {
+            study.model_factors.iter().map(|s| s.as_str()).collect()
+        };
+        let model: ModelKind = study.model.parse().expect("validated");
+        let mut a = analyze_factors(&data, &names, model, Levels::Ranges(factors.clone()))?;
+        if let Some(t) = study.target {
+            a = a.with_optimum(Goal::Target(t))?;
+        }
+        files.extend(report::write_report(&a, out)?);
+        Some(a)
+    } else {
+        None
+    };
+    Ok(StudyOutcome {
+        points,
+        failures,
+        analysis,
+        files,
+    })
+}
