@@ -31,6 +31,30 @@ pub struct StudyFactor {
     pub low: f64,
     /// Real value at coded +1.
     pub high: f64,
+    /// Levels on a log scale: the factor's axis (and its coded units, tables and equations)
+    /// is log10 of the value, for parameters that span decades.
+    #[serde(default)]
+    pub log: bool,
+}
+
+impl StudyFactor {
+    /// The factor's axis value for a parameter value.
+    pub fn axis(&self, value: f64) -> f64 {
+        if self.log {
+            value.log10()
+        } else {
+            value
+        }
+    }
+
+    /// The parameter value for an axis value.
+    pub fn value(&self, axis: f64) -> f64 {
+        if self.log {
+            10f64.powf(axis)
+        } else {
+            axis
+        }
+    }
 }
 
 /// The design of a study.
@@ -70,7 +94,8 @@ pub struct Study {
     pub factors: Vec<StudyFactor>,
     /// The design.
     pub design: StudyDesign,
-    /// Model fitted to the results.
+    /// Model fitted to the results: "linear", "interaction", "quadratic", or "none" (just
+    /// the data table, e.g. for a steepest-ascent path).
     pub model: String,
     /// Factors in the model (default: all).
     #[serde(default)]
@@ -81,6 +106,10 @@ pub struct Study {
     /// Points simulated at once.
     #[serde(default = "two")]
     pub concurrent: usize,
+    /// Path of a seed in the experiment that each point sets to its own value (point index
+    /// + 1), so that repeated points (centre points) are replicates with their own pod.
+    #[serde(default)]
+    pub vary_seed: Option<String>,
 }
 
 fn two() -> usize {
@@ -94,8 +123,11 @@ pub struct PointResult {
     pub coded: Vec<f64>,
     /// Real levels.
     pub real: Vec<f64>,
-    /// Response (critical load, N).
+    /// Response: the critical load, N, or the highest force when the curve shows no sharp
+    /// drop within the test (`sharp_drop` false).
     pub response: f64,
+    /// Whether the shell failed with a sharp drop within the test.
+    pub sharp_drop: bool,
     /// Wall time, s.
     pub wall_seconds: f64,
 }
@@ -125,6 +157,11 @@ impl Study {
             return Err(doc.error("factors", "at least one factor is needed").into());
         }
         for (k, f) in self.factors.iter().enumerate() {
+            if f.log && !(f.low > 0.0 && f.high > 0.0) {
+                return Err(doc
+                    .error(&format!("factors.{k}.low"), "a log factor needs positive levels")
+                    .into());
+            }
             if !(f.low.is_finite() && f.high.is_finite() && f.high != f.low) {
                 return Err(doc
                     .error(&format!("factors.{k}.high"), "low and high must be finite and differ")
@@ -134,9 +171,11 @@ impl Study {
                 return Err(doc.error(&format!("factors.{k}.path"), "empty path").into());
             }
         }
-        self.model
-            .parse::<ModelKind>()
-            .map_err(|m| Error::Input(doc.error("model", m)))?;
+        if self.model != "none" {
+            self.model
+                .parse::<ModelKind>()
+                .map_err(|m| Error::Input(doc.error("model", m)))?;
+        }
         for s in &self.set {
             Override::parse(s).map_err(|m| Error::Input(doc.error("set", m)))?;
         }
@@ -169,26 +208,34 @@ impl Study {
         d.map_err(|e| Error::Input(doc.error("design", e.to_string())))
     }
 
-    fn doe_factors(&self) -> Vec<Factor> {
+    /// The factors on their axes (log10 for log factors).
+    pub fn doe_factors(&self) -> Vec<Factor> {
         self.factors
             .iter()
-            .map(|f| Factor::new(&f.name, f.low, f.high).expect("validated"))
+            .map(|f| Factor::new(&f.name, f.axis(f.low), f.axis(f.high)).expect("validated"))
             .collect()
     }
 }
 
-/// The overrides of one point: the study's `set`, then each factor's path(s) at its level.
-pub fn point_overrides(study: &Study, real: &[f64]) -> Vec<Override> {
+/// The overrides of point `k` at axis levels `real`: the study's `set`, the point's seed,
+/// then each factor's path(s) at its value.
+pub fn point_overrides(study: &Study, k: usize, real: &[f64]) -> Vec<Override> {
     let mut ov: Vec<Override> = study
         .set
         .iter()
         .map(|s| Override::parse(s).expect("validated"))
         .collect();
-    for (f, v) in study.factors.iter().zip(real) {
+    if let Some(p) = &study.vary_seed {
+        ov.push(Override {
+            path: p.clone(),
+            value: (k + 1).to_string(),
+        });
+    }
+    for (f, a) in study.factors.iter().zip(real) {
         for p in f.path.split('+') {
             ov.push(Override {
                 path: p.trim().to_string(),
-                value: format!("{v:e}"),
+                value: format!("{:e}", f.value(*a)),
             });
         }
     }
@@ -223,7 +270,7 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
         .into());
     }
     // Check every factor path against the experiment file before running anything.
-    let probe = point_overrides(&study, &real[0]);
+    let probe = point_overrides(&study, 0, &real[0]);
     if let Err(e) = super::compression_config::CompressionConfig::load(&experiment, &probe)
         .and_then(|(c, d)| c.prepare(&d, &probe).map(|_| ()))
     {
@@ -256,23 +303,20 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
             .with_max_len(1)
             .filter_map(|&k| {
                 let dir = point_dir(out, k);
-                let ov = point_overrides(&study, &real[k]);
+                let ov = point_overrides(&study, k, &real[k]);
                 let start = std::time::Instant::now();
-                let r = compress(&experiment, &ov, &dir).and_then(|(_, rep)| {
-                    rep.critical_load.ok_or_else(|| {
-                        Error::Run(format!(
-                            "no failure within the test's displacement (highest force {:.4} N)",
-                            rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max)
-                        ))
-                    })
+                let r = compress(&experiment, &ov, &dir).map(|(_, rep)| {
+                    let highest = rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max);
+                    (rep.critical_load.unwrap_or(highest), rep.critical_load.is_some())
                 });
                 bar.inc(1);
                 match r {
-                    Ok(response) => {
+                    Ok((response, sharp_drop)) => {
                         let res = PointResult {
                             coded: design.runs[k].clone(),
                             real: real[k].clone(),
                             response,
+                            sharp_drop,
                             wall_seconds: start.elapsed().as_secs_f64(),
                         };
                         let text = ron::ser::to_string_pretty(&res, Default::default()).unwrap();
@@ -301,14 +345,24 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
     let mut csv = String::new();
     csv.push_str(&study.factors.iter().map(|f| f.name.clone()).collect::<Vec<_>>().join(","));
     csv.push_str(",critical_load_N\n");
-    for p in points.iter().flatten() {
-        let row: Vec<String> = p.real.iter().map(|v| format!("{v:e}")).collect();
-        csv.push_str(&format!("{},{}\n", row.join(","), p.response));
+    let mut flags = String::from("point,sharp_drop,wall_seconds\n");
+    for (k, p) in points.iter().enumerate() {
+        if let Some(p) = p {
+            let row: Vec<String> = p.real.iter().map(|v| format!("{v:e}")).collect();
+            csv.push_str(&format!("{},{}\n", row.join(","), p.response));
+            flags.push_str(&format!("{k},{},{}\n", p.sharp_drop, p.wall_seconds));
+        }
     }
     let data_path = out.join("data.csv");
     std::fs::write(&data_path, &csv).map_err(|e| Error::io(&data_path, e))?;
     files.push(data_path.clone());
-    let analysis = if failures.is_empty() && points.iter().all(|p| p.is_some()) {
+    let flags_path = out.join("points.csv");
+    std::fs::write(&flags_path, &flags).map_err(|e| Error::io(&flags_path, e))?;
+    files.push(flags_path);
+    let analysis = if study.model != "none"
+        && failures.is_empty()
+        && points.iter().all(|p| p.is_some())
+    {
         let data = Dataset {
             path: data_path,
             factor_names: study.factors.iter().map(|f| f.name.clone()).collect(),
