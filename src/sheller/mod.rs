@@ -2,3 +2,4 @@
 
 pub mod at60;
 pub mod mesh_builder;
+pub mod outcome;
