@@ -230,3 +230,39 @@ fn negative_rpm_ramp() {
     )
     .unwrap();
 }
+
+#[test]
+fn the_repository_meshes_import_cleanly() {
+    // Every mesh under meshes/ loads without a warning and builds its contact surface.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let mut files = Vec::new();
+    for entry in walk(&dir) {
+        let ext = entry
+            .extension()
+            .map(|e| e.to_string_lossy().to_lowercase());
+        if matches!(ext.as_deref(), Some("stl") | Some("obj")) {
+            files.push(entry);
+        }
+    }
+    assert!(!files.is_empty());
+    for f in files {
+        let m = arachis::geometry::load_mesh(&f, 1.0).unwrap_or_else(|e| panic!("{e}"));
+        assert!(m.warnings.is_empty(), "{}: {:?}", f.display(), m.warnings);
+        let mut s = arachis::geometry::MeshSurface::new(&m.mesh, arachis::geometry::Side::Both);
+        s.build_index(5e-3);
+        assert!(s.triangle_count() > 0);
+    }
+}
+
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
+}

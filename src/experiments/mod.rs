@@ -1,0 +1,7 @@
+//! The paper's virtual tests: plate compression, and the shelling criterion they share with
+//! the sheller.
+
+pub mod compression;
+pub mod compression_config;
+pub mod release;
+pub mod study;
