@@ -147,11 +147,21 @@ impl CellIndex {
                 .map(|k| (((tlo[k] - origin[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1));
             let last = [0, 1, 2]
                 .map(|k| (((thi[k] - origin[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1));
+            // Cells whose centre is farther from the triangle's plane than the margin plus
+            // half the cell's diagonal cannot be within reach (spares the exact distance).
+            let (a, normal) = (
+                nv(tri.a),
+                nv((tri.b - tri.a).cross(tri.c - tri.a)).normalize(),
+            );
+            let reach = margin + 0.5 * 3f64.sqrt() * h;
             for iz in first[2]..=last[2] {
                 for iy in first[1]..=last[1] {
                     for ix in first[0]..=last[0] {
                         let centre = origin
                             + Vec3::new(ix as f64 + 0.5, iy as f64 + 0.5, iz as f64 + 0.5) * h;
+                        if (centre - a).dot(&normal).abs() > reach {
+                            continue;
+                        }
                         let d = parry3d_f64::query::distance(
                             &PPose::from_translation(pv(&centre)),
                             &half,
