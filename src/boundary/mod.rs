@@ -1,6 +1,6 @@
-//! Boundaries: everything particles touch that is not a particle — analytic walls now,
-//! machine parts (triangle meshes on rapier bodies) later. Each boundary is a body whose
-//! reaction force and torque are summed every step.
+//! Boundaries: everything particles touch that is not a particle — analytic walls, and
+//! machine parts (triangle meshes on rapier bodies, placed by [`crate::machine`]). Each
+//! boundary is a body whose reaction force and torque are summed every step.
 
 pub mod contacts;
 
