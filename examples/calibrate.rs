@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 /// The physical critical load (paper, section 2.2.3), N.
 const TARGET: f64 = 41.85;
 /// Steps of the ascent.
-const ASCENT_STEPS: usize = 16;
+const ASCENT_STEPS: usize = 8;
 
 fn factor(name: &str, pair: usize, field: &str, low: f64, high: f64) -> StudyFactor {
     StudyFactor {
@@ -177,7 +177,7 @@ fn chain() -> Result<()> {
         .map(|e| e.0)
         .chain(along.iter().map(|a| a.0))
         .collect();
-    let points: Vec<Vec<f64>> = (1..=ASCENT_STEPS)
+    let points: Vec<Vec<f64>> = (0..=ASCENT_STEPS)
         .map(|s| {
             let mut x = vec![0.0; factors.len()];
             for &j in &moving {
@@ -186,12 +186,12 @@ fn chain() -> Result<()> {
             x
         })
         .collect();
-    println!("2. Steepest ascent ({ASCENT_STEPS} steps)");
+    println!("2. Steepest ascent (the centre and {ASCENT_STEPS} steps)");
     let sa = base(StudyDesign::Points(points.clone()), "none", factors.clone(), vec![]);
     let sa_out = run_study(&write_study(out, "2_ascent.ron", &sa)?, &[], &out.join("2_ascent"), false)?;
     let responses: Vec<Option<f64>> = sa_out.points.iter().map(|p| p.as_ref().map(|r| r.response)).collect();
     for (s, r) in responses.iter().enumerate() {
-        println!("   step {}: {}", s + 1, r.map_or("failed".into(), |v| format!("{v:.3} N")));
+        println!("   step {s}: {}", r.map_or("failed".into(), |v| format!("{v:.3} N")));
     }
     let best = responses
         .iter()
@@ -200,8 +200,9 @@ fn chain() -> Result<()> {
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(s, _)| s)
         .ok_or_else(|| Error::Run("no ascent step finished".into()))?;
-    let best = best.clamp(1, ASCENT_STEPS - 2);
-    println!("   centre of the response surface: step {}", best + 1);
+    // The response surface needs a step on each side.
+    let best = best.clamp(1, ASCENT_STEPS - 1);
+    println!("   centre of the response surface: step {best}");
 
     // 3. Box–Behnken on the three significant factors, from step best−1 to best+1; the other
     // factors at their centres; centre points replicated with their own pod packing.

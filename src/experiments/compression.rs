@@ -79,6 +79,10 @@ pub struct CompressionSpec {
     pub bond_step_fraction: f64,
     /// Records of the force–displacement curve per millimetre of travel.
     pub records_per_mm: f64,
+    /// Stop this far past a detected failure, m (None: run to `max_displacement`). Studies
+    /// use it to save time; the failure itself is found the same way.
+    #[serde(default)]
+    pub stop_after_failure: Option<f64>,
 }
 
 impl Default for CompressionSpec {
@@ -90,6 +94,7 @@ impl Default for CompressionSpec {
             initial_gap: 0.02e-3,
             bond_step_fraction: crate::bonds::limits::DEFAULT_BOND_FRACTION,
             records_per_mm: 400.0,
+            stop_after_failure: None,
         }
     }
 }
@@ -260,6 +265,15 @@ pub fn run(
             };
             on_record(&sim, &pt);
             curve.push(pt);
+            if let Some(extra) = spec.stop_after_failure {
+                if curve.len() % 64 == 0 {
+                    if let Some(k) = critical_point(&curve, spec.drop_fraction) {
+                        if pt.displacement > curve[k].displacement + extra {
+                            break;
+                        }
+                    }
+                }
+            }
         }
     }
     let crit = critical_point(&curve, spec.drop_fraction);
