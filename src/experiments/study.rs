@@ -130,6 +130,29 @@ pub struct PointResult {
     pub sharp_drop: bool,
     /// Wall time, s.
     pub wall_seconds: f64,
+    /// Fingerprint of what the point ran (experiment file and overrides); a stored result
+    /// with another fingerprint is stale and is run again.
+    pub signature: String,
+}
+
+/// FNV-1a, 64 bits: a stable fingerprint (not for security).
+fn fingerprint(parts: &[&str]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in parts {
+        for b in p.bytes().chain(std::iter::once(0)) {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    format!("{h:016x}")
+}
+
+/// The fingerprint of point `k`.
+fn point_signature(experiment_text: &str, ov: &[Override]) -> String {
+    let texts: Vec<String> = ov.iter().map(|o| format!("{}={}", o.path, o.value)).collect();
+    let mut parts: Vec<&str> = vec![experiment_text];
+    parts.extend(texts.iter().map(|s| s.as_str()));
+    fingerprint(&parts)
 }
 
 /// What a study run reports.
@@ -246,9 +269,10 @@ fn point_dir(out: &Path, k: usize) -> PathBuf {
     out.join("points").join(format!("{k:03}"))
 }
 
-fn read_point(out: &Path, k: usize) -> Option<PointResult> {
+fn read_point(out: &Path, k: usize, signature: &str) -> Option<PointResult> {
     let text = std::fs::read_to_string(point_dir(out, k).join("result.ron")).ok()?;
-    ron::from_str(&text).ok()
+    let r: PointResult = ron::from_str(&text).ok()?;
+    (r.signature == signature).then_some(r)
 }
 
 /// Runs (or continues) a study and writes its report into `out`.
@@ -280,7 +304,19 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
         )));
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let todo: Vec<usize> = (0..design.len()).filter(|&k| read_point(out, k).is_none()).collect();
+    // The experiment file and the material file it names decide what a point computes.
+    let mut experiment_text =
+        std::fs::read_to_string(&experiment).map_err(|e| Error::io(&experiment, e))?;
+    if let Ok((c, d)) = super::compression_config::CompressionConfig::load(&experiment, &[]) {
+        let m = d.dir().join(&c.materials);
+        experiment_text.push_str(&std::fs::read_to_string(&m).map_err(|e| Error::io(&m, e))?);
+    }
+    let signatures: Vec<String> = (0..design.len())
+        .map(|k| point_signature(&experiment_text, &point_overrides(&study, k, &real[k])))
+        .collect();
+    let todo: Vec<usize> = (0..design.len())
+        .filter(|&k| read_point(out, k, &signatures[k]).is_none())
+        .collect();
     let bar = if quiet {
         ProgressBar::hidden()
     } else {
@@ -318,6 +354,7 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
                             response,
                             sharp_drop,
                             wall_seconds: start.elapsed().as_secs_f64(),
+                            signature: signatures[k].clone(),
                         };
                         let text = ron::ser::to_string_pretty(&res, Default::default()).unwrap();
                         let tmp = dir.join("result.ron.tmp");
@@ -337,7 +374,9 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
             .collect()
     });
     bar.finish();
-    let points: Vec<Option<PointResult>> = (0..design.len()).map(|k| read_point(out, k)).collect();
+    let points: Vec<Option<PointResult>> = (0..design.len())
+        .map(|k| read_point(out, k, &signatures[k]))
+        .collect();
     let mut failures = failures;
     failures.sort();
     let mut files = Vec::new();
