@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 /// The physical critical load (paper, section 2.2.3), N.
 const TARGET: f64 = 41.85;
 /// Steps of the ascent.
-const ASCENT_STEPS: usize = 16;
+const ASCENT_STEPS: usize = 8;
 
 fn factor(name: &str, pair: usize, field: &str, low: f64, high: f64) -> StudyFactor {
     StudyFactor {
@@ -44,9 +44,7 @@ fn write_study(dir: &Path, name: &str, study: &Study) -> Result<PathBuf> {
 }
 
 fn main() -> std::process::ExitCode {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .build()
-        .expect("thread pool");
+    let pool = rayon::ThreadPoolBuilder::new().build().expect("thread pool");
     match pool.install(chain) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
@@ -86,24 +84,15 @@ fn chain() -> Result<()> {
     // Strength: two secant corrections of a failure load proportional to the strength.
     let mut ss = 1.0;
     for pass in 0..2 {
-        let (crit, peak) = run(
-            &shell(sk * kn0, sk * kt0, ss * sc0, ss * tc0),
-            &format!("strength_{pass}"),
-        )?;
+        let (crit, peak) = run(&shell(sk * kn0, sk * kt0, ss * sc0, ss * tc0), &format!("strength_{pass}"))?;
         let f = crit.unwrap_or(peak);
         ss *= TARGET / f;
         println!("   strength pass {pass}: critical load {f:.3} N; strength ×{ss:.1}");
     }
     // Table 3's relative ranges about the found levels; the kernel's as printed.
     let about = |c: f64, lo: f64, hi: f64, mid: f64| (c * lo / mid, c * hi / mid);
-    let (a1, b1) = (
-        about(sk * kn0, 6.5e10, 1.05e11, kn0),
-        about(sk * kt0, 7.0e8, 1.1e9, kt0),
-    );
-    let (c1, d1) = (
-        about(ss * sc0, 1.0e5, 3.0e5, sc0),
-        about(ss * tc0, 1.0e5, 3.0e5, tc0),
-    );
+    let (a1, b1) = (about(sk * kn0, 6.5e10, 1.05e11, kn0), about(sk * kt0, 7.0e8, 1.1e9, kt0));
+    let (c1, d1) = (about(ss * sc0, 1.0e5, 3.0e5, sc0), about(ss * tc0, 1.0e5, 3.0e5, tc0));
     let factors = vec![
         factor("A1", 2, "normal_stiffness", a1.0, a1.1),
         factor("B1", 2, "shear_stiffness", b1.0, b1.1),
@@ -128,18 +117,8 @@ fn chain() -> Result<()> {
 
     // 1. Plackett–Burman screening, linear model in all eight factors.
     println!("1. Plackett–Burman screening (12 runs)");
-    let pb = base(
-        StudyDesign::PlackettBurman { runs: 12 },
-        "linear",
-        factors.clone(),
-        vec![],
-    );
-    let pb_out = run_study(
-        &write_study(out, "1_pb.ron", &pb)?,
-        &[],
-        &out.join("1_pb"),
-        false,
-    )?;
+    let pb = base(StudyDesign::PlackettBurman { runs: 12 }, "linear", factors.clone(), vec![]);
+    let pb_out = run_study(&write_study(out, "1_pb.ron", &pb)?, &[], &out.join("1_pb"), false)?;
     let fit = &pb_out
         .analysis
         .as_ref()
@@ -178,18 +157,11 @@ fn chain() -> Result<()> {
         significant[2] = q;
     }
     for &(j, b, p) in &effects {
-        println!(
-            "   {}: effect {b:+.4} N per coded unit, p = {p:.4}",
-            factors[j].name
-        );
+        println!("   {}: effect {b:+.4} N per coded unit, p = {p:.4}", factors[j].name);
     }
     println!(
         "   response surface on {}",
-        significant
-            .iter()
-            .map(|&j| factors[j].name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
+        significant.iter().map(|&j| factors[j].name.as_str()).collect::<Vec<_>>().join(", ")
     );
 
     // 2. Steepest ascent from the centre along the significant factors (others at centre),
@@ -205,7 +177,7 @@ fn chain() -> Result<()> {
         .map(|e| e.0)
         .chain(along.iter().map(|a| a.0))
         .collect();
-    let points: Vec<Vec<f64>> = (1..=ASCENT_STEPS)
+    let points: Vec<Vec<f64>> = (0..=ASCENT_STEPS)
         .map(|s| {
             let mut x = vec![0.0; factors.len()];
             for &j in &moving {
@@ -214,30 +186,12 @@ fn chain() -> Result<()> {
             x
         })
         .collect();
-    println!("2. Steepest ascent ({ASCENT_STEPS} steps)");
-    let sa = base(
-        StudyDesign::Points(points.clone()),
-        "none",
-        factors.clone(),
-        vec![],
-    );
-    let sa_out = run_study(
-        &write_study(out, "2_ascent.ron", &sa)?,
-        &[],
-        &out.join("2_ascent"),
-        false,
-    )?;
-    let responses: Vec<Option<f64>> = sa_out
-        .points
-        .iter()
-        .map(|p| p.as_ref().map(|r| r.response))
-        .collect();
+    println!("2. Steepest ascent (the centre and {ASCENT_STEPS} steps)");
+    let sa = base(StudyDesign::Points(points.clone()), "none", factors.clone(), vec![]);
+    let sa_out = run_study(&write_study(out, "2_ascent.ron", &sa)?, &[], &out.join("2_ascent"), false)?;
+    let responses: Vec<Option<f64>> = sa_out.points.iter().map(|p| p.as_ref().map(|r| r.response)).collect();
     for (s, r) in responses.iter().enumerate() {
-        println!(
-            "   step {}: {}",
-            s + 1,
-            r.map_or("failed".into(), |v| format!("{v:.3} N"))
-        );
+        println!("   step {s}: {}", r.map_or("failed".into(), |v| format!("{v:.3} N")));
     }
     let best = responses
         .iter()
@@ -246,8 +200,9 @@ fn chain() -> Result<()> {
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(s, _)| s)
         .ok_or_else(|| Error::Run("no ascent step finished".into()))?;
-    let best = best.clamp(1, ASCENT_STEPS - 2);
-    println!("   centre of the response surface: step {}", best + 1);
+    // The response surface needs a step on each side.
+    let best = best.clamp(1, ASCENT_STEPS - 1);
+    println!("   centre of the response surface: step {best}");
 
     // 3. Box–Behnken on the three significant factors, from step best−1 to best+1; the other
     // factors at their centres; centre points replicated with their own pod packing.
@@ -256,10 +211,7 @@ fn chain() -> Result<()> {
     let bb_factors: Vec<StudyFactor> = significant
         .iter()
         .map(|&j| {
-            let (lo, hi) = (
-                factors[j].value(at(best - 1, j)),
-                factors[j].value(at(best + 1, j)),
-            );
+            let (lo, hi) = (factors[j].value(at(best - 1, j)), factors[j].value(at(best + 1, j)));
             StudyFactor {
                 low: lo.min(hi),
                 high: lo.max(hi),
@@ -273,20 +225,10 @@ fn chain() -> Result<()> {
         .map(|j| format!("{}={:e}", factors[j].path, factors[j].value(at(best, j))))
         .collect();
     println!("3. Box–Behnken (3 factors, 5 centre points)");
-    let mut bb = base(
-        StudyDesign::BoxBehnken { centre_points: 5 },
-        "quadratic",
-        bb_factors.clone(),
-        fixed.clone(),
-    );
+    let mut bb = base(StudyDesign::BoxBehnken { centre_points: 5 }, "quadratic", bb_factors.clone(), fixed.clone());
     bb.target = Some(TARGET);
     bb.vary_seed = Some("seed".into());
-    let bb_out = run_study(
-        &write_study(out, "3_box_behnken.ron", &bb)?,
-        &[],
-        &out.join("3_box_behnken"),
-        false,
-    )?;
+    let bb_out = run_study(&write_study(out, "3_box_behnken.ron", &bb)?, &[], &out.join("3_box_behnken"), false)?;
     let analysis = bb_out
         .analysis
         .ok_or_else(|| Error::Run("Box–Behnken points failed; rerun to retry them".into()))?;
@@ -294,36 +236,18 @@ fn chain() -> Result<()> {
 
     // 4. The optimum and a verification run.
     let (_, solutions) = analysis.optimum.as_ref().expect("target set");
-    let opt = solutions
-        .first()
-        .ok_or_else(|| Error::Run("no optimum found".into()))?;
-    let values: Vec<f64> = bb_factors
-        .iter()
-        .zip(&opt.real)
-        .map(|(f, a)| f.value(*a))
-        .collect();
-    println!(
-        "4. Optimum (desirability {:.3}): predicted {:.2} N",
-        opt.desirability, opt.predicted
-    );
+    let opt = solutions.first().ok_or_else(|| Error::Run("no optimum found".into()))?;
+    let values: Vec<f64> = bb_factors.iter().zip(&opt.real).map(|(f, a)| f.value(*a)).collect();
+    println!("4. Optimum (desirability {:.3}): predicted {:.2} N", opt.desirability, opt.predicted);
     for (f, v) in bb_factors.iter().zip(&values) {
         println!("   {} = {v:.4e}", f.name);
     }
     let mut ov: Vec<Override> = fixed.iter().map(|s| Override::parse(s).unwrap()).collect();
-    ov.extend(point_overrides(
-        &Study {
-            set: vec![],
-            vary_seed: None,
-            ..bb.clone()
-        },
-        0,
-        &opt.real,
-    ));
+    ov.extend(point_overrides(&Study { set: vec![], vary_seed: None, ..bb.clone() }, 0, &opt.real));
     let (_, rep) = compress(&experiment, &ov, &out.join("4_verification"))?;
     println!(
         "   verification run: critical load {} (target {TARGET} N)",
-        rep.critical_load
-            .map_or("none".into(), |f| format!("{f:.2} N"))
+        rep.critical_load.map_or("none".into(), |f| format!("{f:.2} N"))
     );
     Ok(())
 }

@@ -130,6 +130,29 @@ pub struct PointResult {
     pub sharp_drop: bool,
     /// Wall time, s.
     pub wall_seconds: f64,
+    /// Fingerprint of what the point ran (experiment file and overrides); a stored result
+    /// with another fingerprint is stale and is run again.
+    pub signature: String,
+}
+
+/// FNV-1a, 64 bits: a stable fingerprint (not for security).
+fn fingerprint(parts: &[&str]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in parts {
+        for b in p.bytes().chain(std::iter::once(0)) {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    format!("{h:016x}")
+}
+
+/// The fingerprint of point `k`.
+fn point_signature(experiment_text: &str, ov: &[Override]) -> String {
+    let texts: Vec<String> = ov.iter().map(|o| format!("{}={}", o.path, o.value)).collect();
+    let mut parts: Vec<&str> = vec![experiment_text];
+    parts.extend(texts.iter().map(|s| s.as_str()));
+    fingerprint(&parts)
 }
 
 /// What a study run reports.
@@ -159,18 +182,12 @@ impl Study {
         for (k, f) in self.factors.iter().enumerate() {
             if f.log && !(f.low > 0.0 && f.high > 0.0) {
                 return Err(doc
-                    .error(
-                        &format!("factors.{k}.low"),
-                        "a log factor needs positive levels",
-                    )
+                    .error(&format!("factors.{k}.low"), "a log factor needs positive levels")
                     .into());
             }
             if !(f.low.is_finite() && f.high.is_finite() && f.high != f.low) {
                 return Err(doc
-                    .error(
-                        &format!("factors.{k}.high"),
-                        "low and high must be finite and differ",
-                    )
+                    .error(&format!("factors.{k}.high"), "low and high must be finite and differ")
                     .into());
             }
             if f.path.split('+').any(|p| p.trim().is_empty()) {
@@ -252,18 +269,14 @@ fn point_dir(out: &Path, k: usize) -> PathBuf {
     out.join("points").join(format!("{k:03}"))
 }
 
-fn read_point(out: &Path, k: usize) -> Option<PointResult> {
+fn read_point(out: &Path, k: usize, signature: &str) -> Option<PointResult> {
     let text = std::fs::read_to_string(point_dir(out, k).join("result.ron")).ok()?;
-    ron::from_str(&text).ok()
+    let r: PointResult = ron::from_str(&text).ok()?;
+    (r.signature == signature).then_some(r)
 }
 
 /// Runs (or continues) a study and writes its report into `out`.
-pub fn run_study(
-    path: &Path,
-    overrides: &[Override],
-    out: &Path,
-    quiet: bool,
-) -> Result<StudyOutcome> {
+pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -> Result<StudyOutcome> {
     let (study, doc) = Study::load(path, overrides)?;
     let design = study.design(&doc)?;
     let factors = study.doe_factors();
@@ -291,8 +304,18 @@ pub fn run_study(
         )));
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    // The experiment file and the material file it names decide what a point computes.
+    let mut experiment_text =
+        std::fs::read_to_string(&experiment).map_err(|e| Error::io(&experiment, e))?;
+    if let Ok((c, d)) = super::compression_config::CompressionConfig::load(&experiment, &[]) {
+        let m = d.dir().join(&c.materials);
+        experiment_text.push_str(&std::fs::read_to_string(&m).map_err(|e| Error::io(&m, e))?);
+    }
+    let signatures: Vec<String> = (0..design.len())
+        .map(|k| point_signature(&experiment_text, &point_overrides(&study, k, &real[k])))
+        .collect();
     let todo: Vec<usize> = (0..design.len())
-        .filter(|&k| read_point(out, k).is_none())
+        .filter(|&k| read_point(out, k, &signatures[k]).is_none())
         .collect();
     let bar = if quiet {
         ProgressBar::hidden()
@@ -320,10 +343,7 @@ pub fn run_study(
                 let start = std::time::Instant::now();
                 let r = compress(&experiment, &ov, &dir).map(|(_, rep)| {
                     let highest = rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max);
-                    (
-                        rep.critical_load.unwrap_or(highest),
-                        rep.critical_load.is_some(),
-                    )
+                    (rep.critical_load.unwrap_or(highest), rep.critical_load.is_some())
                 });
                 bar.inc(1);
                 match r {
@@ -334,14 +354,14 @@ pub fn run_study(
                             response,
                             sharp_drop,
                             wall_seconds: start.elapsed().as_secs_f64(),
+                            signature: signatures[k].clone(),
                         };
                         let text = ron::ser::to_string_pretty(&res, Default::default()).unwrap();
                         let tmp = dir.join("result.ron.tmp");
                         let ok = std::fs::write(&tmp, text)
                             .and_then(|_| std::fs::rename(&tmp, dir.join("result.ron")));
                         let _ = std::fs::remove_file(dir.join("error.txt"));
-                        ok.err()
-                            .map(|e| (k, format!("cannot write the result: {e}")))
+                        ok.err().map(|e| (k, format!("cannot write the result: {e}")))
                     }
                     Err(e) => {
                         let msg = e.to_string();
@@ -354,20 +374,15 @@ pub fn run_study(
             .collect()
     });
     bar.finish();
-    let points: Vec<Option<PointResult>> = (0..design.len()).map(|k| read_point(out, k)).collect();
+    let points: Vec<Option<PointResult>> = (0..design.len())
+        .map(|k| read_point(out, k, &signatures[k]))
+        .collect();
     let mut failures = failures;
     failures.sort();
     let mut files = Vec::new();
     // The data table, whatever happened.
     let mut csv = String::new();
-    csv.push_str(
-        &study
-            .factors
-            .iter()
-            .map(|f| f.name.clone())
-            .collect::<Vec<_>>()
-            .join(","),
-    );
+    csv.push_str(&study.factors.iter().map(|f| f.name.clone()).collect::<Vec<_>>().join(","));
     csv.push_str(",critical_load_N\n");
     let mut flags = String::from("point,sharp_drop,wall_seconds\n");
     for (k, p) in points.iter().enumerate() {
@@ -383,30 +398,32 @@ pub fn run_study(
     let flags_path = out.join("points.csv");
     std::fs::write(&flags_path, &flags).map_err(|e| Error::io(&flags_path, e))?;
     files.push(flags_path);
-    let analysis =
-        if study.model != "none" && failures.is_empty() && points.iter().all(|p| p.is_some()) {
-            let data = Dataset {
-                path: data_path,
-                factor_names: study.factors.iter().map(|f| f.name.clone()).collect(),
-                response_name: "critical_load_N".into(),
-                x: points.iter().flatten().map(|p| p.real.clone()).collect(),
-                y: points.iter().flatten().map(|p| p.response).collect(),
-            };
-            let names: Vec<&str> = if study.model_factors.is_empty() {
-                data.factor_names.iter().map(|s| s.as_str()).collect()
-            } else {
-                study.model_factors.iter().map(|s| s.as_str()).collect()
-            };
-            let model: ModelKind = study.model.parse().expect("validated");
-            let mut a = analyze_factors(&data, &names, model, Levels::Ranges(factors.clone()))?;
-            if let Some(t) = study.target {
-                a = a.with_optimum(Goal::Target(t))?;
-            }
-            files.extend(report::write_report(&a, out)?);
-            Some(a)
-        } else {
-            None
+    let analysis = if study.model != "none"
+        && failures.is_empty()
+        && points.iter().all(|p| p.is_some())
+    {
+        let data = Dataset {
+            path: data_path,
+            factor_names: study.factors.iter().map(|f| f.name.clone()).collect(),
+            response_name: "critical_load_N".into(),
+            x: points.iter().flatten().map(|p| p.real.clone()).collect(),
+            y: points.iter().flatten().map(|p| p.response).collect(),
         };
+        let names: Vec<&str> = if study.model_factors.is_empty() {
+            data.factor_names.iter().map(|s| s.as_str()).collect()
+        } else {
+            study.model_factors.iter().map(|s| s.as_str()).collect()
+        };
+        let model: ModelKind = study.model.parse().expect("validated");
+        let mut a = analyze_factors(&data, &names, model, Levels::Ranges(factors.clone()))?;
+        if let Some(t) = study.target {
+            a = a.with_optimum(Goal::Target(t))?;
+        }
+        files.extend(report::write_report(&a, out)?);
+        Some(a)
+    } else {
+        None
+    };
     Ok(StudyOutcome {
         points,
         failures,
