@@ -44,7 +44,9 @@ fn write_study(dir: &Path, name: &str, study: &Study) -> Result<PathBuf> {
 }
 
 fn main() -> std::process::ExitCode {
-    let pool = rayon::ThreadPoolBuilder::new().build().expect("thread pool");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .build()
+        .expect("thread pool");
     match pool.install(chain) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
@@ -84,15 +86,24 @@ fn chain() -> Result<()> {
     // Strength: two secant corrections of a failure load proportional to the strength.
     let mut ss = 1.0;
     for pass in 0..2 {
-        let (crit, peak) = run(&shell(sk * kn0, sk * kt0, ss * sc0, ss * tc0), &format!("strength_{pass}"))?;
+        let (crit, peak) = run(
+            &shell(sk * kn0, sk * kt0, ss * sc0, ss * tc0),
+            &format!("strength_{pass}"),
+        )?;
         let f = crit.unwrap_or(peak);
         ss *= TARGET / f;
         println!("   strength pass {pass}: critical load {f:.3} N; strength ×{ss:.1}");
     }
     // Table 3's relative ranges about the found levels; the kernel's as printed.
     let about = |c: f64, lo: f64, hi: f64, mid: f64| (c * lo / mid, c * hi / mid);
-    let (a1, b1) = (about(sk * kn0, 6.5e10, 1.05e11, kn0), about(sk * kt0, 7.0e8, 1.1e9, kt0));
-    let (c1, d1) = (about(ss * sc0, 1.0e5, 3.0e5, sc0), about(ss * tc0, 1.0e5, 3.0e5, tc0));
+    let (a1, b1) = (
+        about(sk * kn0, 6.5e10, 1.05e11, kn0),
+        about(sk * kt0, 7.0e8, 1.1e9, kt0),
+    );
+    let (c1, d1) = (
+        about(ss * sc0, 1.0e5, 3.0e5, sc0),
+        about(ss * tc0, 1.0e5, 3.0e5, tc0),
+    );
     let factors = vec![
         factor("A1", 2, "normal_stiffness", a1.0, a1.1),
         factor("B1", 2, "shear_stiffness", b1.0, b1.1),
@@ -117,8 +128,18 @@ fn chain() -> Result<()> {
 
     // 1. Plackett–Burman screening, linear model in all eight factors.
     println!("1. Plackett–Burman screening (12 runs)");
-    let pb = base(StudyDesign::PlackettBurman { runs: 12 }, "linear", factors.clone(), vec![]);
-    let pb_out = run_study(&write_study(out, "1_pb.ron", &pb)?, &[], &out.join("1_pb"), false)?;
+    let pb = base(
+        StudyDesign::PlackettBurman { runs: 12 },
+        "linear",
+        factors.clone(),
+        vec![],
+    );
+    let pb_out = run_study(
+        &write_study(out, "1_pb.ron", &pb)?,
+        &[],
+        &out.join("1_pb"),
+        false,
+    )?;
     let fit = &pb_out
         .analysis
         .as_ref()
@@ -157,11 +178,18 @@ fn chain() -> Result<()> {
         significant[2] = q;
     }
     for &(j, b, p) in &effects {
-        println!("   {}: effect {b:+.4} N per coded unit, p = {p:.4}", factors[j].name);
+        println!(
+            "   {}: effect {b:+.4} N per coded unit, p = {p:.4}",
+            factors[j].name
+        );
     }
     println!(
         "   response surface on {}",
-        significant.iter().map(|&j| factors[j].name.as_str()).collect::<Vec<_>>().join(", ")
+        significant
+            .iter()
+            .map(|&j| factors[j].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
 
     // 2. Steepest ascent from the centre along the significant factors (others at centre),
@@ -187,11 +215,28 @@ fn chain() -> Result<()> {
         })
         .collect();
     println!("2. Steepest ascent (the centre and {ASCENT_STEPS} steps)");
-    let sa = base(StudyDesign::Points(points.clone()), "none", factors.clone(), vec![]);
-    let sa_out = run_study(&write_study(out, "2_ascent.ron", &sa)?, &[], &out.join("2_ascent"), false)?;
-    let responses: Vec<Option<f64>> = sa_out.points.iter().map(|p| p.as_ref().map(|r| r.response)).collect();
+    let sa = base(
+        StudyDesign::Points(points.clone()),
+        "none",
+        factors.clone(),
+        vec![],
+    );
+    let sa_out = run_study(
+        &write_study(out, "2_ascent.ron", &sa)?,
+        &[],
+        &out.join("2_ascent"),
+        false,
+    )?;
+    let responses: Vec<Option<f64>> = sa_out
+        .points
+        .iter()
+        .map(|p| p.as_ref().map(|r| r.response))
+        .collect();
     for (s, r) in responses.iter().enumerate() {
-        println!("   step {s}: {}", r.map_or("failed".into(), |v| format!("{v:.3} N")));
+        println!(
+            "   step {s}: {}",
+            r.map_or("failed".into(), |v| format!("{v:.3} N"))
+        );
     }
     let best = responses
         .iter()
@@ -211,7 +256,10 @@ fn chain() -> Result<()> {
     let bb_factors: Vec<StudyFactor> = significant
         .iter()
         .map(|&j| {
-            let (lo, hi) = (factors[j].value(at(best - 1, j)), factors[j].value(at(best + 1, j)));
+            let (lo, hi) = (
+                factors[j].value(at(best - 1, j)),
+                factors[j].value(at(best + 1, j)),
+            );
             StudyFactor {
                 low: lo.min(hi),
                 high: lo.max(hi),
@@ -225,10 +273,20 @@ fn chain() -> Result<()> {
         .map(|j| format!("{}={:e}", factors[j].path, factors[j].value(at(best, j))))
         .collect();
     println!("3. Box–Behnken (3 factors, 5 centre points)");
-    let mut bb = base(StudyDesign::BoxBehnken { centre_points: 5 }, "quadratic", bb_factors.clone(), fixed.clone());
+    let mut bb = base(
+        StudyDesign::BoxBehnken { centre_points: 5 },
+        "quadratic",
+        bb_factors.clone(),
+        fixed.clone(),
+    );
     bb.target = Some(TARGET);
     bb.vary_seed = Some("seed".into());
-    let bb_out = run_study(&write_study(out, "3_box_behnken.ron", &bb)?, &[], &out.join("3_box_behnken"), false)?;
+    let bb_out = run_study(
+        &write_study(out, "3_box_behnken.ron", &bb)?,
+        &[],
+        &out.join("3_box_behnken"),
+        false,
+    )?;
     let analysis = bb_out
         .analysis
         .ok_or_else(|| Error::Run("Box–Behnken points failed; rerun to retry them".into()))?;
@@ -236,18 +294,36 @@ fn chain() -> Result<()> {
 
     // 4. The optimum and a verification run.
     let (_, solutions) = analysis.optimum.as_ref().expect("target set");
-    let opt = solutions.first().ok_or_else(|| Error::Run("no optimum found".into()))?;
-    let values: Vec<f64> = bb_factors.iter().zip(&opt.real).map(|(f, a)| f.value(*a)).collect();
-    println!("4. Optimum (desirability {:.3}): predicted {:.2} N", opt.desirability, opt.predicted);
+    let opt = solutions
+        .first()
+        .ok_or_else(|| Error::Run("no optimum found".into()))?;
+    let values: Vec<f64> = bb_factors
+        .iter()
+        .zip(&opt.real)
+        .map(|(f, a)| f.value(*a))
+        .collect();
+    println!(
+        "4. Optimum (desirability {:.3}): predicted {:.2} N",
+        opt.desirability, opt.predicted
+    );
     for (f, v) in bb_factors.iter().zip(&values) {
         println!("   {} = {v:.4e}", f.name);
     }
     let mut ov: Vec<Override> = fixed.iter().map(|s| Override::parse(s).unwrap()).collect();
-    ov.extend(point_overrides(&Study { set: vec![], vary_seed: None, ..bb.clone() }, 0, &opt.real));
+    ov.extend(point_overrides(
+        &Study {
+            set: vec![],
+            vary_seed: None,
+            ..bb.clone()
+        },
+        0,
+        &opt.real,
+    ));
     let (_, rep) = compress(&experiment, &ov, &out.join("4_verification"))?;
     println!(
         "   verification run: critical load {} (target {TARGET} N)",
-        rep.critical_load.map_or("none".into(), |f| format!("{f:.2} N"))
+        rep.critical_load
+            .map_or("none".into(), |f| format!("{f:.2} N"))
     );
     Ok(())
 }

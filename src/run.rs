@@ -9,6 +9,7 @@ use crate::io::series::SeriesWriter;
 use crate::io::vtk::{Array, PvdIndex, Snapshot};
 use crate::machine::report::{write_summary, PartsWriter};
 use crate::particles::NO_CLUSTER;
+use crate::pod::PodFactory;
 use crate::scenario::Prepared;
 use crate::solver::Simulation;
 use serde::{Deserialize, Serialize};
@@ -92,6 +93,9 @@ pub struct RunState {
     /// Rows of parts.csv written so far (runs with a machine).
     #[serde(default)]
     pub parts_rows: u64,
+    /// Pods still to be fed, when the run has a pod factory.
+    #[serde(default)]
+    pub feeder: Option<PodFactory>,
 }
 
 /// A run in progress: its state and its writers.
@@ -175,6 +179,7 @@ impl Runner {
                 series_rows: 0,
                 snapshots: Vec::new(),
                 parts_rows: 0,
+                feeder: None,
             },
             out: out.to_path_buf(),
             series,
@@ -282,6 +287,15 @@ impl Runner {
 
     /// Runs to the end (or until a guard trips or a stop is requested).
     pub fn run(&mut self, mode: ProgressMode) -> Result<RunSummary> {
+        self.run_with(mode, &mut |_| Ok(()))
+    }
+
+    /// Runs like [`Runner::run`], calling `after_step` after every step (extra outputs).
+    pub fn run_with(
+        &mut self,
+        mode: ProgressMode,
+        after_step: &mut dyn FnMut(&Simulation) -> Result<()>,
+    ) -> Result<RunSummary> {
         let mut progress = Progress::new(
             mode,
             &self.state.label,
@@ -297,6 +311,9 @@ impl Runner {
         }
         let start_step = self.state.sim.steps;
         while self.state.sim.steps < self.state.total_steps {
+            if let Some(f) = &mut self.state.feeder {
+                f.feed(&mut self.state.sim);
+            }
             self.state.sim.step();
             if let Some(trip) = guards::check(&self.state.sim, &self.state.guards) {
                 self.series.flush()?;
@@ -315,6 +332,7 @@ impl Runner {
                     report.display()
                 )));
             }
+            after_step(&self.state.sim)?;
             let k = self.state.sim.steps;
             let last = k == self.state.total_steps;
             if k.is_multiple_of(self.state.series_every) || last {

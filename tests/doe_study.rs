@@ -38,7 +38,13 @@ fn failed_points_are_reported_and_retried_alone() {
     let o = run_study(&write(dir.path(), "0.0015", strength), &[], &out, true).unwrap();
     let failed: Vec<usize> = o.failures.iter().map(|f| f.0).collect();
     assert_eq!(failed.len(), 2, "{:?}", o.failures);
-    assert!(o.failures.iter().all(|f| f.1.contains("shell.sphere_radius")), "{:?}", o.failures);
+    assert!(
+        o.failures
+            .iter()
+            .all(|f| f.1.contains("shell.sphere_radius")),
+        "{:?}",
+        o.failures
+    );
     assert_eq!(o.points.iter().filter(|p| p.is_some()).count(), 2);
     assert!(o.analysis.is_none(), "no analysis with points missing");
     let kept: Vec<_> = (0..4)
@@ -53,7 +59,11 @@ fn failed_points_are_reported_and_retried_alone() {
     let after: Vec<_> = kept.iter().map(|p| mtime(p)).collect();
     assert_eq!(before, after, "finished points must not be run again");
     // The strength raises the critical load at either radius.
-    let r: Vec<f64> = o.points.iter().map(|p| p.as_ref().unwrap().response).collect();
+    let r: Vec<f64> = o
+        .points
+        .iter()
+        .map(|p| p.as_ref().unwrap().response)
+        .collect();
     assert!(r[1] > r[0] && r[3] > r[2], "responses {r:?}");
 }
 
@@ -61,10 +71,18 @@ fn failed_points_are_reported_and_retried_alone() {
 fn a_factor_naming_an_unknown_parameter_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let bad = "materials.interactions.2.bond.normal_strenght";
-    let err = run_study(&write(dir.path(), "0.0007", bad), &[], &dir.path().join("out"), true)
-        .err()
-        .expect("refused")
-        .to_string();
-    assert!(err.contains("study.ron") && err.contains("factors"), "{err}");
+    let err = run_study(
+        &write(dir.path(), "0.0007", bad),
+        &[],
+        &dir.path().join("out"),
+        true,
+    )
+    .err()
+    .expect("refused")
+    .to_string();
+    assert!(
+        err.contains("study.ron") && err.contains("factors"),
+        "{err}"
+    );
     assert!(err.contains("normal_strenght"), "{err}");
 }

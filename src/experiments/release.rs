@@ -123,7 +123,9 @@ pub fn kernel_release(sim: &Simulation, pod: u32) -> Vec<KernelRelease> {
 }
 
 /// How far a pod is shelled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum PodOutcome {
     /// No kernel released.
     Unshelled,

@@ -149,7 +149,10 @@ fn fingerprint(parts: &[&str]) -> String {
 
 /// The fingerprint of point `k`.
 fn point_signature(experiment_text: &str, ov: &[Override]) -> String {
-    let texts: Vec<String> = ov.iter().map(|o| format!("{}={}", o.path, o.value)).collect();
+    let texts: Vec<String> = ov
+        .iter()
+        .map(|o| format!("{}={}", o.path, o.value))
+        .collect();
     let mut parts: Vec<&str> = vec![experiment_text];
     parts.extend(texts.iter().map(|s| s.as_str()));
     fingerprint(&parts)
@@ -182,12 +185,18 @@ impl Study {
         for (k, f) in self.factors.iter().enumerate() {
             if f.log && !(f.low > 0.0 && f.high > 0.0) {
                 return Err(doc
-                    .error(&format!("factors.{k}.low"), "a log factor needs positive levels")
+                    .error(
+                        &format!("factors.{k}.low"),
+                        "a log factor needs positive levels",
+                    )
                     .into());
             }
             if !(f.low.is_finite() && f.high.is_finite() && f.high != f.low) {
                 return Err(doc
-                    .error(&format!("factors.{k}.high"), "low and high must be finite and differ")
+                    .error(
+                        &format!("factors.{k}.high"),
+                        "low and high must be finite and differ",
+                    )
                     .into());
             }
             if f.path.split('+').any(|p| p.trim().is_empty()) {
@@ -276,7 +285,12 @@ fn read_point(out: &Path, k: usize, signature: &str) -> Option<PointResult> {
 }
 
 /// Runs (or continues) a study and writes its report into `out`.
-pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -> Result<StudyOutcome> {
+pub fn run_study(
+    path: &Path,
+    overrides: &[Override],
+    out: &Path,
+    quiet: bool,
+) -> Result<StudyOutcome> {
     let (study, doc) = Study::load(path, overrides)?;
     let design = study.design(&doc)?;
     let factors = study.doe_factors();
@@ -343,7 +357,10 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
                 let start = std::time::Instant::now();
                 let r = compress(&experiment, &ov, &dir).map(|(_, rep)| {
                     let highest = rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max);
-                    (rep.critical_load.unwrap_or(highest), rep.critical_load.is_some())
+                    (
+                        rep.critical_load.unwrap_or(highest),
+                        rep.critical_load.is_some(),
+                    )
                 });
                 bar.inc(1);
                 match r {
@@ -361,7 +378,8 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
                         let ok = std::fs::write(&tmp, text)
                             .and_then(|_| std::fs::rename(&tmp, dir.join("result.ron")));
                         let _ = std::fs::remove_file(dir.join("error.txt"));
-                        ok.err().map(|e| (k, format!("cannot write the result: {e}")))
+                        ok.err()
+                            .map(|e| (k, format!("cannot write the result: {e}")))
                     }
                     Err(e) => {
                         let msg = e.to_string();
@@ -382,7 +400,14 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
     let mut files = Vec::new();
     // The data table, whatever happened.
     let mut csv = String::new();
-    csv.push_str(&study.factors.iter().map(|f| f.name.clone()).collect::<Vec<_>>().join(","));
+    csv.push_str(
+        &study
+            .factors
+            .iter()
+            .map(|f| f.name.clone())
+            .collect::<Vec<_>>()
+            .join(","),
+    );
     csv.push_str(",critical_load_N\n");
     let mut flags = String::from("point,sharp_drop,wall_seconds\n");
     for (k, p) in points.iter().enumerate() {
@@ -398,32 +423,30 @@ pub fn run_study(path: &Path, overrides: &[Override], out: &Path, quiet: bool) -
     let flags_path = out.join("points.csv");
     std::fs::write(&flags_path, &flags).map_err(|e| Error::io(&flags_path, e))?;
     files.push(flags_path);
-    let analysis = if study.model != "none"
-        && failures.is_empty()
-        && points.iter().all(|p| p.is_some())
-    {
-        let data = Dataset {
-            path: data_path,
-            factor_names: study.factors.iter().map(|f| f.name.clone()).collect(),
-            response_name: "critical_load_N".into(),
-            x: points.iter().flatten().map(|p| p.real.clone()).collect(),
-            y: points.iter().flatten().map(|p| p.response).collect(),
-        };
-        let names: Vec<&str> = if study.model_factors.is_empty() {
-            data.factor_names.iter().map(|s| s.as_str()).collect()
+    let analysis =
+        if study.model != "none" && failures.is_empty() && points.iter().all(|p| p.is_some()) {
+            let data = Dataset {
+                path: data_path,
+                factor_names: study.factors.iter().map(|f| f.name.clone()).collect(),
+                response_name: "critical_load_N".into(),
+                x: points.iter().flatten().map(|p| p.real.clone()).collect(),
+                y: points.iter().flatten().map(|p| p.response).collect(),
+            };
+            let names: Vec<&str> = if study.model_factors.is_empty() {
+                data.factor_names.iter().map(|s| s.as_str()).collect()
+            } else {
+                study.model_factors.iter().map(|s| s.as_str()).collect()
+            };
+            let model: ModelKind = study.model.parse().expect("validated");
+            let mut a = analyze_factors(&data, &names, model, Levels::Ranges(factors.clone()))?;
+            if let Some(t) = study.target {
+                a = a.with_optimum(Goal::Target(t))?;
+            }
+            files.extend(report::write_report(&a, out)?);
+            Some(a)
         } else {
-            study.model_factors.iter().map(|s| s.as_str()).collect()
+            None
         };
-        let model: ModelKind = study.model.parse().expect("validated");
-        let mut a = analyze_factors(&data, &names, model, Levels::Ranges(factors.clone()))?;
-        if let Some(t) = study.target {
-            a = a.with_optimum(Goal::Target(t))?;
-        }
-        files.extend(report::write_report(&a, out)?);
-        Some(a)
-    } else {
-        None
-    };
     Ok(StudyOutcome {
         points,
         failures,

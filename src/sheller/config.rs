@@ -1,0 +1,327 @@
+//! The shelling experiment as a file (`examples/sheller.ron`): the machine, the material file,
+//! the pods and their feed, the drum speed, the duration and the outputs.
+
+use super::at60::At60Dimensions;
+use crate::bonds::creation::new_bond;
+use crate::checkpoint::CheckpointSpec;
+use crate::error::{Error, Result};
+use crate::io::document::{self, Document, Override};
+use crate::particles::{Layer, Particles, Sphere};
+use crate::pod::{CoarseGraining, FeedSpec, PodFactory, PodParams, ScaleFactors};
+use crate::run::GuardSpec;
+use crate::scenario::MaterialSet;
+use crate::solver::timestep::{rayleigh_limit, DEFAULT_RAYLEIGH_FRACTION};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The drum's motor seen through the belt (defaults: the paper's Y100L2-4, 3 kW at 1440 rpm).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MotorSpec {
+    /// Rated power, W.
+    pub rated_power: f64,
+    /// Rated speed, rpm.
+    pub rated_rpm: f64,
+    /// Synchronous (no-load) speed, rpm.
+    pub synchronous_rpm: f64,
+    /// Speed of the breakdown torque, rpm.
+    pub breakdown_rpm: f64,
+    /// Starting torque / rated torque.
+    pub start_factor: f64,
+    /// Breakdown torque / rated torque.
+    pub breakdown_factor: f64,
+    /// Drum (rotor) inertia about its axis, kg·m².
+    pub inertia: f64,
+    /// Drum mass, kg.
+    pub mass: f64,
+}
+
+impl Default for MotorSpec {
+    fn default() -> Self {
+        MotorSpec {
+            rated_power: 3000.0,
+            rated_rpm: 1440.0,
+            synchronous_rpm: 1500.0,
+            breakdown_rpm: 1300.0,
+            start_factor: 2.0,
+            breakdown_factor: 2.2,
+            inertia: 0.08,
+            mass: 5.0,
+        }
+    }
+}
+
+impl MotorSpec {
+    /// The drum's `Motor` drive (RON text) for a rated drum speed `drum_rpm`: the belt ratio
+    /// is rated_rpm / drum_rpm; speeds divide by it and torques multiply by it.
+    pub fn drum_drive(&self, drum_rpm: f64) -> String {
+        let ratio = self.rated_rpm / drum_rpm;
+        let rated_torque = self.rated_power / (self.rated_rpm * std::f64::consts::TAU / 60.0);
+        let at = |rpm: f64, factor: f64| {
+            format!("({:e}, {:e})", rpm / ratio, factor * rated_torque * ratio)
+        };
+        format!(
+            "Motor(rpm: {:e}, axis: (0, 1, 0), centre: (0, 0, 0), inertia: {:e}, mass: {:e}, \
+             curve: [{}, {}, {}, {}], initial_rpm: {:e})",
+            self.synchronous_rpm / ratio,
+            self.inertia,
+            self.mass,
+            at(0.0, self.start_factor),
+            at(self.breakdown_rpm, self.breakdown_factor),
+            at(self.rated_rpm, 1.0),
+            at(self.synchronous_rpm, 0.0),
+            drum_rpm
+        )
+    }
+}
+
+/// Outputs of a sheller run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ShellerOutput {
+    /// Interval of the series (energies, contacts, part loads), s.
+    pub series_every: f64,
+    /// Interval of VTK snapshots, s (0: none).
+    pub snapshot_every: f64,
+    /// Times of the PNG section views, s.
+    pub section_times: Vec<f64>,
+}
+
+impl Default for ShellerOutput {
+    fn default() -> Self {
+        ShellerOutput {
+            series_every: 2e-3,
+            snapshot_every: 0.05,
+            section_times: vec![0.15, 0.3, 0.6],
+        }
+    }
+}
+
+/// A sheller file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Sheller")]
+pub struct ShellerConfig {
+    /// Machine file, relative to this file.
+    pub machine: String,
+    /// Index of the drum among the machine's parts.
+    #[serde(default)]
+    pub drum_part: usize,
+    /// The dimensions the machine's meshes were made from (for regions and section views).
+    #[serde(default)]
+    pub dimensions: At60Dimensions,
+    /// Material file, relative to this file.
+    pub materials: String,
+    /// The pods.
+    #[serde(default)]
+    pub pod: PodParams,
+    /// The coarse-graining rule.
+    #[serde(default)]
+    pub coarse_graining: CoarseGraining,
+    /// The feed (positions in mm in the machine frame: see `dimensions`).
+    pub feed: FeedSpec,
+    /// Rated drum speed, rpm (the belt ratio follows; None: the machine file's drive).
+    #[serde(default)]
+    pub drum_rpm: Option<f64>,
+    /// The motor.
+    #[serde(default)]
+    pub motor: MotorSpec,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Fraction of the bond limit used as the step.
+    #[serde(default = "bond_fraction")]
+    pub bond_step_fraction: f64,
+    /// Outputs.
+    #[serde(default)]
+    pub output: ShellerOutput,
+    /// Checkpoints.
+    #[serde(default)]
+    pub checkpoint: CheckpointSpec,
+    /// Guards.
+    #[serde(default)]
+    pub guards: GuardSpec,
+}
+
+fn bond_fraction() -> f64 {
+    crate::bonds::limits::DEFAULT_BOND_FRACTION
+}
+
+/// A sheller ready to run.
+pub struct PreparedSheller {
+    /// The config.
+    pub config: ShellerConfig,
+    /// The scenario file written for the run (materials, machine, step, outputs).
+    pub scenario: PathBuf,
+    /// The pod factory.
+    pub factory: PodFactory,
+    /// Coarse-graining factors.
+    pub factors: ScaleFactors,
+    /// Time step, s.
+    pub dt: f64,
+    /// Overrides for the machine file.
+    pub machine_overrides: Vec<Override>,
+}
+
+impl ShellerConfig {
+    /// Loads a sheller file (`materials.…` and `machine.…` overrides reach those files).
+    pub fn load(path: &Path, overrides: &[Override]) -> Result<(Self, Document)> {
+        let (c, doc): (ShellerConfig, Document) =
+            document::load(path, overrides, &["materials", "machine"])?;
+        if !(c.duration.is_finite() && c.duration > 0.0) {
+            return Err(doc.error("duration", "must be positive").into());
+        }
+        if let Some(r) = c.drum_rpm {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(doc
+                    .error("drum_rpm", format!("must be positive, got {r}"))
+                    .into());
+            }
+        }
+        if c.feed.count == 0 {
+            return Err(doc.error("feed.count", "at least one pod").into());
+        }
+        if !(c.feed.interval > 0.0) {
+            return Err(doc.error("feed.interval", "must be positive").into());
+        }
+        c.pod
+            .validate()
+            .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
+        Ok((c, doc))
+    }
+
+    /// Builds the pods, applies coarse-graining, picks the step and writes the scenario.
+    pub fn prepare(
+        self,
+        doc: &Document,
+        overrides: &[Override],
+        out: &Path,
+    ) -> Result<PreparedSheller> {
+        let mpath = doc.dir().join(&self.materials);
+        let (mut materials, mdoc) =
+            MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
+        for name in ["shell", "kernel", "steel"] {
+            if materials.index(name).is_none() {
+                return Err(mdoc
+                    .error(
+                        "materials",
+                        format!("a sheller needs a material named '{name}'"),
+                    )
+                    .into());
+            }
+        }
+        let (shell, kernel) = (
+            materials.index("shell").unwrap(),
+            materials.index("kernel").unwrap(),
+        );
+        // Feed positions are written in mm, like the machine's meshes.
+        let mut feed = self.feed.clone();
+        feed.min *= 1e-3;
+        feed.max *= 1e-3;
+        let factory = PodFactory::new(feed, &self.pod, shell, kernel)
+            .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
+        // Pods that cannot pass the inlet are refused here, not discovered mid-run.
+        let inlet = self.dimensions.inlet_width * 1e-3;
+        let box_span = (self.feed.max - self.feed.min) * 1e-3;
+        for (k, t) in factory.templates().iter().enumerate() {
+            let smallest = t.dims.length.min(t.dims.width).min(t.dims.thickness);
+            let largest = t.dims.length.max(t.dims.width).max(t.dims.thickness);
+            if smallest >= inlet {
+                return Err(doc
+                    .error(
+                        "pod",
+                        format!(
+                            "pod {k} ({:.1} mm across at its narrowest) does not fit the {:.1} mm inlet",
+                            smallest * 1e3,
+                            inlet * 1e3
+                        ),
+                    )
+                    .into());
+            }
+            if (0..3).any(|a| box_span[a] < largest) {
+                return Err(doc
+                    .error(
+                        "feed",
+                        format!(
+                            "pod {k} ({:.1} mm long) does not fit the insertion box in every orientation",
+                            largest * 1e3
+                        ),
+                    )
+                    .into());
+            }
+        }
+        let t0 = &factory.templates()[0];
+        let factors = self
+            .coarse_graining
+            .factors(&self.pod, t0, self.feed.seed)
+            .map_err(|e| Error::Input(doc.error("coarse_graining", e.to_string())))?;
+        factors.apply(&mut materials, "shell", "kernel");
+        // The step: Rayleigh limit and bond limit of one pod.
+        let mut p = Particles::default();
+        for s in &t0.spheres {
+            let m = if s.layer == Layer::Shell {
+                shell
+            } else {
+                kernel
+            };
+            let mut sp = Sphere::new(s.position, s.radius, m);
+            sp.layer = s.layer;
+            p.push(&sp, materials.materials[m as usize].density);
+        }
+        let table = materials.table();
+        let bonds: Vec<_> = t0
+            .bonds
+            .iter()
+            .filter_map(|b| {
+                new_bond(
+                    &p,
+                    &table,
+                    b.i as usize,
+                    b.j as usize,
+                    1.0,
+                    b.strength_factor,
+                )
+            })
+            .collect();
+        let r = rayleigh_limit(&p, &materials.materials)
+            .map_or(f64::INFINITY, |l| DEFAULT_RAYLEIGH_FRACTION * l.step);
+        let b = crate::bonds::limits::bond_limit(&bonds, &p, &materials.materials)
+            .map_or(f64::INFINITY, |l| self.bond_step_fraction * l.step);
+        let dt = r.min(b);
+        // The scenario: materials (coarse-grained), the machine, step and outputs.
+        std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+        let machine = doc.dir().join(&self.machine);
+        let machine = machine.canonicalize().unwrap_or(machine);
+        let scenario = format!(
+            "// Written by the sheller from {}; the pods enter through the pod factory.\n\
+             Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"{}\",\n    \
+             step: {dt:e},\n    duration: {:e},\n    skin: {:e},\n    \
+             output: (series_every: {:e}, snapshot_every: {:e}),\n    checkpoint: {},\n    guards: {},\n)\n",
+            doc.path.display(),
+            ron::to_string(&materials.materials).expect("serialisable"),
+            ron::to_string(&materials.interactions).expect("serialisable"),
+            machine.display(),
+            self.duration,
+            0.4 * self.pod.shell.sphere_radius.min(self.pod.kernels.sphere_radius),
+            self.output.series_every,
+            self.output.snapshot_every,
+            ron::to_string(&self.checkpoint).expect("serialisable"),
+            ron::to_string(&self.guards).expect("serialisable"),
+        );
+        let spath = out.join("scenario.ron");
+        std::fs::write(&spath, scenario).map_err(|e| Error::io(&spath, e))?;
+        let mut machine_overrides = Override::under(overrides, "machine");
+        if let Some(rpm) = self.drum_rpm {
+            machine_overrides.push(Override {
+                path: format!("parts.{}.drive", self.drum_part),
+                value: self.motor.drum_drive(rpm),
+            });
+        }
+        Ok(PreparedSheller {
+            config: self,
+            scenario: spath,
+            factory,
+            factors,
+            dt,
+            machine_overrides,
+        })
+    }
+}

@@ -1,0 +1,391 @@
+//! A sheller run: pods fed into the machine over time, the drum driven by its motor, and at
+//! the end the outcome of every pod, the shelling and kernel breakage rates, the drum's torque
+//! and power, where pods and fragments went, section-view PNGs and the tables.
+
+use super::config::{PreparedSheller, ShellerConfig};
+use super::mesh_builder::MeshBuilder;
+use super::outcome::{pod_result, rates, PodResult};
+use crate::error::{Error, Result};
+use crate::experiments::release::{kernel_release, pod_outcome, PodOutcome};
+use crate::io::document::Override;
+use crate::io::progress::ProgressMode;
+use crate::particles::Layer;
+use crate::plot::{line_chart, section_view, Disk, Series};
+use crate::run::{RunSummary, Runner};
+use crate::scenario::Scenario;
+use crate::solver::Simulation;
+use crate::Vec3;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+/// What a sheller run measured.
+#[derive(Clone, Debug)]
+pub struct ShellerReport {
+    /// Outcome of every pod fed.
+    pub pods: Vec<PodResult>,
+    /// Pods fed.
+    pub fed: usize,
+    /// Shelled pods / pods fed.
+    pub shelling_rate: f64,
+    /// Broken kernels / kernels fed.
+    pub breakage_rate: f64,
+    /// Mean torque the particles put on the drum about its axis, N·m (sign: against the
+    /// drum's turn is negative).
+    pub drum_torque: f64,
+    /// Mean power the drum delivers to the pods, W.
+    pub drum_power: f64,
+    /// Mean drum speed, rpm.
+    pub drum_rpm: f64,
+    /// Throughput: pods fed per hour at the feed rate, kg/h.
+    pub throughput_kg_h: f64,
+    /// The run's summary.
+    pub run: RunSummary,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+}
+
+/// Which region of the machine holds a point (m).
+pub fn region(c: &ShellerConfig, x: &Vec3) -> String {
+    let d = &c.dimensions;
+    let mm = 1e-3;
+    let r = (x.x * x.x + x.z * x.z).sqrt();
+    let rc = (d.concave_radius() + d.concave_bar_thickness) * mm;
+    let s = d.screen_slope.to_radians();
+    let sc = d.screen_centre() * mm;
+    let along = (x.x - sc.x) * s.cos() - (x.z - sc.z) * s.sin();
+    let height = (x.x - sc.x) * s.sin() + (x.z - sc.z) * s.cos();
+    let half = d.screen_length * mm / 2.0;
+    if r <= rc {
+        "drum".into()
+    } else if x.z > 0.0 {
+        "hopper".into()
+    } else if height > -0.005 && along.abs() <= half {
+        if x.z < -rc * 0.9 && height < 0.06 {
+            "screen".into()
+        } else {
+            "under_concave".into()
+        }
+    } else if along > half {
+        "discharged".into()
+    } else {
+        "floor".into()
+    }
+}
+
+/// Static section of the machine at y = L/2 (mm), and the drum's section at its pose.
+fn machine_section(c: &ShellerConfig, sim: &Simulation) -> Vec<crate::plot::Segment> {
+    let d = &c.dimensions;
+    let y = d.drum_length / 2.0 + 0.3;
+    let mut segs = Vec::new();
+    for m in [d.concave(), d.cover(), d.hopper(), d.screen(), d.casing()] {
+        segs.extend(m.section_y(y));
+    }
+    let mut drum: MeshBuilder = d.drum(d.bar_count);
+    if let Some(m) = &sim.machine {
+        let q = m.state(c.drum_part).rotation;
+        for v in &mut drum.vertices {
+            *v = q * *v;
+        }
+    }
+    segs.extend(drum.section_y(y));
+    segs
+}
+
+/// Colours of the section views.
+const SHELL_HELD: (u8, u8, u8) = (150, 100, 50);
+const SHELL_OPEN: (u8, u8, u8) = (215, 185, 130);
+const KERNEL_HELD: (u8, u8, u8) = (200, 40, 40);
+const KERNEL_FREE: (u8, u8, u8) = (240, 200, 0);
+
+/// A PNG section view of the machine at y = L/2 with the particles within 15 mm of it,
+/// coloured by pod state.
+pub fn write_section(c: &ShellerConfig, sim: &Simulation, path: &Path) -> Result<()> {
+    let p = &sim.particles;
+    let d = &c.dimensions;
+    let y0 = d.drum_length / 2.0 * 1e-3;
+    let pods: std::collections::BTreeSet<u32> = p
+        .cluster
+        .iter()
+        .cloned()
+        .filter(|&c| c != u32::MAX)
+        .collect();
+    let mut state = std::collections::HashMap::new();
+    for &pod in &pods {
+        let k = kernel_release(sim, pod);
+        state.insert(pod, (pod_outcome(&k), k));
+    }
+    let disks: Vec<Disk> = (0..p.len())
+        .filter(|&i| (p.position[i].y - y0).abs() < 0.015)
+        .map(|i| {
+            let (outcome, ks) = &state[&p.cluster[i]];
+            let color = match p.layer[i] {
+                Layer::Kernel => {
+                    if ks.iter().any(|k| k.kernel == p.part[i] && k.released) {
+                        KERNEL_FREE
+                    } else {
+                        KERNEL_HELD
+                    }
+                }
+                _ if *outcome == PodOutcome::Unshelled => SHELL_HELD,
+                _ => SHELL_OPEN,
+            };
+            Disk {
+                x: p.position[i].x * 1e3,
+                y: p.position[i].z * 1e3,
+                r: p.radius[i] * 1e3,
+                color,
+            }
+        })
+        .collect();
+    let legend = vec![
+        ("shell of an unshelled pod".to_string(), SHELL_HELD),
+        ("shell of a (partly) shelled pod".to_string(), SHELL_OPEN),
+        ("kernel held by its shell".to_string(), KERNEL_HELD),
+        ("kernel released".to_string(), KERNEL_FREE),
+    ];
+    let x = d.screen_length / 2.0 + 70.0;
+    let top = d.concave_radius() + d.hopper_height + 70.0;
+    section_view(
+        path,
+        &format!("AT60 section at y = L/2, t = {:.3} s (mm)", sim.time),
+        &machine_section(c, sim),
+        &disks,
+        &legend,
+        ((-x, x), (d.floor_height() - 10.0, top)),
+    )?;
+    Ok(())
+}
+
+/// Loads, prepares and runs a sheller file; outputs in `out`.
+pub fn run_sheller(
+    path: &Path,
+    overrides: &[Override],
+    out: &Path,
+    mode: ProgressMode,
+    stop: Option<Arc<AtomicBool>>,
+) -> Result<(PreparedSheller, ShellerReport)> {
+    let (c, doc) = ShellerConfig::load(path, overrides)?;
+    let prep = c.prepare(&doc, overrides, out)?;
+    let mov: Vec<Override> = prep
+        .machine_overrides
+        .iter()
+        .map(|o| Override {
+            path: format!("machine.{}", o.path),
+            value: o.value.clone(),
+        })
+        .collect();
+    let (scenario, sdoc) = Scenario::load(&prep.scenario, &mov)?;
+    let ready = scenario.prepare(&sdoc)?;
+    let mut runner = Runner::new(ready, out)?;
+    runner.state.label = "sheller".into();
+    runner.state.feeder = Some(prep.factory.clone());
+    if let Some(f) = stop {
+        runner.stop_on(f);
+    }
+    let config = prep.config.clone();
+    let mut times = config.output.section_times.clone();
+    times.sort_by(|a, b| a.total_cmp(b));
+    let mut next = 0usize;
+    let mut files = Vec::new();
+    let mut hook = |sim: &Simulation| -> Result<()> {
+        while next < times.len() && sim.time + 0.5 * sim.dt >= times[next] {
+            let png = out.join(format!(
+                "section_{:03}ms.png",
+                (times[next] * 1e3).round() as i64
+            ));
+            write_section(&config, sim, &png)?;
+            files.push(png);
+            next += 1;
+        }
+        Ok(())
+    };
+    let run = runner.run_with(mode, &mut hook)?;
+    let report = finish(&prep, &runner, run, out, files)?;
+    Ok((prep, report))
+}
+
+/// Outcomes, tables and plots after the run.
+fn finish(
+    prep: &PreparedSheller,
+    runner: &Runner,
+    run: RunSummary,
+    out: &Path,
+    mut files: Vec<PathBuf>,
+) -> Result<ShellerReport> {
+    let sim = runner.sim();
+    let c = &prep.config;
+    let fed = runner.state.feeder.as_ref().map_or(0, |f| f.fed.len());
+    let pods: Vec<PodResult> = (0..fed as u32)
+        .map(|id| pod_result(sim, id, |i| region(c, &sim.particles.position[i])))
+        .collect();
+    let (shelling_rate, breakage_rate) = rates(&pods);
+    let (mut torque, mut power, mut speed) = (0.0, 0.0, 0.0);
+    if let Some(m) = &sim.machine {
+        if let Some((_, meter)) = m.meters().get(c.drum_part) {
+            let mean = meter.window.mean();
+            torque = mean[6];
+            speed = mean[7] * 60.0 / std::f64::consts::TAU;
+            power = -mean[8];
+        }
+    }
+    let mass: f64 = runner.state.feeder.as_ref().map_or(0.0, |f| {
+        f.fed
+            .iter()
+            .map(|fp| {
+                (fp.first..fp.first + fp.count)
+                    .map(|i| sim.particles.mass[i])
+                    .sum::<f64>()
+            })
+            .sum()
+    });
+    let feed_time = (c.feed.interval * (c.feed.count as f64 / c.feed.per_insertion.max(1) as f64))
+        .max(c.feed.interval);
+    let report = ShellerReport {
+        fed,
+        shelling_rate,
+        breakage_rate,
+        drum_torque: torque,
+        drum_power: power,
+        drum_rpm: speed,
+        throughput_kg_h: mass / feed_time * 3600.0,
+        pods,
+        run,
+        files: Vec::new(),
+    };
+    // Tables.
+    let mut csv = String::from("pod,outcome,kernels,kernels_released,kernels_broken,shell_bonds_broken,kernel_bonds_broken,kernel_regions,shell_regions\n");
+    for r in &report.pods {
+        let fmt = |v: &Vec<(String, usize)>| {
+            v.iter()
+                .map(|(k, n)| format!("{k}:{n}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let _ = writeln!(
+            csv,
+            "{},{:?},{},{},{},{},{},{},{}",
+            r.pod,
+            r.outcome,
+            r.kernels,
+            r.kernels_released,
+            r.kernels_broken,
+            r.shell_bonds_broken,
+            r.kernel_bonds_broken,
+            fmt(&r.kernel_regions),
+            fmt(&r.shell_regions)
+        );
+    }
+    let pods_csv = out.join("pods.csv");
+    std::fs::write(&pods_csv, csv).map_err(|e| Error::io(&pods_csv, e))?;
+    files.push(pods_csv);
+    let summary = out.join("summary.txt");
+    std::fs::write(&summary, summary_text(prep, &report)).map_err(|e| Error::io(&summary, e))?;
+    files.push(summary);
+    // Drum torque and power over time, from parts.csv.
+    if let Ok(text) = std::fs::read_to_string(out.join("parts.csv")) {
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+        let name = sim
+            .machine
+            .as_ref()
+            .and_then(|m| m.part_names().get(c.drum_part).map(|s| s.to_string()))
+            .unwrap_or_else(|| "drum".into());
+        let col = |q: &str| header.iter().position(|h| *h == format!("{name}_{q}"));
+        if let (Some(ct), Some(cp), Some(cs)) = (col("torque"), col("power"), col("speed")) {
+            let rows: Vec<Vec<f64>> = lines
+                .map(|l| {
+                    l.split(',')
+                        .map(|v| v.parse().unwrap_or(f64::NAN))
+                        .collect()
+                })
+                .collect();
+            let pick = |k: usize, f: f64| rows.iter().map(|r| (r[0], r[k] * f)).collect::<Vec<_>>();
+            let png = out.join("drum_torque_power.png");
+            line_chart(
+                &png,
+                "Drum: torque of the pods about the axis, power to the pods, speed",
+                "time (s)",
+                "N·m, kW×10, rpm/100",
+                &[
+                    Series::new("torque (N·m)", pick(ct, -1.0)),
+                    Series::new("power (kW × 10)", pick(cp, -1e-2)),
+                    Series::new(
+                        "speed (rpm / 100)",
+                        pick(cs, 60.0 / std::f64::consts::TAU / 100.0),
+                    ),
+                ],
+            )?;
+            files.push(png);
+        }
+    }
+    Ok(ShellerReport { files, ..report })
+}
+
+/// The summary table printed and written to `summary.txt`.
+pub fn summary_text(prep: &PreparedSheller, r: &ShellerReport) -> String {
+    let c = &prep.config;
+    let mut s = String::new();
+    let n = |o: PodOutcome| r.pods.iter().filter(|p| p.outcome == o).count();
+    let _ = writeln!(
+        s,
+        "AT60 sheller: {} pods fed, {:.2} s simulated",
+        r.fed, c.duration
+    );
+    let _ = writeln!(
+        s,
+        "pods: shell spheres {:.2} mm, kernel spheres {:.2} mm; {} particles; step {:.3e} s; {} steps in {:.0} s ({:.2} M particle-steps/s)",
+        c.pod.shell.sphere_radius * 1e3,
+        c.pod.kernels.sphere_radius * 1e3,
+        r.run.particles,
+        prep.dt,
+        r.run.steps,
+        r.run.wall_seconds,
+        r.run.particle_steps_per_second / 1e6
+    );
+    let _ = writeln!(s, "| quantity | Arachis | paper |");
+    let _ = writeln!(s, "|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| shelling rate (shelled / fed) | {:.1} % | 87.3 % physical, 88 % simulated |",
+        100.0 * r.shelling_rate
+    );
+    let _ = writeln!(
+        s,
+        "| kernel breakage rate | {:.1} % | — |",
+        100.0 * r.breakage_rate
+    );
+    let _ = writeln!(
+        s,
+        "| shelled / partly / unshelled | {} / {} / {} | — |",
+        n(PodOutcome::Shelled),
+        n(PodOutcome::PartlyShelled),
+        n(PodOutcome::Unshelled)
+    );
+    let _ = writeln!(s, "| mean drum speed | {:.0} rpm | — |", r.drum_rpm);
+    let _ = writeln!(
+        s,
+        "| mean drum torque from the pods | {:.3} N·m | — |",
+        -r.drum_torque
+    );
+    let _ = writeln!(
+        s,
+        "| mean drum power to the pods | {:.1} W | 3 kW motor |",
+        r.drum_power
+    );
+    let _ = writeln!(s, "| feed | {:.0} kg/h | — |", r.throughput_kg_h);
+    let mut kernels: std::collections::BTreeMap<String, usize> = Default::default();
+    let mut shells: std::collections::BTreeMap<String, usize> = Default::default();
+    for p in &r.pods {
+        for (k, v) in &p.kernel_regions {
+            *kernels.entry(k.clone()).or_default() += v;
+        }
+        for (k, v) in &p.shell_regions {
+            *shells.entry(k.clone()).or_default() += v;
+        }
+    }
+    let _ = writeln!(s, "kernel spheres by region: {kernels:?}");
+    let _ = writeln!(s, "shell spheres by region: {shells:?}");
+    s
+}
