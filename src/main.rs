@@ -22,6 +22,10 @@ enum Command {
     Resume(cli::run::ResumeArgs),
     /// The virtual compression test of a pod between steel plates.
     Compress(cli::compress::CompressArgs),
+    /// The shelling machine: pods fed into the AT60 sheller, shelling and breakage rates.
+    Sheller(cli::sheller::ShellerArgs),
+    /// Rotor-speed sweeps of the sheller (points in parallel, resumable, `--point K`).
+    Sweep(cli::sweep::SweepArgs),
     /// Designed experiments: analyse a table of runs.
     Doe(cli::doe::DoeArgs),
     /// Benchmarks (throughput figures for README's performance section).
@@ -35,6 +39,8 @@ fn dispatch(command: Command) -> Result<(), Error> {
         Command::Bench(a) => cli::bench::run(a),
         Command::Doe(a) => cli::doe::run(a),
         Command::Compress(a) => cli::compress::run(a),
+        Command::Sheller(a) => cli::sheller::run(a),
+        Command::Sweep(a) => cli::sweep::run(a),
     }
 }
 

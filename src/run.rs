@@ -1,12 +1,13 @@
 //! Running a prepared scenario to its end, writing the time series and snapshots.
 
 use crate::bonds::BondTally;
+use crate::boundary::Surface;
 use crate::checkpoint::{self, CheckpointSpec};
 use crate::error::{Error, Result};
 use crate::guards;
 use crate::io::progress::{Progress, ProgressMode};
 use crate::io::series::SeriesWriter;
-use crate::io::vtk::{Array, PvdIndex, Snapshot};
+use crate::io::vtk::{Array, PvdIndex, Snapshot, TriangleSnapshot};
 use crate::machine::report::{write_summary, PartsWriter};
 use crate::particles::NO_CLUSTER;
 use crate::pod::PodFactory;
@@ -106,6 +107,8 @@ pub struct Runner {
     series: SeriesWriter,
     pvd: PvdIndex,
     parts: Option<PartsWriter>,
+    /// Index of the machine's mesh snapshots (`parts.pvd`), beside the particles'.
+    parts_pvd: Option<PvdIndex>,
     last_checkpoint: Option<PathBuf>,
     last_checkpoint_at: Instant,
     stop: Option<Arc<AtomicBool>>,
@@ -162,6 +165,11 @@ impl Runner {
             Some(m) => Some(PartsWriter::create(out, m)?),
             None => None,
         };
+        let parts_pvd = prep
+            .sim
+            .machine
+            .as_ref()
+            .map(|_| PvdIndex::new(&out.join("parts.pvd")));
         // A fresh run replaces the checkpoints of an earlier one in the same directory.
         for old in checkpoint::list(out)? {
             let _ = std::fs::remove_file(old);
@@ -185,6 +193,7 @@ impl Runner {
             series,
             pvd,
             parts,
+            parts_pvd,
             last_checkpoint: None,
             last_checkpoint_at: Instant::now(),
             stop: None,
@@ -206,12 +215,24 @@ impl Runner {
             Some(m) => Some(PartsWriter::reopen(out, m, state.parts_rows)?),
             None => None,
         };
+        let parts_pvd = match &state.sim.machine {
+            Some(_) => Some(PvdIndex::from_entries(
+                &out.join("parts.pvd"),
+                state
+                    .snapshots
+                    .iter()
+                    .map(|(t, f)| (*t, f.replacen("particles_", "parts_", 1)))
+                    .collect(),
+            )?),
+            None => None,
+        };
         Ok(Runner {
             state,
             out: out.to_path_buf(),
             series,
             pvd,
             parts,
+            parts_pvd,
             last_checkpoint: Some(path),
             last_checkpoint_at: Instant::now(),
             stop: None,
@@ -252,8 +273,14 @@ impl Runner {
     }
 
     fn snapshot(&mut self) -> Result<()> {
-        let name = format!("particles_{:06}.vtu", self.state.snapshots.len());
+        let k = self.state.snapshots.len();
+        let name = format!("particles_{k:06}.vtu");
         particle_snapshot(&self.state.sim).write(&self.out.join(&name))?;
+        if let Some(pvd) = &mut self.parts_pvd {
+            let parts = format!("parts_{k:06}.vtu");
+            parts_snapshot(&self.state.sim).write(&self.out.join(&parts))?;
+            pvd.push(self.state.sim.time, &parts)?;
+        }
         self.state
             .snapshots
             .push((self.state.sim.time, name.clone()));
@@ -454,6 +481,33 @@ fn cluster_label(c: u32) -> String {
     } else {
         c.to_string()
     }
+}
+
+/// The machine's mesh parts at their current poses as one VTK file (cell data: part index).
+pub fn parts_snapshot(sim: &Simulation) -> TriangleSnapshot {
+    let mut snap = TriangleSnapshot {
+        points: Vec::new(),
+        triangles: Vec::new(),
+        part: Vec::new(),
+    };
+    let Some(m) = &sim.machine else {
+        return snap;
+    };
+    for (k, body) in sim.bodies[m.first_body()..m.first_body() + m.len()]
+        .iter()
+        .enumerate()
+    {
+        if let Surface::Mesh(mesh) = &body.surface {
+            let base = snap.points.len() as u32;
+            snap.points
+                .extend(mesh.world_vertices().iter().map(|v| [v.x, v.y, v.z]));
+            for t in mesh.triangles() {
+                snap.triangles.push(t.map(|v| v + base));
+                snap.part.push(k as i32);
+            }
+        }
+    }
+    snap
 }
 
 /// The particles as a VTK snapshot (id, radius, material, cluster, layer, velocity, angular

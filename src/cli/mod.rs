@@ -4,3 +4,5 @@ pub mod bench;
 pub mod compress;
 pub mod doe;
 pub mod run;
+pub mod sheller;
+pub mod sweep;

@@ -129,6 +129,49 @@ impl Snapshot<'_> {
     }
 }
 
+/// Triangle meshes as one `.vtu` (the machine's parts at their poses), with an integer per
+/// triangle (the part index).
+pub struct TriangleSnapshot {
+    /// Vertex coordinates, m.
+    pub points: Vec<[f64; 3]>,
+    /// Triangles as vertex-index triples.
+    pub triangles: Vec<[u32; 3]>,
+    /// Part index of each triangle.
+    pub part: Vec<i32>,
+}
+
+impl TriangleSnapshot {
+    /// Writes the `.vtu` file.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        let (np, nt) = (self.points.len(), self.triangles.len());
+        let mut xml = String::new();
+        xml.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <UnstructuredGrid>\n");
+        let _ = writeln!(
+            xml,
+            "    <Piece NumberOfPoints=\"{np}\" NumberOfCells=\"{nt}\">"
+        );
+        xml.push_str("      <Points>\n");
+        Array::Vector("Points", self.points.clone()).write(&mut xml);
+        xml.push_str("      </Points>\n      <Cells>\n");
+        let conn: Vec<i32> = self
+            .triangles
+            .iter()
+            .flat_map(|t| t.map(|v| v as i32))
+            .collect();
+        Array::Int("connectivity", conn).write(&mut xml);
+        Array::Int("offsets", (1..=nt as i32).map(|k| 3 * k).collect()).write(&mut xml);
+        let _ = writeln!(
+            xml,
+            r#"        <DataArray type="UInt8" Name="types" format="binary">{}</DataArray>"#,
+            encode(&vec![5u8; nt])
+        );
+        xml.push_str("      </Cells>\n      <CellData>\n");
+        Array::Int("part", self.part.clone()).write(&mut xml);
+        xml.push_str("      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
+        std::fs::write(path, xml).map_err(|e| Error::io(path, e))
+    }
+}
+
 /// A `.pvd` collection that indexes a time series of `.vtu` files.
 pub struct PvdIndex {
     path: PathBuf,
@@ -145,8 +188,13 @@ impl PvdIndex {
     }
 
     /// An index holding `entries`, rewritten now (a resumed run); snapshot files numbered
-    /// past them, left by the interrupted run, are removed.
+    /// past them, left by the interrupted run, are removed (`NAME_*.vtu` for `NAME.pvd`).
     pub fn from_entries(path: &Path, entries: Vec<(f64, String)>) -> Result<Self> {
+        let prefix = format!(
+            "{}_",
+            path.file_stem()
+                .map_or(String::new(), |s| s.to_string_lossy().into_owned())
+        );
         let idx = PvdIndex {
             path: path.to_path_buf(),
             entries,
@@ -158,7 +206,7 @@ impl PvdIndex {
             if let Ok(rd) = std::fs::read_dir(dir) {
                 for e in rd.flatten() {
                     let name = e.file_name().to_string_lossy().into_owned();
-                    if name.starts_with("particles_")
+                    if name.starts_with(&prefix)
                         && name.ends_with(".vtu")
                         && !keep.contains(name.as_str())
                     {

@@ -36,6 +36,19 @@ pub fn line_chart(
     draw_xy(path, title, x_label, y_label, &[], series)
 }
 
+/// One PNG with the `scatter` series drawn as points and the `lines` as polylines, all named
+/// in a legend.
+pub fn chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    scatter: &[Series],
+    lines: &[Series],
+) -> Result<(), PlotError> {
+    draw_xy(path, title, x_label, y_label, scatter, lines)
+}
+
 /// One PNG with `scatter` drawn as points and `line` as a polyline (e.g. predicted vs actual
 /// with the 45° line).
 pub fn scatter_with_line(

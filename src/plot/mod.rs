@@ -16,7 +16,7 @@ pub use bar::{bar_chart_horizontal, Bar, ReferenceLine};
 pub use contour::{contour_chart, Grid2d};
 pub use error::PlotError;
 pub use label::{sig_digits, trimmed};
-pub use line::{line_chart, scatter_with_line};
+pub use line::{chart, line_chart, scatter_with_line};
 pub use section::{section_view, Disk, Segment};
 
 /// Chart size in pixels (width, height).

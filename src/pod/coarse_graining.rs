@@ -13,7 +13,8 @@
 //! - σc, τc (shell–shell) × (t / t_m)²;
 //! - kn, kt (kernel–kernel) × (r_k₀ / r_k) (a solid body: keep E, strength unchanged);
 //! - shell and kernel densities × (reference mass / coarse mass) of their spheres, so the pod
-//!   weighs what the reference pod weighs.
+//!   weighs what the reference pod weighs (the kernels' optionally: see
+//!   [`CoarseGraining::match_kernel_mass`]).
 //!
 //! At the reference radii every factor is 1.
 
@@ -35,6 +36,13 @@ pub struct CoarseGraining {
     pub reference_shell_radius: f64,
     /// Reference kernel sphere radius r_k₀, m.
     pub reference_kernel_radius: f64,
+    /// Scale the kernel density so the kernels weigh what the reference kernels weigh (true),
+    /// or keep the material's density (false). A coarse shell is modelled thicker inwards, so
+    /// its kernels are smaller: at 0.8 mm shell spheres matching the mass makes kernel spheres
+    /// 15 times denser than the material, and at machine impact speeds such heavy, soft spheres
+    /// punch through the shell (Hertz overlap grows as density^0.4). Machine runs keep the
+    /// material density and report the lighter pod.
+    pub match_kernel_mass: bool,
 }
 
 impl Default for CoarseGraining {
@@ -43,6 +51,7 @@ impl Default for CoarseGraining {
             enabled: true,
             reference_shell_radius: REFERENCE_SHELL_RADIUS,
             reference_kernel_radius: super::kernel::DEFAULT_KERNEL_SPHERE_RADIUS,
+            match_kernel_mass: true,
         }
     }
 }
@@ -117,7 +126,7 @@ impl CoarseGraining {
             shell_strength: thin,
             kernel_stiffness: self.reference_kernel_radius / rk,
             shell_density: ref_shell / shell,
-            kernel_density: if kernel > 0.0 {
+            kernel_density: if kernel > 0.0 && self.match_kernel_mass {
                 ref_kernel / kernel
             } else {
                 1.0

@@ -5,3 +5,4 @@ pub mod config;
 pub mod mesh_builder;
 pub mod outcome;
 pub mod run;
+pub mod sweep;

@@ -1,0 +1,95 @@
+//! The main job: 50 coarse-grained pods fed into the AT60-type sheller at the rated drum
+//! speed, from `examples/sheller.ron`; prints the shelling rate, kernel breakage rate and drum
+//! power beside the paper's figures. Outputs (CSV, PNG, VTK for ParaView) in `out/sheller`.
+//!
+//! `cargo run --release --example sheller [-- --rpm 400 --pods 20 --duration 0.4 --full
+//!  --set path=value]`
+
+use arachis::io::document::Override;
+use arachis::io::progress::ProgressMode;
+use arachis::sheller::run::{run_sheller, summary_text};
+use clap::Parser;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+/// The AT60 sheller with 50 pods (examples/sheller.ron).
+#[derive(Parser)]
+struct Options {
+    /// Rated drum speed, rpm (default: the file's 360).
+    #[arg(long)]
+    rpm: Option<f64>,
+    /// Number of pods (default: the file's 50).
+    #[arg(long)]
+    pods: Option<usize>,
+    /// Simulated time, s.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Full resolution: the paper's 0.2 mm shell spheres (hours; see README).
+    #[arg(long)]
+    full: bool,
+    /// Output directory.
+    #[arg(long, default_value = "out/sheller")]
+    out: PathBuf,
+    /// Any other value of the sheller file: `--set machine.parts.0.mesh="../meshes/at60/drum_4bars.stl"`.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    set: Vec<String>,
+    /// Plain log lines instead of a progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn main() -> ExitCode {
+    let o = Options::parse();
+    let mut texts = o.set.clone();
+    if let Some(r) = o.rpm {
+        texts.push(format!("drum_rpm=Some({r:e})"));
+    }
+    if let Some(n) = o.pods {
+        texts.push(format!("feed.count={n}"));
+    }
+    if let Some(d) = o.duration {
+        texts.push(format!("duration={d:e}"));
+    }
+    if o.full {
+        texts.push("pod.shell.sphere_radius=0.0002".into());
+        texts.push("coarse_graining.match_kernel_mass=true".into());
+    }
+    let mut overrides = Vec::new();
+    for t in &texts {
+        match Override::parse(t) {
+            Ok(v) => overrides.push(v),
+            Err(e) => {
+                eprintln!("error: --set {t}: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        let _ = signal_hook::flag::register(sig, Arc::clone(&stop));
+    }
+    let mode = if o.quiet {
+        ProgressMode::Lines
+    } else {
+        ProgressMode::Auto
+    };
+    let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/sheller.ron");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .build()
+        .expect("thread pool");
+    match pool.install(|| run_sheller(&config, &overrides, &o.out, mode, Some(stop))) {
+        Ok((prep, report)) => {
+            print!("{}", summary_text(&prep, &report));
+            for f in &report.files {
+                println!("wrote {}", f.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,463 @@
+//! Rotor-speed sweeps: every (drum speed, seed) pair is a full sheller run in its own
+//! directory; points run several at once, a finished point is kept on disk and never run
+//! again (unless what it would compute changed), any one point can run alone as its own
+//! process (`--point K`, for a cluster scheduler), and a collect step merges whatever points
+//! exist into a table (mean ± sample standard deviation over seeds) and PNG plots.
+
+use super::run::run_sheller;
+use crate::error::{Error, InputError, Result};
+use crate::io::document::{self, Document, Override};
+use crate::io::progress::ProgressMode;
+use crate::plot::{chart, Series};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Drum speeds from `from` to `to` (inclusive) in steps of `step`, rpm.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RpmRange {
+    /// First speed, rpm.
+    pub from: f64,
+    /// Last speed, rpm (included when the steps land on it).
+    pub to: f64,
+    /// Step, rpm.
+    pub step: f64,
+}
+
+/// A sweep file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Sweep")]
+pub struct SweepSpec {
+    /// The sheller file each point runs, relative to this file.
+    pub sheller: String,
+    /// Drum speeds, rpm (or `range`).
+    #[serde(default)]
+    pub rpm: Vec<f64>,
+    /// Drum speeds as a range (added to `rpm`).
+    #[serde(default)]
+    pub range: Option<RpmRange>,
+    /// Feed seeds; each speed runs once per seed (at least 3 for a mean ± std).
+    #[serde(default = "three_seeds")]
+    pub seeds: Vec<u64>,
+    /// Extra overrides of the sheller file for every point (`"duration=0.4"`).
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// Points run at once.
+    #[serde(default = "two")]
+    pub concurrent: usize,
+}
+
+fn three_seeds() -> Vec<u64> {
+    vec![1, 2, 3]
+}
+
+fn two() -> usize {
+    2
+}
+
+/// One point of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepPoint {
+    /// Index.
+    pub index: usize,
+    /// Rated drum speed, rpm.
+    pub rpm: f64,
+    /// Feed seed.
+    pub seed: u64,
+}
+
+/// The outcome of one point, as stored in its `result.ron`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepResult {
+    /// Rated drum speed, rpm.
+    pub rpm: f64,
+    /// Feed seed.
+    pub seed: u64,
+    /// Pods fed.
+    pub fed: usize,
+    /// Shelled / fed.
+    pub shelling_rate: f64,
+    /// Broken kernels / kernels fed.
+    pub breakage_rate: f64,
+    /// Broken shell–shell bonds per pod fed (damage short of shelling).
+    pub shell_bonds_broken_per_pod: f64,
+    /// Mean drum power to the pods, W.
+    pub drum_power: f64,
+    /// Mean drum speed, rpm.
+    pub drum_rpm_mean: f64,
+    /// Wall time, s.
+    pub wall_seconds: f64,
+    /// Fingerprint of the inputs (a result with another fingerprint is stale).
+    pub signature: String,
+}
+
+/// A loaded sweep: its spec, points and the place of its files.
+pub struct Sweep {
+    /// The spec.
+    pub spec: SweepSpec,
+    /// The sheller file.
+    pub sheller: PathBuf,
+    /// Overrides shared by every point.
+    pub shared: Vec<Override>,
+    /// The points, speed-major.
+    pub points: Vec<SweepPoint>,
+    fingerprint_text: String,
+}
+
+impl Sweep {
+    /// Loads and checks a sweep file.
+    pub fn load(path: &Path, overrides: &[Override]) -> Result<Self> {
+        let (spec, doc): (SweepSpec, Document) = document::load(path, overrides, &[])?;
+        let mut rpm = spec.rpm.clone();
+        if let Some(r) = &spec.range {
+            if !(r.step.is_finite() && r.step > 0.0) {
+                return Err(doc
+                    .error("range.step", format!("must be positive, got {}", r.step))
+                    .into());
+            }
+            if !(r.from.is_finite() && r.to.is_finite()) || r.to < r.from {
+                return Err(doc
+                    .error(
+                        "range",
+                        format!(
+                            "empty sweep range: from {} to {} rpm holds no speed",
+                            r.from, r.to
+                        ),
+                    )
+                    .into());
+            }
+            let n = ((r.to - r.from) / r.step + 1e-9).floor() as usize;
+            rpm.extend((0..=n).map(|k| r.from + k as f64 * r.step));
+        }
+        if rpm.is_empty() {
+            return Err(doc
+                .error("rpm", "empty sweep: give drum speeds in `rpm` or a `range`")
+                .into());
+        }
+        if let Some(bad) = rpm.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
+            return Err(doc
+                .error("rpm", format!("drum speeds must be positive, got {bad}"))
+                .into());
+        }
+        if spec.seeds.is_empty() {
+            return Err(doc.error("seeds", "at least one seed").into());
+        }
+        if spec.concurrent == 0 {
+            return Err(doc.error("concurrent", "at least 1").into());
+        }
+        let sheller = doc.dir().join(&spec.sheller);
+        if !sheller.exists() {
+            return Err(InputError::field(
+                &doc.path,
+                doc.index.line("sheller"),
+                "sheller",
+                format!("no such file {}", sheller.display()),
+            )
+            .into());
+        }
+        let shared = spec
+            .set
+            .iter()
+            .map(|s| {
+                Override::parse(s).map_err(|m| Error::Input(doc.error("set", format!("{s}: {m}"))))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let points = rpm
+            .iter()
+            .flat_map(|&r| spec.seeds.iter().map(move |&s| (r, s)))
+            .enumerate()
+            .map(|(index, (rpm, seed))| SweepPoint { index, rpm, seed })
+            .collect();
+        let fingerprint_text = fingerprint_inputs(&sheller)?;
+        Ok(Sweep {
+            spec,
+            sheller,
+            shared,
+            points,
+            fingerprint_text,
+        })
+    }
+
+    /// The overrides of point `k`.
+    pub fn point_overrides(&self, k: usize) -> Vec<Override> {
+        let p = &self.points[k];
+        let mut ov = self.shared.clone();
+        ov.push(Override {
+            path: "drum_rpm".into(),
+            value: format!("Some({:e})", p.rpm),
+        });
+        ov.push(Override {
+            path: "feed.seed".into(),
+            value: p.seed.to_string(),
+        });
+        ov
+    }
+
+    fn signature(&self, k: usize) -> String {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let ov: Vec<String> = self
+            .point_overrides(k)
+            .iter()
+            .map(|o| format!("{}={}", o.path, o.value))
+            .collect();
+        for part in std::iter::once(&self.fingerprint_text).chain(ov.iter()) {
+            for b in part.bytes().chain(std::iter::once(0)) {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+        format!("{h:016x}")
+    }
+
+    /// Directory of point `k`.
+    pub fn point_dir(&self, out: &Path, k: usize) -> PathBuf {
+        let p = &self.points[k];
+        out.join("points")
+            .join(format!("{k:03}_rpm{}_seed{}", p.rpm, p.seed))
+    }
+
+    /// The stored result of point `k`, if it is current.
+    pub fn stored(&self, out: &Path, k: usize) -> Option<SweepResult> {
+        let text = std::fs::read_to_string(self.point_dir(out, k).join("result.ron")).ok()?;
+        let r: SweepResult = ron::from_str(&text).ok()?;
+        (r.signature == self.signature(k)).then_some(r)
+    }
+
+    /// Runs point `k` alone (its inner loops use the current thread pool) and stores it.
+    pub fn run_point(&self, out: &Path, k: usize, mode: ProgressMode) -> Result<SweepResult> {
+        if k >= self.points.len() {
+            return Err(Error::Input(InputError::file(
+                &PathBuf::from(format!("--point {k}")),
+                format!(
+                    "the sweep has {} points (0 to {})",
+                    self.points.len(),
+                    self.points.len() - 1
+                ),
+            )));
+        }
+        let dir = self.point_dir(out, k);
+        let start = std::time::Instant::now();
+        let result = run_sheller(&self.sheller, &self.point_overrides(k), &dir, mode, None);
+        let (_, report) = match result {
+            Ok(r) => r,
+            Err(e) => {
+                let _ = std::fs::create_dir_all(&dir);
+                let _ = std::fs::write(dir.join("error.txt"), e.to_string());
+                return Err(e);
+            }
+        };
+        let p = &self.points[k];
+        let r = SweepResult {
+            rpm: p.rpm,
+            seed: p.seed,
+            fed: report.fed,
+            shelling_rate: report.shelling_rate,
+            breakage_rate: report.breakage_rate,
+            shell_bonds_broken_per_pod: report
+                .pods
+                .iter()
+                .map(|p| p.shell_bonds_broken as f64)
+                .sum::<f64>()
+                / report.fed.max(1) as f64,
+            drum_power: report.drum_power,
+            drum_rpm_mean: report.drum_rpm,
+            wall_seconds: start.elapsed().as_secs_f64(),
+            signature: self.signature(k),
+        };
+        let text = ron::ser::to_string_pretty(&r, Default::default()).expect("serialisable");
+        let tmp = dir.join("result.ron.tmp");
+        std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
+        std::fs::rename(&tmp, dir.join("result.ron")).map_err(|e| Error::io(&tmp, e))?;
+        let _ = std::fs::remove_file(dir.join("error.txt"));
+        Ok(r)
+    }
+
+    /// Runs every point not yet stored, `concurrent` at a time; a failing point is reported
+    /// and the others go on. Returns the failures (point, message).
+    pub fn run_missing(&self, out: &Path, quiet: bool) -> Result<Vec<(usize, String)>> {
+        let todo: Vec<usize> = (0..self.points.len())
+            .filter(|&k| self.stored(out, k).is_none())
+            .collect();
+        let bar = if quiet {
+            ProgressBar::hidden()
+        } else {
+            let b = ProgressBar::new(self.points.len() as u64);
+            b.set_style(
+                ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} points, ETA {eta}")
+                    .expect("static template")
+                    .progress_chars("=> "),
+            );
+            b.set_prefix("sweep");
+            b.set_position((self.points.len() - todo.len()) as u64);
+            b
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(
+                self.spec
+                    .concurrent
+                    .min(rayon::current_num_threads().max(1)),
+            )
+            .build()
+            .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
+        let mut failures: Vec<(usize, String)> = pool.install(|| {
+            todo.par_iter()
+                .with_max_len(1)
+                .filter_map(|&k| {
+                    let r = self.run_point(out, k, ProgressMode::Lines);
+                    bar.inc(1);
+                    r.err().map(|e| (k, e.to_string()))
+                })
+                .collect()
+        });
+        bar.finish();
+        failures.sort();
+        Ok(failures)
+    }
+
+    /// Merges the stored points into `sweep.csv`, `sweep.md` and PNG plots; returns the
+    /// table text and the files.
+    pub fn collect(&self, out: &Path) -> Result<(String, Vec<PathBuf>)> {
+        std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+        let results: Vec<Option<SweepResult>> = (0..self.points.len())
+            .map(|k| self.stored(out, k))
+            .collect();
+        let mut speeds: Vec<f64> = self.points.iter().map(|p| p.rpm).collect();
+        speeds.dedup();
+        let mut csv = String::from("rpm,seed,fed,shelling_rate,breakage_rate,shell_bonds_broken_per_pod,drum_power_W,drum_rpm_mean,wall_seconds\n");
+        for r in results.iter().flatten() {
+            let _ = writeln!(
+                csv,
+                "{},{},{},{},{},{},{},{},{}",
+                r.rpm,
+                r.seed,
+                r.fed,
+                r.shelling_rate,
+                r.breakage_rate,
+                r.shell_bonds_broken_per_pod,
+                r.drum_power,
+                r.drum_rpm_mean,
+                r.wall_seconds
+            );
+        }
+        let mut md = String::from(
+            "| drum rpm | seeds | shelling rate (%) | kernel breakage (%) | broken shell bonds per pod | drum power to pods (W) |\n|---|---|---|---|---|---|\n",
+        );
+        let mut rows = Vec::new();
+        for &s in &speeds {
+            let here: Vec<&SweepResult> = results.iter().flatten().filter(|r| r.rpm == s).collect();
+            let stat = |f: &dyn Fn(&SweepResult) -> f64| {
+                mean_std(&here.iter().map(|r| f(r)).collect::<Vec<_>>())
+            };
+            let (sh, bk, pw) = (
+                stat(&|r| 100.0 * r.shelling_rate),
+                stat(&|r| 100.0 * r.breakage_rate),
+                stat(&|r| r.drum_power),
+            );
+            let _ = writeln!(
+                md,
+                "| {s} | {} | {} | {} | {} | {} |",
+                here.len(),
+                fmt_ms(sh),
+                fmt_ms(bk),
+                fmt_ms(stat(&|r| r.shell_bonds_broken_per_pod)),
+                fmt_ms(pw)
+            );
+            rows.push((s, here, sh, bk, pw));
+        }
+        let missing: Vec<usize> = (0..self.points.len())
+            .filter(|&k| results[k].is_none())
+            .collect();
+        if !missing.is_empty() {
+            let _ = writeln!(md, "\nmissing points (not run or failed): {missing:?}");
+        }
+        let mut files = Vec::new();
+        for (name, text) in [("sweep.csv", &csv), ("sweep.md", &md)] {
+            let p = out.join(name);
+            std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
+            files.push(p);
+        }
+        let have: Vec<_> = rows.iter().filter(|r| !r.1.is_empty()).collect();
+        if !have.is_empty() {
+            let mean = |f: &dyn Fn(&(f64, f64)) -> f64, pick: usize| -> Vec<(f64, f64)> {
+                have.iter()
+                    .map(|r| {
+                        let v = [r.2, r.3, r.4][pick];
+                        (r.0, f(&v))
+                    })
+                    .collect()
+            };
+            let each = |f: &dyn Fn(&SweepResult) -> f64| -> Vec<(f64, f64)> {
+                have.iter()
+                    .flat_map(|r| r.1.iter().map(|x| (r.0, f(x))))
+                    .collect()
+            };
+            let png = out.join("sweep_rates.png");
+            chart(
+                &png,
+                "Shelling and kernel breakage against drum speed (points: seeds; lines: means)",
+                "drum speed (rpm)",
+                "%",
+                &[
+                    Series::new("shelling, each seed", each(&|r| 100.0 * r.shelling_rate)),
+                    Series::new("breakage, each seed", each(&|r| 100.0 * r.breakage_rate)),
+                ],
+                &[
+                    Series::new("shelling rate (mean)", mean(&|v| v.0, 0)),
+                    Series::new("kernel breakage rate (mean)", mean(&|v| v.0, 1)),
+                ],
+            )?;
+            files.push(png);
+            let png = out.join("sweep_power.png");
+            chart(
+                &png,
+                "Drum power to the pods against drum speed",
+                "drum speed (rpm)",
+                "W",
+                &[Series::new("each seed", each(&|r| r.drum_power))],
+                &[Series::new("mean", mean(&|v| v.0, 2))],
+            )?;
+            files.push(png);
+        }
+        Ok((md, files))
+    }
+}
+
+/// Mean and sample standard deviation (0 for one value; NaN for none).
+fn mean_std(v: &[f64]) -> (f64, f64) {
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let s = if v.len() > 1 {
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    } else {
+        0.0
+    };
+    (m, s)
+}
+
+fn fmt_ms((m, s): (f64, f64)) -> String {
+    if m.is_nan() {
+        "—".into()
+    } else {
+        format!("{m:.1} ± {s:.1}")
+    }
+}
+
+/// The text that decides what a point computes: the sheller file and the files it names.
+fn fingerprint_inputs(sheller: &Path) -> Result<String> {
+    let mut text = std::fs::read_to_string(sheller).map_err(|e| Error::io(sheller, e))?;
+    if let Ok((c, d)) = super::config::ShellerConfig::load(sheller, &[]) {
+        for f in [&c.materials, &c.machine] {
+            let p = d.dir().join(f);
+            if let Ok(t) = std::fs::read_to_string(&p) {
+                text.push_str(&t);
+            }
+        }
+    }
+    Ok(text)
+}

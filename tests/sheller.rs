@@ -1,0 +1,201 @@
+//! The sheller as a user drives it: a second drum swapped in through the RON path runs and
+//! reports; bad input (a missing part mesh, pods too large for the inlet, an empty sweep
+//! range) gives clear errors; a sweep runs a point alone, resumes the rest and collects.
+//! Runs are a few milliseconds of machine time with a few pods, so they stay fast.
+
+use arachis::error::Error;
+use arachis::io::document::Override;
+use arachis::io::progress::ProgressMode;
+use arachis::sheller::run::run_sheller;
+use arachis::sheller::sweep::Sweep;
+use std::path::{Path, PathBuf};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn sheller_file() -> PathBuf {
+    root().join("examples/sheller.ron")
+}
+
+fn ov(items: &[&str]) -> Vec<Override> {
+    items.iter().map(|s| Override::parse(s).unwrap()).collect()
+}
+
+/// A short run: 4 pods dropped straight onto the drum top, 15 ms.
+fn short(extra: &[&str]) -> Vec<Override> {
+    let mut v = vec![
+        "feed.count=4",
+        "feed.per_insertion=4",
+        "feed.min=(-40.0, 10.0, 152.0)",
+        "feed.max=(0.0, 140.0, 180.0)",
+        "feed.velocity=(0.0, 0.0, -3.0)",
+        "duration=0.015",
+        "output.snapshot_every=0.0",
+        "output.section_times=[0.015]",
+        "checkpoint.every_minutes=None",
+    ];
+    v.extend_from_slice(extra);
+    ov(&v)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("arachis_sheller_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn second_drum_swapped_through_the_machine_path_runs_and_reports() {
+    let mut torques = Vec::new();
+    for mesh in ["drum.stl", "drum_4bars.stl"] {
+        let out = tmp(mesh);
+        let set = format!("machine.parts.0.mesh=\"../meshes/at60/{mesh}\"");
+        let (_, report) = run_sheller(
+            &sheller_file(),
+            &short(&[&set]),
+            &out,
+            ProgressMode::Lines,
+            None,
+        )
+        .unwrap_or_else(|e| panic!("{mesh}: {e}"));
+        assert_eq!(report.fed, 4, "{mesh}: every pod fed");
+        assert!(report.drum_power.is_finite() && report.drum_rpm > 200.0);
+        for f in [
+            "summary.txt",
+            "pods.csv",
+            "drum_torque_power.png",
+            "parts.csv",
+        ] {
+            assert!(out.join(f).exists(), "{mesh}: {f} written");
+        }
+        let summary = std::fs::read_to_string(out.join("parts_summary.csv")).unwrap();
+        torques.push(summary);
+        let _ = std::fs::remove_dir_all(&out);
+    }
+    // The runs differ: the drum with two bars fewer meets the pods otherwise.
+    assert_ne!(torques[0], torques[1], "the swapped mesh changed nothing");
+}
+
+fn input_error(e: Error) -> arachis::error::InputError {
+    match e {
+        Error::Input(i) => i,
+        other => panic!("expected an input error, got {other}"),
+    }
+}
+
+#[test]
+fn a_missing_part_mesh_is_named() {
+    let out = tmp("missing");
+    let e = run_sheller(
+        &sheller_file(),
+        &short(&["machine.parts.0.mesh=\"../meshes/at60/no_such_drum.stl\""]),
+        &out,
+        ProgressMode::Lines,
+        None,
+    )
+    .err()
+    .expect("a missing mesh must fail");
+    let text = e.to_string();
+    assert!(text.contains("no_such_drum.stl"), "{text}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn pods_too_large_for_the_inlet_are_refused_before_the_run() {
+    let out = tmp("inlet");
+    let e = run_sheller(
+        &sheller_file(),
+        &short(&["dimensions.inlet_width=10.0"]),
+        &out,
+        ProgressMode::Lines,
+        None,
+    )
+    .err()
+    .expect("pods wider than the inlet must fail");
+    let i = input_error(e);
+    assert!(i.file.ends_with("sheller.ron"), "{i}");
+    assert!(i.message.contains("inlet"), "{i}");
+    assert!(!out.join("series.csv").exists(), "nothing ran");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+fn sweep_file(dir: &Path, body: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join("sweep.ron");
+    let sheller = sheller_file();
+    std::fs::write(
+        &p,
+        format!("Sweep(sheller: \"{}\", {body})", sheller.display()),
+    )
+    .unwrap();
+    p
+}
+
+#[test]
+fn an_empty_sweep_range_is_refused() {
+    let dir = tmp("sweep_empty");
+    for (body, field, words) in [
+        (
+            "range: Some((from: 400.0, to: 300.0, step: 20.0))",
+            "range",
+            "empty sweep range",
+        ),
+        ("rpm: []", "rpm", "empty sweep"),
+        (
+            "range: Some((from: 300.0, to: 400.0, step: 0.0))",
+            "range.step",
+            "positive",
+        ),
+        ("rpm: [300.0], seeds: []", "seeds", "seed"),
+    ] {
+        let p = sweep_file(&dir, body);
+        let e = input_error(Sweep::load(&p, &[]).err().expect(body));
+        assert_eq!(e.field.as_deref(), Some(field), "{body}: {e}");
+        assert!(e.message.contains(words), "{body}: {e}");
+        assert!(e.line.is_some(), "{body}: the line is named: {e}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_sweep_runs_one_point_alone_then_the_rest_then_collects() {
+    let dir = tmp("sweep");
+    let set = "set: [\"feed.count=1\", \"feed.per_insertion=1\", \"duration=0.002\", \
+               \"output.snapshot_every=0.0\", \"output.section_times=[]\", \
+               \"checkpoint.every_minutes=None\"]";
+    let p = sweep_file(
+        &dir,
+        &format!("range: Some((from: 300.0, to: 400.0, step: 100.0)), seeds: [1, 2], {set}"),
+    );
+    let sweep = Sweep::load(&p, &[]).unwrap();
+    assert_eq!(sweep.points.len(), 4);
+    let out = dir.join("out");
+    // Point 2 (400 rpm, seed 1) alone, as a scheduler would start it.
+    let r = sweep.run_point(&out, 2, ProgressMode::Lines).unwrap();
+    assert_eq!((r.rpm, r.seed), (400.0, 1));
+    let stamp = |k: usize| {
+        std::fs::metadata(sweep.point_dir(&out, k).join("result.ron"))
+            .and_then(|m| m.modified())
+            .unwrap()
+    };
+    let before = stamp(2);
+    assert!(sweep.stored(&out, 0).is_none());
+    // The rest: point 2 is kept, the other three run.
+    let failures = sweep.run_missing(&out, true).unwrap();
+    assert!(failures.is_empty(), "{failures:?}");
+    assert_eq!(stamp(2), before, "a finished point is not run again");
+    assert!((0..4).all(|k| sweep.stored(&out, k).is_some()));
+    // A changed input makes the stored points stale.
+    let changed = Sweep::load(&p, &ov(&["set.0=\"feed.count=2\""])).unwrap();
+    assert!(changed.stored(&out, 0).is_none());
+    let (table, files) = sweep.collect(&out).unwrap();
+    assert!(
+        table.contains("| 300 | 2 |") && table.contains("| 400 | 2 |"),
+        "{table}"
+    );
+    assert!(files.iter().any(|f| f.ends_with("sweep_rates.png")));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
