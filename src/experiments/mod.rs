@@ -4,4 +4,5 @@
 pub mod compression;
 pub mod compression_config;
 pub mod release;
+pub mod repose;
 pub mod study;

@@ -30,6 +30,7 @@ pub mod lattice;
 pub mod shape;
 pub mod shell;
 pub mod size;
+pub mod step;
 pub mod surface;
 pub mod template;
 
@@ -41,6 +42,7 @@ pub use kernel::{KernelBody, KernelParams};
 pub use shape::{PodShape, ShapeParams};
 pub use shell::{ShellLayer, ShellParams};
 pub use size::{NormalDim, PodDims, SizeDistribution};
+pub use step::pod_step;
 pub use surface::{Aabb, PodSurface};
 pub use template::{PodSummary, PodTemplate, TemplateBond, TemplateSphere};
 

@@ -2,15 +2,12 @@
 //! the pods and their feed, the drum speed, the duration and the outputs.
 
 use super::at60::At60Dimensions;
-use crate::bonds::creation::new_bond;
 use crate::checkpoint::CheckpointSpec;
 use crate::error::{Error, Result};
 use crate::io::document::{self, Document, Override};
-use crate::particles::{Layer, Particles, Sphere};
-use crate::pod::{CoarseGraining, FeedSpec, PodFactory, PodParams, ScaleFactors};
+use crate::pod::{pod_step, CoarseGraining, FeedSpec, PodFactory, PodParams, ScaleFactors};
 use crate::run::GuardSpec;
 use crate::scenario::MaterialSet;
-use crate::solver::timestep::{rayleigh_limit, DEFAULT_RAYLEIGH_FRACTION};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -255,37 +252,7 @@ impl ShellerConfig {
             .map_err(|e| Error::Input(doc.error("coarse_graining", e.to_string())))?;
         factors.apply(&mut materials, "shell", "kernel");
         // The step: Rayleigh limit and bond limit of one pod.
-        let mut p = Particles::default();
-        for s in &t0.spheres {
-            let m = if s.layer == Layer::Shell {
-                shell
-            } else {
-                kernel
-            };
-            let mut sp = Sphere::new(s.position, s.radius, m);
-            sp.layer = s.layer;
-            p.push(&sp, materials.materials[m as usize].density);
-        }
-        let table = materials.table();
-        let bonds: Vec<_> = t0
-            .bonds
-            .iter()
-            .filter_map(|b| {
-                new_bond(
-                    &p,
-                    &table,
-                    b.i as usize,
-                    b.j as usize,
-                    1.0,
-                    b.strength_factor,
-                )
-            })
-            .collect();
-        let r = rayleigh_limit(&p, &materials.materials)
-            .map_or(f64::INFINITY, |l| DEFAULT_RAYLEIGH_FRACTION * l.step);
-        let b = crate::bonds::limits::bond_limit(&bonds, &p, &materials.materials)
-            .map_or(f64::INFINITY, |l| self.bond_step_fraction * l.step);
-        let dt = r.min(b);
+        let dt = pod_step(t0, &materials, shell, kernel, self.bond_step_fraction);
         // The scenario: materials (coarse-grained), the machine, step and outputs.
         std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
         let machine = doc.dir().join(&self.machine);

@@ -82,8 +82,10 @@ pub struct SweepResult {
     pub shelling_rate: f64,
     /// Broken kernels / kernels fed.
     pub breakage_rate: f64,
-    /// Broken shell–shell bonds per pod fed (damage short of shelling).
-    pub shell_bonds_broken_per_pod: f64,
+    /// Broken shell–shell bonds per pod fed (damage short of shelling); results written
+    /// before this field existed are read back from the point's `pods.csv`.
+    #[serde(default)]
+    pub shell_bonds_broken_per_pod: Option<f64>,
     /// Mean drum power to the pods, W.
     pub drum_power: f64,
     /// Mean drum speed, rpm.
@@ -222,7 +224,10 @@ impl Sweep {
     /// The stored result of point `k`, if it is current.
     pub fn stored(&self, out: &Path, k: usize) -> Option<SweepResult> {
         let text = std::fs::read_to_string(self.point_dir(out, k).join("result.ron")).ok()?;
-        let r: SweepResult = ron::from_str(&text).ok()?;
+        let mut r: SweepResult = ron::from_str(&text).ok()?;
+        if r.shell_bonds_broken_per_pod.is_none() {
+            r.shell_bonds_broken_per_pod = shell_damage(&self.point_dir(out, k).join("pods.csv"));
+        }
         (r.signature == self.signature(k)).then_some(r)
     }
 
@@ -256,12 +261,14 @@ impl Sweep {
             fed: report.fed,
             shelling_rate: report.shelling_rate,
             breakage_rate: report.breakage_rate,
-            shell_bonds_broken_per_pod: report
-                .pods
-                .iter()
-                .map(|p| p.shell_bonds_broken as f64)
-                .sum::<f64>()
-                / report.fed.max(1) as f64,
+            shell_bonds_broken_per_pod: Some(
+                report
+                    .pods
+                    .iter()
+                    .map(|p| p.shell_bonds_broken as f64)
+                    .sum::<f64>()
+                    / report.fed.max(1) as f64,
+            ),
             drum_power: report.drum_power,
             drum_rpm_mean: report.drum_rpm,
             wall_seconds: start.elapsed().as_secs_f64(),
@@ -336,7 +343,7 @@ impl Sweep {
                 r.fed,
                 r.shelling_rate,
                 r.breakage_rate,
-                r.shell_bonds_broken_per_pod,
+                r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN),
                 r.drum_power,
                 r.drum_rpm_mean,
                 r.wall_seconds
@@ -362,7 +369,7 @@ impl Sweep {
                 here.len(),
                 fmt_ms(sh),
                 fmt_ms(bk),
-                fmt_ms(stat(&|r| r.shell_bonds_broken_per_pod)),
+                fmt_ms(stat(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN))),
                 fmt_ms(pw)
             );
             rows.push((s, here, sh, bk, pw));
@@ -423,6 +430,20 @@ impl Sweep {
         }
         Ok((md, files))
     }
+}
+
+/// Broken shell bonds per pod from a point's `pods.csv` (column `shell_bonds_broken`).
+fn shell_damage(pods_csv: &Path) -> Option<f64> {
+    let text = std::fs::read_to_string(pods_csv).ok()?;
+    let mut lines = text.lines();
+    let col = lines
+        .next()?
+        .split(',')
+        .position(|h| h == "shell_bonds_broken")?;
+    let v: Vec<f64> = lines
+        .filter_map(|l| l.split(',').nth(col)?.parse().ok())
+        .collect();
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
 /// Mean and sample standard deviation (0 for one value; NaN for none).

@@ -1,0 +1,66 @@
+//! The repose test's angle measurement on synthetic piles of known slope, and its bad input.
+
+use arachis::error::Error;
+use arachis::experiments::repose::{pile_angle, ReposeConfig};
+use arachis::io::document::Override;
+use arachis::Vec3;
+use std::path::Path;
+
+/// Spheres of radius r on the surface of a cone of slope `deg` and base radius `base`
+/// (gravity along −y), with a flat layer beyond the toe.
+fn cone(deg: f64, base: f64, r: f64) -> (Vec<Vec3>, Vec<f64>) {
+    let tan = deg.to_radians().tan();
+    let (mut p, mut rad) = (Vec::new(), Vec::new());
+    let mut d = 0.0;
+    while d < base + 0.01 {
+        let n = ((std::f64::consts::TAU * d / (2.0 * r)).ceil() as usize).max(1);
+        for k in 0..n {
+            let a = std::f64::consts::TAU * (k as f64 + 0.37) / n as f64;
+            let h = (tan * (base - d)).max(0.0) + r;
+            p.push(Vec3::new(d * a.cos(), h - r, d * a.sin()));
+            rad.push(r);
+        }
+        d += r;
+    }
+    (p, rad)
+}
+
+#[test]
+fn the_angle_of_a_cone_is_recovered() {
+    for deg in [15.0, 25.47, 35.0] {
+        let (p, r) = cone(deg, 0.06, 0.0009);
+        let (angle, quadrants, _, _) = pile_angle(&p, &r);
+        // Ring tops sample the surface at the ring's outer edge: the slope is exact, so the
+        // tolerance only covers the sampling of the circles.
+        assert!((angle - deg).abs() < 0.5, "{deg}°: measured {angle}°");
+        for q in quadrants {
+            assert!((q - deg).abs() < 1.0, "{deg}°: quadrant {q}°");
+        }
+    }
+}
+
+#[test]
+fn a_flat_layer_has_no_angle_to_speak_of() {
+    let (p, r) = cone(0.0, 0.06, 0.0009);
+    let (angle, _, _, _) = pile_angle(&p, &r);
+    assert!(angle.is_nan() || angle.abs() < 1.0, "{angle}");
+}
+
+#[test]
+fn bad_repose_input_is_named() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
+    for (set, field) in [
+        ("lift_speed=-0.1", "lift_speed"),
+        ("inner_diameter=0.0", "inner_diameter"),
+        ("pods=Some(0)", "pods"),
+        ("settle_time=-1.0", "settle_time"),
+    ] {
+        let e = ReposeConfig::load(&file, &[Override::parse(set).unwrap()])
+            .err()
+            .unwrap_or_else(|| panic!("{set} accepted"));
+        match e {
+            Error::Input(i) => assert_eq!(i.field.as_deref(), Some(field), "{set}: {i}"),
+            other => panic!("{set}: {other}"),
+        }
+    }
+}
