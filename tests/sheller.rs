@@ -181,10 +181,26 @@ fn a_sweep_runs_one_point_alone_then_the_rest_then_collects() {
     };
     let before = stamp(2);
     assert!(sweep.stored(&out, 0).is_none());
-    // The rest: point 2 is kept, the other three run.
+    // The rest, with point 1 made to fail (a file where its directory should be): it is
+    // reported, the others go on, point 2 is kept.
+    let blocker = sweep.point_dir(&out, 1);
+    std::fs::create_dir_all(blocker.parent().unwrap()).unwrap();
+    std::fs::write(&blocker, "in the way").unwrap();
+    let failures = sweep.run_missing(&out, true).unwrap();
+    assert_eq!(failures.len(), 1, "{failures:?}");
+    assert_eq!(failures[0].0, 1);
+    assert_eq!(stamp(2), before, "a finished point is not run again");
+    assert!([0, 2, 3].iter().all(|&k| sweep.stored(&out, k).is_some()));
+    // The rerun retries only the failed point.
+    std::fs::remove_file(&blocker).unwrap();
+    let kept = (stamp(0), stamp(3));
     let failures = sweep.run_missing(&out, true).unwrap();
     assert!(failures.is_empty(), "{failures:?}");
-    assert_eq!(stamp(2), before, "a finished point is not run again");
+    assert_eq!(
+        (stamp(0), stamp(3)),
+        kept,
+        "only the failed point ran again"
+    );
     assert!((0..4).all(|k| sweep.stored(&out, k).is_some()));
     // A changed input makes the stored points stale.
     let changed = Sweep::load(&p, &ov(&["set.0=\"feed.count=2\""])).unwrap();

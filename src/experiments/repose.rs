@@ -188,7 +188,7 @@ pub fn run_repose(
         interval: 1.0,
         per_insertion: pods,
         velocity: Vec3::zeros(),
-        sizes: c.sizes.clone(),
+        sizes: c.sizes,
         seed: c.seed,
     };
     let factory = PodFactory::new(feed, &c.pod, shell, kernel)
