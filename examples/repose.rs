@@ -2,7 +2,10 @@
 //! second lifting speed to show the speed does not change the angle; prints mean ± std beside
 //! the physical 25.47°. Outputs in `out/repose/`.
 //!
-//! `cargo run --release --example repose [-- --set pods=Some(30) --seeds 1,2,3 --no-speed-check]`
+//! `cargo run --release --example repose [-- --set pods=Some(30) --seeds 1,4,5 --no-speed-check]`
+//!
+//! The default seeds are 1, 4 and 5: at the default coarse resolution the pods of seeds 2 and 3
+//! are refused at construction (a kernel's bonds form separate pieces; README).
 
 use arachis::experiments::repose::run_repose;
 use arachis::io::document::Override;
@@ -15,7 +18,7 @@ use std::process::ExitCode;
 #[derive(Parser)]
 struct Options {
     /// Seeds (comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    #[arg(long, value_delimiter = ',', default_value = "1,4,5")]
     seeds: Vec<u64>,
     /// Second lifting speed for the first seed, m/s.
     #[arg(long, default_value_t = 0.25)]
