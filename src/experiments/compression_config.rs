@@ -121,16 +121,7 @@ impl CompressionConfig {
         let mpath = doc.dir().join(&self.materials);
         let (mut materials, mdoc) =
             MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
-        for name in ["shell", "kernel", "steel"] {
-            if materials.index(name).is_none() {
-                return Err(mdoc
-                    .error(
-                        "materials",
-                        format!("a pod test needs a material named '{name}'"),
-                    )
-                    .into());
-            }
-        }
+        let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "a pod test")?;
         let template = PodTemplate::build(&self.pod, self.seed)
             .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
         let factors = self
@@ -148,13 +139,7 @@ impl CompressionConfig {
             }
         };
         let spheres = template.instance(rotation, Vec3::zeros(), Vec3::repeat(1.0));
-        let pod = PodInstance::from_template(
-            &spheres,
-            &template.bonds,
-            materials.index("shell").unwrap(),
-            materials.index("kernel").unwrap(),
-            0,
-        );
+        let pod = PodInstance::from_template(&spheres, &template.bonds, ids[0], ids[1], 0);
         Ok(PreparedCompression {
             config: self,
             materials,

@@ -154,16 +154,8 @@ pub fn run_repose(
     let mpath = doc.dir().join(&c.materials);
     let (mut materials, mdoc) =
         MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
-    let index = |name: &str| {
-        materials.index(name).ok_or_else(|| {
-            Error::Input(mdoc.error(
-                "materials",
-                format!("the repose test needs a material named '{name}'"),
-            ))
-        })
-    };
-    let (shell, kernel) = (index("shell")?, index("kernel")?);
-    index("steel")?;
+    let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "the repose test")?;
+    let (shell, kernel) = (ids[0], ids[1]);
     // The pod count from the sample mass: the mean pod at the reference resolution.
     let mut reference = c.pod;
     reference.shell.sphere_radius = c.coarse_graining.reference_shell_radius;

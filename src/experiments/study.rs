@@ -147,8 +147,8 @@ fn fingerprint(parts: &[&str]) -> String {
     format!("{h:016x}")
 }
 
-/// The fingerprint of point `k`.
-fn point_signature(experiment_text: &str, ov: &[Override]) -> String {
+/// The fingerprint of a point: the experiment's text and its overrides (also the sweep's).
+pub(crate) fn point_signature(experiment_text: &str, ov: &[Override]) -> String {
     let texts: Vec<String> = ov
         .iter()
         .map(|o| format!("{}={}", o.path, o.value))

@@ -25,6 +25,27 @@ impl MaterialSet {
         Ok((set, doc))
     }
 
+    /// Indices of the materials `names`, in order; a missing one is an error in `doc` (the
+    /// material file) saying that `needed_by` ("a sheller") needs it.
+    pub fn require(
+        &self,
+        doc: &Document,
+        names: &[&str],
+        needed_by: &str,
+    ) -> Result<Vec<u16>, InputError> {
+        names
+            .iter()
+            .map(|name| {
+                self.index(name).ok_or_else(|| {
+                    doc.error(
+                        "materials",
+                        format!("{needed_by} needs a material named '{name}'"),
+                    )
+                })
+            })
+            .collect()
+    }
+
     /// Index of the material called `name`.
     pub fn index(&self, name: &str) -> Option<u16> {
         self.materials

@@ -195,20 +195,8 @@ impl ShellerConfig {
         let mpath = doc.dir().join(&self.materials);
         let (mut materials, mdoc) =
             MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
-        for name in ["shell", "kernel", "steel"] {
-            if materials.index(name).is_none() {
-                return Err(mdoc
-                    .error(
-                        "materials",
-                        format!("a sheller needs a material named '{name}'"),
-                    )
-                    .into());
-            }
-        }
-        let (shell, kernel) = (
-            materials.index("shell").unwrap(),
-            materials.index("kernel").unwrap(),
-        );
+        let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "a sheller")?;
+        let (shell, kernel) = (ids[0], ids[1]);
         // Feed positions are written in mm, like the machine's meshes.
         let mut feed = self.feed.clone();
         feed.min *= 1e-3;

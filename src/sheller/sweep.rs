@@ -6,6 +6,7 @@
 
 use super::run::run_sheller;
 use crate::error::{Error, InputError, Result};
+use crate::experiments::study::point_signature;
 use crate::io::document::{self, Document, Override};
 use crate::io::progress::ProgressMode;
 use crate::plot::{chart, Series};
@@ -199,19 +200,7 @@ impl Sweep {
     }
 
     fn signature(&self, k: usize) -> String {
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        let ov: Vec<String> = self
-            .point_overrides(k)
-            .iter()
-            .map(|o| format!("{}={}", o.path, o.value))
-            .collect();
-        for part in std::iter::once(&self.fingerprint_text).chain(ov.iter()) {
-            for b in part.bytes().chain(std::iter::once(0)) {
-                h ^= b as u64;
-                h = h.wrapping_mul(0x0000_0100_0000_01b3);
-            }
-        }
-        format!("{h:016x}")
+        point_signature(&self.fingerprint_text, &self.point_overrides(k))
     }
 
     /// Directory of point `k`.
