@@ -5,6 +5,7 @@
 //! Contacts are stored per fixed chunk of particles (double-buffered), so a step allocates
 //! nothing once the buffers have grown, and the per-body sums are thread-count independent.
 
+use super::screen::Screen;
 use super::{Body, BodyLoad, SurfaceContact};
 use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
@@ -63,11 +64,9 @@ pub struct BoundaryContacts {
     spare: Vec<ChunkContacts>,
 }
 
-/// Read-only inputs of the boundary pass.
+/// Inputs of the boundary pass.
 pub struct BoundaryPass<'a> {
-    /// The particles.
-    pub particles: &'a Particles,
-    /// The boundary bodies.
+    /// The boundary bodies, at the time the contacts are evaluated.
     pub bodies: &'a [Body],
     /// Interaction coefficients.
     pub table: &'a InteractionTable,
@@ -76,6 +75,31 @@ pub struct BoundaryPass<'a> {
     /// Energy tracking: add each contact's non-conservative force and torque to the
     /// particle's sums, and its elastic energy and wall power to the body's load.
     pub track_energy: bool,
+    /// The step's first half kick and drift, done to each particle just before its contacts
+    /// are found (one pass over the particles instead of two); `None` evaluates in place.
+    pub drift: Option<Drift<'a>>,
+}
+
+/// The first half of a velocity-Verlet step: v += F/m · h, ω += T/I · h, x += v Δt.
+#[derive(Clone, Copy)]
+pub struct Drift<'a> {
+    /// Half step h, s.
+    pub half_step: f64,
+    /// Positions at the last neighbour rebuild, to measure how far each particle has moved
+    /// (`None`: not measured).
+    pub anchor: Option<&'a [Vec3]>,
+}
+
+/// One particle as a boundary contact sees it.
+#[derive(Clone, Copy)]
+struct Sphere {
+    x: Vec3,
+    v: Vec3,
+    w: Vec3,
+    r: f64,
+    m: f64,
+    inertia: f64,
+    material: u16,
 }
 
 impl BoundaryContacts {
@@ -101,40 +125,39 @@ impl BoundaryContacts {
             .sum()
     }
 
-    /// Evaluates every particle–boundary contact. Writes each particle's boundary force and
-    /// torque into `force` and `torque` (overwriting them) and returns the reaction on each body.
+    /// Evaluates every particle–boundary contact (after `pass.drift`, when given). Writes
+    /// each particle's boundary force and torque into `p.force` and `p.torque` (overwriting
+    /// them); with `pass.track_energy`, also adds each contact's non-conservative force and
+    /// torque to `nc_force` and `nc_torque` (one per particle). Returns the reaction on each
+    /// body and the largest squared displacement from the drift's anchor, m² (0 without one).
     pub fn evaluate(
         &mut self,
         pass: &BoundaryPass,
-        force: &mut [Vec3],
-        torque: &mut [Vec3],
-    ) -> Vec<BodyLoad> {
-        self.evaluate_tracked(pass, force, torque, &mut [], &mut [])
-    }
-
-    /// [`BoundaryContacts::evaluate`]; with `pass.track_energy`, also adds each contact's
-    /// non-conservative force and torque to `nc_force` and `nc_torque` (one per particle).
-    pub fn evaluate_tracked(
-        &mut self,
-        pass: &BoundaryPass,
-        force: &mut [Vec3],
-        torque: &mut [Vec3],
+        p: &mut Particles,
         nc_force: &mut [Vec3],
         nc_torque: &mut [Vec3],
-    ) -> Vec<BodyLoad> {
-        let track = pass.track_energy && nc_force.len() == force.len();
+    ) -> (Vec<BodyLoad>, f64) {
+        let n = p.len();
+        let track = pass.track_energy && nc_force.len() == n;
         let nc_force = crate::neighbors::strips::SharedMut::new(nc_force);
         let nc_torque = crate::neighbors::strips::SharedMut::new(nc_torque);
         let nb = pass.bodies.len();
-        let n_chunks = force.len().div_ceil(CHUNK);
+        let n_chunks = n.div_ceil(CHUNK);
         let mut next = std::mem::take(&mut self.spare);
         next.resize_with(n_chunks, ChunkContacts::default);
         let old = &self.chunks;
-        next.par_iter_mut()
-            .zip(force.par_chunks_mut(CHUNK))
-            .zip(torque.par_chunks_mut(CHUNK))
+        let screen = Screen::new(pass.bodies);
+        let (radius, mass, inertia, material, fixity) =
+            (&p.radius, &p.mass, &p.inertia, &p.material, &p.fixity);
+        let moved = next
+            .par_iter_mut()
+            .zip(p.force.par_chunks_mut(CHUNK))
+            .zip(p.torque.par_chunks_mut(CHUNK))
+            .zip(p.position.par_chunks_mut(CHUNK))
+            .zip(p.velocity.par_chunks_mut(CHUNK))
+            .zip(p.omega.par_chunks_mut(CHUNK))
             .enumerate()
-            .for_each(|(c, ((new, fc), tc))| {
+            .map(|(c, (((((new, fc), tc), xc), vc), wc))| {
                 new.offsets.clear();
                 new.list.clear();
                 new.loads.clear();
@@ -142,15 +165,43 @@ impl BoundaryContacts {
                 new.offsets.push(0);
                 let empty = ChunkContacts::default();
                 let old = old.get(c).unwrap_or(&empty);
+                let mut moved = 0.0f64;
                 for (k, (f, t)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
                     let i = c * CHUNK + k;
+                    let (x, v, w) = (&mut xc[k], &mut vc[k], &mut wc[k]);
+                    if let Some(d) = &pass.drift {
+                        let h = d.half_step;
+                        if !fixity[i].translation {
+                            *v += *f * (h / mass[i]);
+                        }
+                        if !fixity[i].rotation {
+                            *w += *t * (h / inertia[i]);
+                        }
+                        *x += *v * pass.dt;
+                        if let Some(a) = d.anchor {
+                            moved = moved.max((*x - a[i]).norm_squared());
+                        }
+                    }
                     *f = Vec3::zeros();
                     *t = Vec3::zeros();
-                    let (x, r) = (pass.particles.position[i], pass.particles.radius[i]);
+                    let r = radius[i];
+                    if !screen.may_touch(x, r) {
+                        new.offsets.push(new.list.len() as u32);
+                        continue;
+                    }
+                    let sphere = Sphere {
+                        x: *x,
+                        v: *v,
+                        w: *w,
+                        r,
+                        m: mass[i],
+                        inertia: inertia[i],
+                        material: material[i],
+                    };
                     let history = old.row(k);
                     let mut used = 0u64;
                     for (b, body) in pass.bodies.iter().enumerate() {
-                        body.surface.for_each_contact(&x, r, |sc| {
+                        body.surface.for_each_contact(&sphere.x, r, |sc| {
                             let (shear, roll) =
                                 take_history(history, b as u32, &sc.normal, &mut used);
                             let mut contact = BoundaryContact {
@@ -160,7 +211,7 @@ impl BoundaryContacts {
                                 roll,
                             };
                             let (fi, ti, load, nc) =
-                                contact_force(pass, i, body, &sc, &mut contact);
+                                contact_force(pass, &sphere, body, &sc, &mut contact);
                             *f += fi;
                             *t += ti;
                             if track {
@@ -176,7 +227,9 @@ impl BoundaryContacts {
                     }
                     new.offsets.push(new.list.len() as u32);
                 }
-            });
+                moved
+            })
+            .reduce(|| 0.0, f64::max);
         let mut loads = vec![BodyLoad::default(); nb];
         for chunk in &next {
             for (l, cl) in loads.iter_mut().zip(&chunk.loads) {
@@ -184,7 +237,7 @@ impl BoundaryContacts {
             }
         }
         self.spare = std::mem::replace(&mut self.chunks, next);
-        loads
+        (loads, moved)
     }
 }
 
@@ -219,15 +272,12 @@ fn take_history(
 #[inline]
 fn contact_force(
     pass: &BoundaryPass,
-    i: usize,
+    p: &Sphere,
     body: &Body,
     sc: &SurfaceContact,
     contact: &mut BoundaryContact,
 ) -> (Vec3, Vec3, BodyLoad, (Vec3, Vec3)) {
-    let p = pass.particles;
-    let coeffs = pass
-        .table
-        .pair(p.material[i] as usize, body.material as usize);
+    let coeffs = pass.table.pair(p.material as usize, body.material as usize);
     if !coeffs.defined {
         return (
             Vec3::zeros(),
@@ -236,28 +286,27 @@ fn contact_force(
             (Vec3::zeros(), Vec3::zeros()),
         );
     }
-    let x = p.position[i];
-    let lever = sc.point - x;
-    let v_rel = p.velocity[i] + p.omega[i].cross(&lever) - body.velocity_at(&sc.point);
+    let lever = sc.point - p.x;
+    let v_rel = p.v + p.w.cross(&lever) - body.velocity_at(&sc.point);
     let state = ContactState {
         overlap: sc.overlap,
         normal: sc.normal,
-        r_eff: p.radius[i],
-        m_eff: p.mass[i],
+        r_eff: p.r,
+        m_eff: p.m,
         v_rel,
     };
     let cf = hertz_mindlin(coeffs, &state, &mut contact.shear, pass.dt);
     let roll_state = RollingState {
         normal: sc.normal,
-        omega_rel: p.omega[i] - body.omega,
+        omega_rel: p.w - body.omega,
         normal_force: cf.normal_force.abs(),
         normal_stiffness: cf.normal_stiffness,
         lever_i: lever.norm(),
         lever_j: 0.0,
-        r_eff: p.radius[i],
-        inertia_i: p.inertia[i],
+        r_eff: p.r,
+        inertia_i: p.inertia,
         inertia_j: f64::INFINITY,
-        mass_i: p.mass[i],
+        mass_i: p.m,
         mass_j: f64::INFINITY,
     };
     let (t_roll, _) = rolling_torque(

@@ -3,6 +3,7 @@
 //! boundary is a body whose reaction force and torque are summed every step.
 
 pub mod contacts;
+mod screen;
 
 use crate::geometry::MeshSurface;
 use crate::walls::HalfSpace;

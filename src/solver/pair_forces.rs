@@ -8,7 +8,6 @@ use crate::neighbors::strips::SharedMut;
 use crate::neighbors::PairList;
 use crate::particles::Particles;
 use crate::Vec3;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Read-only particle state the contact law needs.
 pub struct Kinematics<'a> {
@@ -28,13 +27,16 @@ pub struct Kinematics<'a> {
     pub material: &'a [u16],
 }
 
-/// What the pair pass adds up (energy tracking).
+/// What the pair pass adds up, folded per strip and then in strip order (so the totals do
+/// not depend on the number of threads).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PairTotals {
     /// Pairs touching.
     pub contacts: usize,
-    /// Elastic energy of the pairs' normal overlaps, J.
+    /// Elastic energy of the pairs' normal overlaps, J (energy tracking only).
     pub elastic: f64,
+    /// Largest overlap as a fraction of the smaller radius (a max, exact in any order).
+    pub worst: f64,
 }
 
 impl std::ops::Add for PairTotals {
@@ -43,6 +45,7 @@ impl std::ops::Add for PairTotals {
         PairTotals {
             contacts: self.contacts + o.contacts,
             elastic: self.elastic + o.elastic,
+            worst: self.worst.max(o.worst),
         }
     }
 }
@@ -68,8 +71,8 @@ pub fn add_pair_loads(
         force: &mut [],
         torque: &mut [],
     };
-    let (t, worst) = scatter::<false>(pairs, p, table, dt, &mut none);
-    (t.contacts, worst)
+    let t = scatter::<false>(pairs, p, table, dt, &mut none);
+    (t.contacts, t.worst)
 }
 
 /// [`add_pair_loads`], also adding each contact's non-conservative force and torque to `nc`
@@ -82,7 +85,8 @@ pub fn add_pair_loads_tracked(
     dt: f64,
     nc: &mut NonConservative,
 ) -> (PairTotals, f64) {
-    scatter::<true>(pairs, p, table, dt, nc)
+    let t = scatter::<true>(pairs, p, table, dt, nc);
+    (t, t.worst)
 }
 
 fn scatter<const TRACK: bool>(
@@ -91,10 +95,7 @@ fn scatter<const TRACK: bool>(
     table: &InteractionTable,
     dt: f64,
     nc: &mut NonConservative,
-) -> (PairTotals, f64) {
-    // Largest overlap ratio: non-negative floats order like their bits, so an atomic max of
-    // the bits is exact and independent of the order the threads get there.
-    let worst = AtomicU64::new(0);
+) -> PairTotals {
     let kin = Kinematics {
         position: &p.position,
         velocity: &p.velocity,
@@ -122,7 +123,6 @@ fn scatter<const TRACK: bool>(
             let r = if has_roll { roll.get(k) } else { &mut no_roll };
             match pair_load::<TRACK>(&kin, table, i, j, shear.get(k), r, dt) {
                 Some((f, ti, tj, ratio, track)) => {
-                    worst.fetch_max(ratio.to_bits(), Ordering::Relaxed);
                     *force.get(i) += f;
                     *force.get(j) -= f;
                     *torque.get(i) += ti;
@@ -136,21 +136,14 @@ fn scatter<const TRACK: bool>(
                     PairTotals {
                         contacts: 1,
                         elastic: track.elastic,
+                        worst: ratio,
                     }
                 }
                 None => PairTotals::default(),
             }
         }
     };
-    let totals = if TRACK {
-        pairs.strips.run_fold(one)
-    } else {
-        PairTotals {
-            contacts: pairs.strips.run(|k| one(k).contacts),
-            ..Default::default()
-        }
-    };
-    (totals, f64::from_bits(worst.into_inner()))
+    pairs.strips.run_fold(one)
 }
 
 /// The non-conservative loads and stored energy of one contact (energy tracking).

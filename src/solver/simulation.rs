@@ -3,7 +3,7 @@
 use super::energy::EnergyMeter;
 use super::pair_forces::{add_pair_loads, add_pair_loads_tracked, NonConservative};
 use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
-use crate::boundary::contacts::BoundaryPass;
+use crate::boundary::contacts::{BoundaryPass, Drift};
 use crate::boundary::{Body, BodyLoad, BoundaryContacts};
 use crate::machine::Machine;
 use crate::model::hertz_mindlin::hertz_normal_energy;
@@ -31,7 +31,8 @@ pub struct PointLoad {
 /// What the guards read after each step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Health {
-    /// Largest squared particle speed, m²/s²; NaN when a position or velocity is not finite.
+    /// Largest squared particle speed, m²/s²; NaN when a velocity or angular velocity is not
+    /// finite.
     pub max_speed2: f64,
     /// Largest pair overlap as a fraction of the smaller radius.
     pub max_overlap: f64,
@@ -151,7 +152,9 @@ impl Simulation {
             self.update_neighbors(true);
             self.compute_forces(false);
         }
-        let moved = self.kick_drift();
+        for b in &mut self.bodies {
+            b.advance(self.dt);
+        }
         if let Some(m) = &mut self.machine {
             // The coupling seam: reactions at t in, rapier to t + dt, poses and velocities out.
             m.advance(&self.bodies, &self.body_loads, self.time, self.dt);
@@ -159,7 +162,7 @@ impl Simulation {
         }
         self.time += self.dt;
         self.steps += 1;
-        self.update_neighbors(moved);
+        // The particles' first half kick and drift happen in the boundary pass.
         self.compute_forces(true);
     }
 
@@ -325,23 +328,6 @@ impl Simulation {
             + self.bonds.memory_bytes()
     }
 
-    /// First half kick and drift, fused; returns whether some particle moved more than half
-    /// the skin since the last neighbour rebuild.
-    fn kick_drift(&mut self) -> bool {
-        let (h, dt) = (0.5 * self.dt, self.dt);
-        for b in &mut self.bodies {
-            b.advance(dt);
-        }
-        let p = &mut self.particles;
-        let anchor = &self.pairs.anchor;
-        if anchor.len() != p.position.len() {
-            kick_drift_all(p, h, dt, None);
-            return true;
-        }
-        let half = 0.5 * self.skin;
-        kick_drift_all(p, h, dt, Some(anchor)) > half * half
-    }
-
     fn update_neighbors(&mut self, moved: bool) {
         if moved || self.pairs.anchor.len() != self.particles.len() {
             let keep_roll = (0..self.table.len()).any(|a| {
@@ -359,36 +345,44 @@ impl Simulation {
         }
     }
 
-    /// Evaluates every load; with `kick`, finishes the step with the second half kick.
-    fn compute_forces(&mut self, kick: bool) {
+    /// Evaluates every load. With `step`, this is a whole velocity-Verlet step: each
+    /// particle is first kicked by half a step and drifted (in the boundary pass), the
+    /// neighbours are updated, and the step closes with the second half kick.
+    fn compute_forces(&mut self, step: bool) {
         let n = self.particles.len();
-        let mut force = std::mem::take(&mut self.particles.force);
-        let mut torque = std::mem::take(&mut self.particles.torque);
-        force.resize(n, Vec3::zeros());
-        torque.resize(n, Vec3::zeros());
+        self.particles.force.resize(n, Vec3::zeros());
+        self.particles.torque.resize(n, Vec3::zeros());
+        let anchor = &self.pairs.anchor;
+        let anchored = anchor.len() == n;
         let pass = BoundaryPass {
-            particles: &self.particles,
             bodies: &self.bodies,
             table: &self.table,
             dt: self.dt,
             track_energy: self.track_energy,
+            drift: step.then_some(Drift {
+                half_step: 0.5 * self.dt,
+                anchor: anchored.then_some(anchor.as_slice()),
+            }),
         };
         if self.track_energy {
             self.energy.start(n);
         }
-        self.body_loads = self.boundary.evaluate_tracked(
+        let (loads, moved2) = self.boundary.evaluate(
             &pass,
-            &mut force,
-            &mut torque,
+            &mut self.particles,
             &mut self.energy.nc_force,
             &mut self.energy.nc_torque,
         );
+        self.body_loads = loads;
+        if step {
+            let half = 0.5 * self.skin;
+            self.update_neighbors(!anchored || moved2 > half * half);
+        }
+        let (force, torque) = (&mut self.particles.force, &mut self.particles.torque);
         for l in &self.loads {
             force[l.particle] += l.force;
             torque[l.particle] += l.torque;
         }
-        self.particles.force = force;
-        self.particles.torque = torque;
         let mut pair_elastic = 0.0;
         let (contacts, overlap) = if self.track_energy {
             let mut nc = NonConservative {
@@ -416,48 +410,23 @@ impl Simulation {
         let body = BodyForces {
             gravity: self.gravity,
             damping: self.damping,
-            half_step: if kick { 0.5 * self.dt } else { 0.0 },
+            half_step: if step { 0.5 * self.dt } else { 0.0 },
         };
         self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
         if self.track_energy {
             let loads = &self.body_loads;
             self.energy
-                .finish(&self.particles, loads, pair_elastic, self.dt, kick);
+                .finish(&self.particles, loads, pair_elastic, self.dt, step);
         }
         self.forces_valid = true;
     }
-}
-
-/// Kicks velocities by half a step and drifts positions by a whole one; returns the largest
-/// squared displacement from `anchor` (0 without one).
-fn kick_drift_all(p: &mut Particles, h: f64, dt: f64, anchor: Option<&[Vec3]>) -> f64 {
-    let (force, torque, mass, inertia, fixity) =
-        (&p.force, &p.torque, &p.mass, &p.inertia, &p.fixity);
-    p.position
-        .par_iter_mut()
-        .zip(p.velocity.par_iter_mut())
-        .zip(p.omega.par_iter_mut())
-        .enumerate()
-        .with_min_len(2048)
-        .map(|(i, ((x, v), w))| {
-            let fix = fixity[i];
-            if !fix.translation {
-                *v += force[i] * (h / mass[i]);
-            }
-            if !fix.rotation {
-                *w += torque[i] * (h / inertia[i]);
-            }
-            *x += *v * dt;
-            anchor.map_or(0.0, |a| (*x - a[i]).norm_squared())
-        })
-        .reduce(|| 0.0, f64::max)
 }
 
 /// Adds gravity and damping to each particle's force and torque, then kicks the velocities
 /// by `body.half_step`.
 /// Returns the largest squared speed, or NaN when some velocity or position is not finite.
 fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) -> f64 {
-    let (mass, inertia, fixity, position) = (&p.mass, &p.inertia, &p.fixity, &p.position);
+    let (mass, inertia, fixity) = (&p.mass, &p.inertia, &p.fixity);
     let (g, c, h) = (body.gravity, body.damping, body.half_step);
     p.force
         .par_iter_mut()
@@ -482,8 +451,9 @@ fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) -> f64 {
                 }
             }
             // NaN and infinities propagate through the sum (finite values near f64::MAX,
-            // which could overflow it, are far beyond any guard anyway).
-            let finite = (position[i].sum() + v.sum() + w.sum()).is_finite();
+            // which could overflow it, are far beyond any guard anyway). Positions need no
+            // test: a finite velocity keeps a finite position finite.
+            let finite = (v.sum() + w.sum()).is_finite();
             if finite {
                 v.norm_squared()
             } else {
