@@ -1,14 +1,17 @@
 //! The sheller as a user drives it: a second drum swapped in through the RON path runs and
 //! reports; bad input (a missing part mesh, pods too large for the inlet, an empty sweep
-//! range) gives clear errors; a sweep runs a point alone, resumes the rest and collects.
+//! range) gives clear errors; a sweep runs a point alone, resumes the rest and collects; a
+//! stopped sheller run resumed to its end reports exactly what an unbroken run reports.
 //! Runs are a few milliseconds of machine time with a few pods, so they stay fast.
 
 use arachis::error::Error;
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
-use arachis::sheller::run::run_sheller;
+use arachis::sheller::run::{is_sheller_run, resume_sheller, run_sheller};
 use arachis::sheller::sweep::Sweep;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -214,4 +217,55 @@ fn a_sweep_runs_one_point_alone_then_the_rest_then_collects() {
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5, "{csv}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_stopped_sheller_run_resumes_to_the_same_report() {
+    let set = short(&["checkpoint.every_steps=Some(1500)"]);
+    let whole = tmp("resume_whole");
+    run_sheller(&sheller_file(), &set, &whole, ProgressMode::Lines, None).unwrap();
+
+    // The same run, stopped (as SIGINT would) once its first checkpoint is on disk.
+    let broken = tmp("resume_broken");
+    let stop = Arc::new(AtomicBool::new(false));
+    let watcher = {
+        let (stop, dir) = (stop.clone(), broken.join("checkpoints"));
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                if std::fs::read_dir(&dir).is_ok_and(|mut d| d.next().is_some()) {
+                    stop.store(true, Ordering::Relaxed);
+                }
+                std::thread::sleep(std::time::Duration::from_millis(5));
+            }
+        })
+    };
+    let first = run_sheller(
+        &sheller_file(),
+        &set,
+        &broken,
+        ProgressMode::Lines,
+        Some(stop.clone()),
+    );
+    stop.store(true, Ordering::Relaxed);
+    watcher.join().unwrap();
+    assert!(
+        matches!(first, Err(Error::Interrupted(_))),
+        "the run was not stopped"
+    );
+    assert!(
+        !broken.join("pods.csv").exists(),
+        "no report before the end"
+    );
+    assert!(is_sheller_run(&broken));
+
+    let (_, report) = resume_sheller(&broken, ProgressMode::Lines, None).unwrap();
+    assert_eq!(report.fed, 4);
+    for f in ["pods.csv", "parts_summary.csv", "series.csv"] {
+        let a = std::fs::read(whole.join(f)).unwrap();
+        let b = std::fs::read(broken.join(f)).unwrap();
+        assert!(a == b, "{f} differs after the resume");
+    }
+    assert!(broken.join("section_015ms.png").exists());
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&broken);
 }

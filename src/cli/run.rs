@@ -5,6 +5,7 @@ use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use arachis::run::{RunSummary, Runner};
 use arachis::scenario::Scenario;
+use arachis::sheller::run::{is_sheller_run, resume_sheller, summary_text};
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -116,6 +117,15 @@ pub fn run(a: RunArgs) -> Result<(), Error> {
 
 /// Runs `arachis resume`.
 pub fn resume(a: ResumeArgs) -> Result<(), Error> {
+    if is_sheller_run(&a.out) {
+        eprintln!("resuming the sheller run in {}", a.out.display());
+        let (prep, report) = resume_sheller(&a.out, mode(a.quiet), Some(stop_flag()?))?;
+        print!("{}", summary_text(&prep, &report));
+        for f in &report.files {
+            println!("wrote {}", f.display());
+        }
+        return Ok(());
+    }
     let mut runner = Runner::resume(&a.out)?;
     eprintln!(
         "resuming at step {} (t = {:.6e} s)",

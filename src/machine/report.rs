@@ -95,6 +95,12 @@ pub fn summary_lines(machine: &Machine) -> Vec<String> {
         .meters()
         .into_iter()
         .map(|(name, m)| {
+            if m.window.steps == 0 {
+                return format!(
+                    "part {name}: no step of the run fell in its averaging window \
+                     (see `window` in the machine file)"
+                );
+            }
             let mean = m.window.mean();
             let rms = m.window.rms();
             format!(

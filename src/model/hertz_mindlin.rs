@@ -94,7 +94,7 @@ pub fn hertz_mindlin(
     if ft_len2 > limit * limit {
         ft *= limit / ft_len2.sqrt();
         *shear = if st > 0.0 {
-            -(ft - ft_damping) / st
+            (ft - ft_damping) * (-1.0 / st)
         } else {
             Vec3::zeros()
         };

@@ -15,6 +15,7 @@ use crate::run::{RunSummary, Runner};
 use crate::scenario::Scenario;
 use crate::solver::Simulation;
 use crate::Vec3;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -158,6 +159,24 @@ pub fn write_section(c: &ShellerConfig, sim: &Simulation, path: &Path) -> Result
     Ok(())
 }
 
+/// What `arachis resume` needs to finish a sheller run: the file and overrides it was started
+/// with (written as `sheller_run.ron` in the output directory).
+#[derive(Serialize, Deserialize)]
+struct ShellerInvocation {
+    /// The sheller file, absolute.
+    config: PathBuf,
+    /// The `--set` overrides, as `path=value`.
+    set: Vec<String>,
+}
+
+/// The file in an output directory that marks a sheller run.
+const INVOCATION: &str = "sheller_run.ron";
+
+/// Whether `out` holds a sheller run (so that `arachis resume` finishes it as one).
+pub fn is_sheller_run(out: &Path) -> bool {
+    out.join(INVOCATION).is_file()
+}
+
 /// Loads, prepares and runs a sheller file; outputs in `out`.
 pub fn run_sheller(
     path: &Path,
@@ -168,6 +187,16 @@ pub fn run_sheller(
 ) -> Result<(PreparedSheller, ShellerReport)> {
     let (c, doc) = ShellerConfig::load(path, overrides)?;
     let prep = c.prepare(&doc, overrides, out)?;
+    let invocation = ShellerInvocation {
+        config: path.canonicalize().unwrap_or_else(|_| path.to_path_buf()),
+        set: overrides
+            .iter()
+            .map(|o| format!("{}={}", o.path, o.value))
+            .collect(),
+    };
+    let ipath = out.join(INVOCATION);
+    let text = ron::ser::to_string_pretty(&invocation, Default::default()).expect("serialisable");
+    std::fs::write(&ipath, text).map_err(|e| Error::io(&ipath, e))?;
     let mov: Vec<Override> = prep
         .machine_overrides
         .iter()
@@ -181,20 +210,67 @@ pub fn run_sheller(
     let mut runner = Runner::new(ready, out)?;
     runner.state.label = "sheller".into();
     runner.state.feeder = Some(prep.factory.clone());
+    let report = drive(&prep, runner, out, mode, stop)?;
+    Ok((prep, report))
+}
+
+/// Continues a stopped sheller run in `out` from its latest checkpoint and writes the
+/// end-of-run report (the sheller file is prepared again from `sheller_run.ron`, which gives
+/// the same pods and machine; the simulation state comes from the checkpoint).
+pub fn resume_sheller(
+    out: &Path,
+    mode: ProgressMode,
+    stop: Option<Arc<AtomicBool>>,
+) -> Result<(PreparedSheller, ShellerReport)> {
+    let ipath = out.join(INVOCATION);
+    let text = std::fs::read_to_string(&ipath).map_err(|e| Error::io(&ipath, e))?;
+    let inv: ShellerInvocation = ron::from_str(&text).map_err(|e| {
+        Error::Input(crate::error::InputError::file(
+            &ipath,
+            format!("not a sheller invocation: {e}"),
+        ))
+    })?;
+    let overrides = inv
+        .set
+        .iter()
+        .map(|s| {
+            Override::parse(s).map_err(|m| Error::Input(crate::error::InputError::file(&ipath, m)))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let (c, doc) = ShellerConfig::load(&inv.config, &overrides)?;
+    let prep = c.prepare(&doc, &overrides, out)?;
+    let runner = Runner::resume(out)?;
+    let report = drive(&prep, runner, out, mode, stop)?;
+    Ok((prep, report))
+}
+
+/// Runs (or continues) `runner` to the end with the section views at their times, then writes
+/// the report.
+fn drive(
+    prep: &PreparedSheller,
+    mut runner: Runner,
+    out: &Path,
+    mode: ProgressMode,
+    stop: Option<Arc<AtomicBool>>,
+) -> Result<ShellerReport> {
     if let Some(f) = stop {
         runner.stop_on(f);
     }
     let config = prep.config.clone();
     let mut times = config.output.section_times.clone();
     times.sort_by(|a, b| a.total_cmp(b));
-    let mut next = 0usize;
-    let mut files = Vec::new();
+    let section = |t: f64| out.join(format!("section_{:03}ms.png", (t * 1e3).round() as i64));
+    // Sections already drawn before a resume are kept, not drawn again from a later state.
+    let (t0, dt0) = (runner.sim().time, runner.sim().dt);
+    let mut next = times.iter().filter(|&&t| t0 + 0.5 * dt0 > t).count();
+    let mut files: Vec<PathBuf> = times[..next]
+        .iter()
+        .map(|&t| section(t))
+        .filter(|p| p.is_file())
+        .collect();
     let mut hook = |sim: &Simulation| -> Result<()> {
         while next < times.len() && sim.time + 0.5 * sim.dt >= times[next] {
-            let png = out.join(format!(
-                "section_{:03}ms.png",
-                (times[next] * 1e3).round() as i64
-            ));
+            let png = section(times[next]);
             write_section(&config, sim, &png)?;
             files.push(png);
             next += 1;
@@ -202,8 +278,7 @@ pub fn run_sheller(
         Ok(())
     };
     let run = runner.run_with(mode, &mut hook)?;
-    let report = finish(&prep, &runner, run, out, files)?;
-    Ok((prep, report))
+    finish(prep, &runner, run, out, files)
 }
 
 /// Outcomes, tables and plots after the run.

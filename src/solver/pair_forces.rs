@@ -35,8 +35,39 @@ pub struct PairTotals {
     pub contacts: usize,
     /// Elastic energy of the pairs' normal overlaps, J (energy tracking only).
     pub elastic: f64,
-    /// Largest overlap as a fraction of the smaller radius (a max, exact in any order).
-    pub worst: f64,
+    /// The overlap that is the largest fraction of its pair's smaller radius.
+    pub worst: DeepestOverlap,
+}
+
+/// An overlap and the smaller radius of its pair, m: compared as the ratio depth / radius
+/// without dividing (a division per contact is dear in the hot loop).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DeepestOverlap {
+    /// Overlap, m.
+    pub depth: f64,
+    /// Smaller radius of the pair, m (0: no contact seen).
+    pub radius: f64,
+}
+
+impl DeepestOverlap {
+    /// depth / radius (0 when no contact was seen).
+    pub fn ratio(&self) -> f64 {
+        if self.radius > 0.0 {
+            self.depth / self.radius
+        } else {
+            0.0
+        }
+    }
+
+    /// The deeper of two, relative to their radii.
+    #[inline]
+    fn deeper(self, o: DeepestOverlap) -> DeepestOverlap {
+        if self.radius == 0.0 || o.depth * self.radius > self.depth * o.radius {
+            o
+        } else {
+            self
+        }
+    }
 }
 
 impl std::ops::Add for PairTotals {
@@ -45,7 +76,7 @@ impl std::ops::Add for PairTotals {
         PairTotals {
             contacts: self.contacts + o.contacts,
             elastic: self.elastic + o.elastic,
-            worst: self.worst.max(o.worst),
+            worst: self.worst.deeper(o.worst),
         }
     }
 }
@@ -72,7 +103,7 @@ pub fn add_pair_loads(
         torque: &mut [],
     };
     let t = scatter::<false>(pairs, p, table, dt, &mut none);
-    (t.contacts, t.worst)
+    (t.contacts, t.worst.ratio())
 }
 
 /// [`add_pair_loads`], also adding each contact's non-conservative force and torque to `nc`
@@ -86,7 +117,7 @@ pub fn add_pair_loads_tracked(
     nc: &mut NonConservative,
 ) -> (PairTotals, f64) {
     let t = scatter::<true>(pairs, p, table, dt, nc);
-    (t, t.worst)
+    (t, t.worst.ratio())
 }
 
 fn scatter<const TRACK: bool>(
@@ -122,7 +153,7 @@ fn scatter<const TRACK: bool>(
             let mut no_roll = Vec3::zeros();
             let r = if has_roll { roll.get(k) } else { &mut no_roll };
             match pair_load::<TRACK>(&kin, table, i, j, shear.get(k), r, dt) {
-                Some((f, ti, tj, ratio, track)) => {
+                Some((f, ti, tj, worst, track)) => {
                     *force.get(i) += f;
                     *force.get(j) -= f;
                     *torque.get(i) += ti;
@@ -136,7 +167,7 @@ fn scatter<const TRACK: bool>(
                     PairTotals {
                         contacts: 1,
                         elastic: track.elastic,
-                        worst: ratio,
+                        worst,
                     }
                 }
                 None => PairTotals::default(),
@@ -155,7 +186,7 @@ struct Tracked {
     elastic: f64,
 }
 
-/// Contact of pair (i, j): force on i, torque on i, torque on j, overlap / min radius and
+/// Contact of pair (i, j): force on i, torque on i, torque on j, overlap and min radius and
 /// (with `TRACK`) its non-conservative loads. Resets the history and returns `None` when the
 /// spheres do not touch.
 #[inline]
@@ -167,7 +198,7 @@ fn pair_load<const TRACK: bool>(
     shear: &mut Vec3,
     roll: &mut Vec3,
     dt: f64,
-) -> Option<(Vec3, Vec3, Vec3, f64, Tracked)> {
+) -> Option<(Vec3, Vec3, Vec3, DeepestOverlap, Tracked)> {
     let d = p.position[i] - p.position[j];
     let (ri, rj) = (p.radius[i], p.radius[j]);
     let r_sum = ri + rj;
@@ -179,7 +210,7 @@ fn pair_load<const TRACK: bool>(
     }
     let coeffs = table.pair(p.material[i] as usize, p.material[j] as usize);
     let dist = dist2.sqrt();
-    let n = d / dist;
+    let n = d * (1.0 / dist);
     let overlap = r_sum - dist;
     let arm_i = ri - 0.5 * overlap;
     let arm_j = rj - 0.5 * overlap;
@@ -236,5 +267,9 @@ fn pair_load<const TRACK: bool>(
         ti += tri;
         tj += trj;
     }
-    Some((cf.force, ti, tj, overlap / ri.min(rj), track))
+    let worst = DeepestOverlap {
+        depth: overlap,
+        radius: ri.min(rj),
+    };
+    Some((cf.force, ti, tj, worst, track))
 }
