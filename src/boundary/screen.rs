@@ -4,6 +4,7 @@
 //! them the pass is then a handful of dot products instead of a walk over the bodies.
 
 use super::{Body, Surface};
+use crate::geometry::mesh_contact::sphere_outside_box;
 use crate::Vec3;
 
 /// The flattened surfaces of one step's bodies.
@@ -39,6 +40,6 @@ impl Screen {
             || self
                 .boxes
                 .iter()
-                .any(|(lo, hi)| (0..3).all(|k| x[k] + r >= lo[k] && x[k] - r <= hi[k]))
+                .any(|(lo, hi)| !sphere_outside_box(lo, hi, x, r))
     }
 }

@@ -149,10 +149,7 @@ fn fingerprint(parts: &[&str]) -> String {
 
 /// The fingerprint of a point: the experiment's text and its overrides (also the sweep's).
 pub(crate) fn point_signature(experiment_text: &str, ov: &[Override]) -> String {
-    let texts: Vec<String> = ov
-        .iter()
-        .map(|o| format!("{}={}", o.path, o.value))
-        .collect();
+    let texts: Vec<String> = ov.iter().map(|o| o.to_string()).collect();
     let mut parts: Vec<&str> = vec![experiment_text];
     parts.extend(texts.iter().map(|s| s.as_str()));
     fingerprint(&parts)

@@ -451,7 +451,7 @@ impl MeshSurface {
     /// region of the mesh it touches.
     #[inline]
     pub fn for_each_contact(&self, x: &Vec3, r: f64, mut f: impl FnMut(MeshContact)) {
-        if (0..3).any(|k| x[k] + r < self.world_min[k] || x[k] - r > self.world_max[k]) {
+        if sphere_outside_box(&self.world_min, &self.world_max, x, r) {
             return;
         }
         let xl = self.rotation.tr_mul(&(x - self.translation));
@@ -637,4 +637,11 @@ impl MeshSurface {
         );
         &self.edge_faces[a..b]
     }
+}
+
+/// Whether a sphere at `x` of radius `r` lies wholly outside the axis-aligned box `lo`–`hi`
+/// along some axis (m): then it touches nothing inside the box.
+#[inline]
+pub fn sphere_outside_box(lo: &Vec3, hi: &Vec3, x: &Vec3, r: f64) -> bool {
+    (0..3).any(|k| x[k] + r < lo[k] || x[k] - r > hi[k])
 }

@@ -15,6 +15,13 @@ pub struct Override {
     pub value: String,
 }
 
+/// `path=value`, the form [`Override::parse`] reads.
+impl std::fmt::Display for Override {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}={}", self.path, self.value)
+    }
+}
+
 impl Override {
     /// Parses `path=value`.
     pub fn parse(s: &str) -> Result<Self, String> {
@@ -110,7 +117,7 @@ pub fn load<T: DeserializeOwned>(
     }
     let mut text = text;
     for o in &mine {
-        let label = PathBuf::from(format!("--set {}={}", o.path, o.value));
+        let label = PathBuf::from(format!("--set {o}"));
         text = splice(&text, &o.path, &o.value).map_err(|m| InputError::file(&label, m))?;
         // Parse after each override so a bad one is named.
         parse::<T>(&text, path).map_err(|e| InputError {

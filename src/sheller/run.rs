@@ -189,10 +189,7 @@ pub fn run_sheller(
     let prep = c.prepare(&doc, overrides, out)?;
     let invocation = ShellerInvocation {
         config: path.canonicalize().unwrap_or_else(|_| path.to_path_buf()),
-        set: overrides
-            .iter()
-            .map(|o| format!("{}={}", o.path, o.value))
-            .collect(),
+        set: overrides.iter().map(|o| o.to_string()).collect(),
     };
     let ipath = out.join(INVOCATION);
     let text = ron::ser::to_string_pretty(&invocation, Default::default()).expect("serialisable");

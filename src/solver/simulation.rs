@@ -375,8 +375,9 @@ impl Simulation {
         );
         self.body_loads = loads;
         if step {
+            // `update_neighbors` also rebuilds when there was no anchor to measure from.
             let half = 0.5 * self.skin;
-            self.update_neighbors(!anchored || moved2 > half * half);
+            self.update_neighbors(moved2 > half * half);
         }
         let (force, torque) = (&mut self.particles.force, &mut self.particles.torque);
         for l in &self.loads {
@@ -424,7 +425,8 @@ impl Simulation {
 
 /// Adds gravity and damping to each particle's force and torque, then kicks the velocities
 /// by `body.half_step`.
-/// Returns the largest squared speed, or NaN when some velocity or position is not finite.
+/// Returns the largest squared speed, or NaN when some velocity or angular velocity is not
+/// finite.
 fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) -> f64 {
     let (mass, inertia, fixity) = (&p.mass, &p.inertia, &p.fixity);
     let (g, c, h) = (body.gravity, body.damping, body.half_step);
