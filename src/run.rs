@@ -250,6 +250,7 @@ impl Runner {
     }
 
     fn record(&mut self) -> Result<()> {
+        self.state.sim.complete_kick();
         let s = &self.state.sim;
         let mut row = vec![
             s.time,
@@ -273,6 +274,7 @@ impl Runner {
     }
 
     fn snapshot(&mut self) -> Result<()> {
+        self.state.sim.complete_kick();
         let k = self.state.snapshots.len();
         let name = format!("particles_{k:06}.vtu");
         particle_snapshot(&self.state.sim).write(&self.out.join(&name))?;
@@ -289,6 +291,7 @@ impl Runner {
 
     /// Writes a checkpoint now.
     pub fn checkpoint(&mut self) -> Result<PathBuf> {
+        self.state.sim.complete_kick();
         self.series.flush()?;
         if let Some(w) = &mut self.parts {
             w.flush()?;
@@ -318,10 +321,14 @@ impl Runner {
     }
 
     /// Runs like [`Runner::run`], calling `after_step` after every step (extra outputs).
+    ///
+    /// Steps between outputs leave their closing half kick to the next step
+    /// ([`Simulation::step_deferred`]); `after_step` sees the positions and loads of the step,
+    /// and must call [`Simulation::complete_kick`] before it reads velocities.
     pub fn run_with(
         &mut self,
         mode: ProgressMode,
-        after_step: &mut dyn FnMut(&Simulation) -> Result<()>,
+        after_step: &mut dyn FnMut(&mut Simulation) -> Result<()>,
     ) -> Result<RunSummary> {
         let mut progress = Progress::new(
             mode,
@@ -341,8 +348,15 @@ impl Runner {
             if let Some(f) = &mut self.state.feeder {
                 f.feed(&mut self.state.sim);
             }
-            self.state.sim.step();
-            if let Some(trip) = guards::check(&self.state.sim, &self.state.guards) {
+            self.state.sim.step_deferred();
+            let mut trip = guards::check(&self.state.sim, &self.state.guards);
+            if trip.is_some() && self.state.sim.kick_pending() {
+                // With the kick deferred, the health is that of the step before: judge the
+                // step's own end.
+                self.state.sim.complete_kick();
+                trip = guards::check(&self.state.sim, &self.state.guards);
+            }
+            if let Some(trip) = trip {
                 self.series.flush()?;
                 let report = guards::write_diagnostic(
                     &self.state.sim,
@@ -359,9 +373,10 @@ impl Runner {
                     report.display()
                 )));
             }
-            after_step(&self.state.sim)?;
+            after_step(&mut self.state.sim)?;
             let k = self.state.sim.steps;
             let last = k == self.state.total_steps;
+
             if k.is_multiple_of(self.state.series_every) || last {
                 self.record()?;
             }

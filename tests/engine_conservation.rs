@@ -90,3 +90,32 @@ fn two_thousand_spheres_give_the_same_bits_on_one_and_two_threads() {
     assert_eq!(one, two, "1 vs 2 threads differ");
     assert_eq!(two, again, "two runs on 2 threads differ");
 }
+
+/// Positions, velocities and angular velocities of the bed after 1 500 steps, taken one full
+/// step at a time or with each closing kick deferred to the next step, with background damping
+/// on (the deferred kick must add it from the same half-step velocity).
+fn bed_bits(deferred: bool) -> Vec<u64> {
+    let (_dir, mut prep) = prepare_scenario(BED);
+    let s = &mut prep.sim;
+    s.damping = 20.0;
+    if deferred {
+        s.run_steps(1500);
+    } else {
+        for _ in 0..1500 {
+            s.step();
+        }
+    }
+    assert!(!s.kick_pending());
+    let p = &s.particles;
+    p.position
+        .iter()
+        .chain(&p.velocity)
+        .chain(&p.omega)
+        .flat_map(|v| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
+        .collect()
+}
+
+#[test]
+fn deferred_closing_kicks_give_the_same_bits_as_full_steps() {
+    assert_eq!(bed_bits(true), bed_bits(false));
+}

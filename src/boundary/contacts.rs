@@ -11,6 +11,7 @@ use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::particles::Particles;
+use crate::solver::kick::{faster, BodyForces, MassProperties};
 use crate::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -83,6 +84,9 @@ pub struct BoundaryPass<'a> {
 /// The first half of a velocity-Verlet step: v += F/m · h, ω += T/I · h, x += v Δt.
 #[derive(Clone, Copy)]
 pub struct Drift<'a> {
+    /// The last step's closing half kick, when it was deferred to this pass (the forces then
+    /// hold the contact loads only).
+    pub close: Option<BodyForces>,
     /// Half step h, s.
     pub half_step: f64,
     /// Positions at the last neighbour rebuild, to measure how far each particle has moved
@@ -129,14 +133,16 @@ impl BoundaryContacts {
     /// each particle's boundary force and torque into `p.force` and `p.torque` (overwriting
     /// them); with `pass.track_energy`, also adds each contact's non-conservative force and
     /// torque to `nc_force` and `nc_torque` (one per particle). Returns the reaction on each
-    /// body and the largest squared displacement from the drift's anchor, m² (0 without one).
+    /// body, the largest squared displacement from the drift's anchor, m² (0 without one), and
+    /// the largest squared speed after a deferred closing kick, m²/s² (NaN when a velocity is
+    /// not finite; 0 without one).
     pub fn evaluate(
         &mut self,
         pass: &BoundaryPass,
         p: &mut Particles,
         nc_force: &mut [Vec3],
         nc_torque: &mut [Vec3],
-    ) -> (Vec<BodyLoad>, f64) {
+    ) -> (Vec<BodyLoad>, f64, f64) {
         let n = p.len();
         let track = pass.track_energy && nc_force.len() == n;
         let nc_force = crate::neighbors::strips::SharedMut::new(nc_force);
@@ -149,7 +155,7 @@ impl BoundaryContacts {
         let screen = Screen::new(pass.bodies);
         let (radius, mass, inertia, material, fixity) =
             (&p.radius, &p.mass, &p.inertia, &p.material, &p.fixity);
-        let moved = next
+        let (moved, speed2) = next
             .par_iter_mut()
             .zip(p.force.par_chunks_mut(CHUNK))
             .zip(p.torque.par_chunks_mut(CHUNK))
@@ -166,10 +172,19 @@ impl BoundaryContacts {
                 let empty = ChunkContacts::default();
                 let old = old.get(c).unwrap_or(&empty);
                 let mut moved = 0.0f64;
+                let mut speed2 = 0.0f64;
                 for (k, (f, t)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
                     let i = c * CHUNK + k;
                     let (x, v, w) = (&mut xc[k], &mut vc[k], &mut wc[k]);
                     if let Some(d) = &pass.drift {
+                        if let Some(close) = &d.close {
+                            let body = MassProperties {
+                                mass: mass[i],
+                                inertia: inertia[i],
+                                fixity: fixity[i],
+                            };
+                            speed2 = faster(speed2, close.close(&body, f, t, v, w));
+                        }
                         let h = d.half_step;
                         if !fixity[i].translation {
                             *v += *f * (h / mass[i]);
@@ -227,9 +242,12 @@ impl BoundaryContacts {
                     }
                     new.offsets.push(new.list.len() as u32);
                 }
-                moved
+                (moved, speed2)
             })
-            .reduce(|| 0.0, f64::max);
+            .reduce(
+                || (0.0, 0.0),
+                |(m1, s1), (m2, s2)| (m1.max(m2), faster(s1, s2)),
+            );
         let mut loads = vec![BodyLoad::default(); nb];
         for chunk in &next {
             for (l, cl) in loads.iter_mut().zip(&chunk.loads) {
@@ -237,7 +255,7 @@ impl BoundaryContacts {
             }
         }
         self.spare = std::mem::replace(&mut self.chunks, next);
-        (loads, moved)
+        (loads, moved, speed2)
     }
 }
 

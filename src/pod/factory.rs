@@ -128,6 +128,8 @@ impl PodFactory {
             return 0;
         }
         self.next_time += self.spec.interval;
+        // New pods join a state whose velocities are at the end of the step.
+        sim.complete_kick();
         let mut placed = 0;
         while placed < self.spec.per_insertion && !self.done() {
             if !self.place_one(sim) {

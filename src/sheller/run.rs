@@ -265,8 +265,9 @@ fn drive(
         .map(|&t| section(t))
         .filter(|p| p.is_file())
         .collect();
-    let mut hook = |sim: &Simulation| -> Result<()> {
+    let mut hook = |sim: &mut Simulation| -> Result<()> {
         while next < times.len() && sim.time + 0.5 * sim.dt >= times[next] {
+            sim.complete_kick();
             let png = section(times[next]);
             write_section(&config, sim, &png)?;
             files.push(png);

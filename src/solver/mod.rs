@@ -2,6 +2,7 @@
 //! loads → half kick (velocity Verlet, symplectic), deterministic whatever the thread count.
 
 pub mod energy;
+pub mod kick;
 pub mod pair_forces;
 pub mod simulation;
 pub mod timestep;

@@ -1,6 +1,7 @@
 //! The simulation state and its time step.
 
 use super::energy::EnergyMeter;
+use super::kick::{faster, BodyForces, MassProperties};
 use super::pair_forces::{add_pair_loads, add_pair_loads_tracked, NonConservative};
 use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
 use crate::boundary::contacts::{BoundaryPass, Drift};
@@ -79,6 +80,11 @@ pub struct Simulation {
     pub track_energy: bool,
     #[serde(default)]
     energy: EnergyMeter,
+    /// The last step's closing half kick is still to be applied (see
+    /// [`Simulation::step_deferred`]): velocities are at the half step and the forces hold
+    /// the contact loads only.
+    #[serde(default)]
+    kick_pending: bool,
     pairs: PairList,
     boundary: BoundaryContacts,
     body_loads: Vec<BodyLoad>,
@@ -128,6 +134,7 @@ impl Simulation {
             machine: None,
             track_energy: false,
             energy: EnergyMeter::default(),
+            kick_pending: false,
             pairs: PairList::default(),
             boundary: BoundaryContacts::default(),
             body_loads: vec![BodyLoad::default(); nb],
@@ -140,6 +147,42 @@ impl Simulation {
 
     /// Advances one step of `dt`.
     pub fn step(&mut self) {
+        self.advance(false);
+    }
+
+    /// Advances one step of `dt` but leaves its closing half kick to the next step (or to
+    /// [`Simulation::complete_kick`]), which then applies it in the same walk over the particles
+    /// as its own opening kick: one pass over the particle store fewer per step, bit for bit
+    /// the same trajectory. Until then the velocities are at the half step, and
+    /// [`Simulation::health`] reports the speeds at the end of the step before. Call
+    /// [`Simulation::complete_kick`] before reading velocities or editing particles.
+    pub fn step_deferred(&mut self) {
+        self.advance(!self.track_energy);
+    }
+
+    /// Applies a closing half kick left by [`Simulation::step_deferred`] (nothing otherwise).
+    pub fn complete_kick(&mut self) {
+        if self.kick_pending {
+            self.kick_pending = false;
+            let body = self.body_forces(true);
+            self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
+        }
+    }
+
+    /// Whether a closing half kick is pending (velocities at the half step).
+    pub fn kick_pending(&self) -> bool {
+        self.kick_pending
+    }
+
+    fn body_forces(&self, kick: bool) -> BodyForces {
+        BodyForces {
+            gravity: self.gravity,
+            damping: self.damping,
+            half_step: if kick { 0.5 * self.dt } else { 0.0 },
+        }
+    }
+
+    fn advance(&mut self, defer: bool) {
         if self
             .pending_bonds
             .as_ref()
@@ -149,8 +192,9 @@ impl Simulation {
             self.create_bonds(&how, seed);
         }
         if !self.forces_valid {
+            self.complete_kick();
             self.update_neighbors(true);
-            self.compute_forces(false);
+            self.compute_forces(false, false);
         }
         for b in &mut self.bodies {
             b.advance(self.dt);
@@ -163,7 +207,7 @@ impl Simulation {
         self.time += self.dt;
         self.steps += 1;
         // The particles' first half kick and drift happen in the boundary pass.
-        self.compute_forces(true);
+        self.compute_forces(true, defer);
     }
 
     /// Bonds the clustered particles now (see [`crate::bonds::create_bonds`]); returns how
@@ -176,18 +220,21 @@ impl Simulation {
         n
     }
 
-    /// Advances `n` steps.
+    /// Advances `n` steps (each closing kick joined to the next step's opening one, the last
+    /// one completed).
     pub fn run_steps(&mut self, n: u64) {
         for _ in 0..n {
-            self.step();
+            self.step_deferred();
         }
+        self.complete_kick();
     }
 
     /// Evaluates the forces at the current state without moving (so that the first records
     /// of a run show its initial contacts and loads).
     pub fn step_forces_only(&mut self) {
+        self.complete_kick();
         self.update_neighbors(true);
-        self.compute_forces(false);
+        self.compute_forces(false, false);
     }
 
     /// Rebuilds the parallel schedules, which checkpoints do not store (they follow from the
@@ -197,8 +244,10 @@ impl Simulation {
         self.bonds.schedule(&self.pairs.labels);
     }
 
-    /// Marks the forces stale (after positions or velocities were edited from outside).
+    /// Marks the forces stale (after positions or velocities were edited from outside; a
+    /// deferred kick must have been completed before the edit).
     pub fn invalidate(&mut self) {
+        debug_assert!(!self.kick_pending, "particles edited with a kick pending");
         self.forces_valid = false;
     }
 
@@ -346,9 +395,10 @@ impl Simulation {
     }
 
     /// Evaluates every load. With `step`, this is a whole velocity-Verlet step: each
-    /// particle is first kicked by half a step and drifted (in the boundary pass), the
-    /// neighbours are updated, and the step closes with the second half kick.
-    fn compute_forces(&mut self, step: bool) {
+    /// particle is first kicked by half a step and drifted (in the boundary pass, which first
+    /// applies a pending closing kick), the neighbours are updated, and the step closes with
+    /// the second half kick, unless `defer` leaves it to the next step.
+    fn compute_forces(&mut self, step: bool, defer: bool) {
         let n = self.particles.len();
         self.particles.force.resize(n, Vec3::zeros());
         self.particles.torque.resize(n, Vec3::zeros());
@@ -360,6 +410,7 @@ impl Simulation {
             dt: self.dt,
             track_energy: self.track_energy,
             drift: step.then_some(Drift {
+                close: self.kick_pending.then(|| self.body_forces(true)),
                 half_step: 0.5 * self.dt,
                 anchor: anchored.then_some(anchor.as_slice()),
             }),
@@ -367,13 +418,17 @@ impl Simulation {
         if self.track_energy {
             self.energy.start(n);
         }
-        let (loads, moved2) = self.boundary.evaluate(
+        let (loads, moved2, speed2) = self.boundary.evaluate(
             &pass,
             &mut self.particles,
             &mut self.energy.nc_force,
             &mut self.energy.nc_torque,
         );
         self.body_loads = loads;
+        if self.kick_pending {
+            self.kick_pending = false;
+            self.health.max_speed2 = speed2;
+        }
         if step {
             // `update_neighbors` also rebuilds when there was no anchor to measure from.
             let half = 0.5 * self.skin;
@@ -408,12 +463,12 @@ impl Simulation {
             self.bonds.schedule(&self.pairs.labels);
         }
         add_bond_loads(&mut self.bonds, &mut self.particles, self.dt, self.time);
-        let body = BodyForces {
-            gravity: self.gravity,
-            damping: self.damping,
-            half_step: if step { 0.5 * self.dt } else { 0.0 },
-        };
-        self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
+        if defer {
+            self.kick_pending = true;
+        } else {
+            let body = self.body_forces(step);
+            self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
+        }
         if self.track_energy {
             let loads = &self.body_loads;
             self.energy
@@ -424,12 +479,10 @@ impl Simulation {
 }
 
 /// Adds gravity and damping to each particle's force and torque, then kicks the velocities
-/// by `body.half_step`.
-/// Returns the largest squared speed, or NaN when some velocity or angular velocity is not
-/// finite.
+/// by `body.half_step`. Returns the largest squared speed, or NaN when some velocity or
+/// angular velocity is not finite.
 fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) -> f64 {
     let (mass, inertia, fixity) = (&p.mass, &p.inertia, &p.fixity);
-    let (g, c, h) = (body.gravity, body.damping, body.half_step);
     p.force
         .par_iter_mut()
         .zip(p.torque.par_iter_mut())
@@ -438,46 +491,12 @@ fn finish_forces_and_kick(p: &mut Particles, body: &BodyForces) -> f64 {
         .enumerate()
         .with_min_len(2048)
         .map(|(i, (((f, t), v), w))| {
-            let m = mass[i];
-            *f += g * m;
-            if c != 0.0 {
-                *f -= *v * (c * m);
-                *t -= *w * (c * inertia[i]);
-            }
-            if h != 0.0 {
-                if !fixity[i].translation {
-                    *v += *f * (h / m);
-                }
-                if !fixity[i].rotation {
-                    *w += *t * (h / inertia[i]);
-                }
-            }
-            // NaN and infinities propagate through the sum (finite values near f64::MAX,
-            // which could overflow it, are far beyond any guard anyway). Positions need no
-            // test: a finite velocity keeps a finite position finite.
-            let finite = (v.sum() + w.sum()).is_finite();
-            if finite {
-                v.norm_squared()
-            } else {
-                f64::NAN
-            }
+            let b = MassProperties {
+                mass: mass[i],
+                inertia: inertia[i],
+                fixity: fixity[i],
+            };
+            body.close(&b, f, t, v, w)
         })
-        .reduce(
-            || 0.0,
-            |a, b| {
-                if a.is_nan() || b.is_nan() {
-                    f64::NAN
-                } else {
-                    a.max(b)
-                }
-            },
-        )
-}
-
-/// Loads that act on every particle's body: gravity and background damping.
-struct BodyForces {
-    gravity: Vec3,
-    damping: f64,
-    /// Half step of the closing kick, s (0: no kick).
-    half_step: f64,
+        .reduce(|| 0.0, faster)
 }

@@ -1,0 +1,78 @@
+//! The closing half kick of a velocity-Verlet step, for one particle: the loads that act on
+//! every body (gravity, background damping) join the contact loads, and the velocities
+//! advance by half a step. Shared by the kick pass and by the next step's boundary pass, which
+//! applies a deferred closing kick just before its own opening kick (one walk over the
+//! particles instead of two; the arithmetic, and so every bit, is the same).
+
+use crate::particles::Fixity;
+use crate::Vec3;
+
+/// Loads that act on every particle's body: gravity and background damping.
+#[derive(Clone, Copy, Debug)]
+pub struct BodyForces {
+    /// Gravity, m/s².
+    pub gravity: Vec3,
+    /// Background damping, 1/s.
+    pub damping: f64,
+    /// Half step of the closing kick, s (0: no kick).
+    pub half_step: f64,
+}
+
+/// One particle's mass properties and constraints.
+#[derive(Clone, Copy, Debug)]
+pub struct MassProperties {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Moment of inertia, kg·m².
+    pub inertia: f64,
+    /// Prescribed motion.
+    pub fixity: Fixity,
+}
+
+impl BodyForces {
+    /// Adds gravity and damping to the force `f` and torque `t` (N, N·m) and kicks the velocity
+    /// `v` and angular velocity `w` by the half step. Returns |v|², or NaN when a velocity is
+    /// not finite.
+    #[inline]
+    pub fn close(
+        &self,
+        b: &MassProperties,
+        f: &mut Vec3,
+        t: &mut Vec3,
+        v: &mut Vec3,
+        w: &mut Vec3,
+    ) -> f64 {
+        let (m, c, h) = (b.mass, self.damping, self.half_step);
+        *f += self.gravity * m;
+        if c != 0.0 {
+            *f -= *v * (c * m);
+            *t -= *w * (c * b.inertia);
+        }
+        if h != 0.0 {
+            if !b.fixity.translation {
+                *v += *f * (h / m);
+            }
+            if !b.fixity.rotation {
+                *w += *t * (h / b.inertia);
+            }
+        }
+        // NaN and infinities propagate through the sum (finite values near f64::MAX, which
+        // could overflow it, are far beyond any guard anyway). Positions need no test: a
+        // finite velocity keeps a finite position finite.
+        if (v.sum() + w.sum()).is_finite() {
+            v.norm_squared()
+        } else {
+            f64::NAN
+        }
+    }
+}
+
+/// The larger of two squared speeds, NaN if either is NaN.
+#[inline]
+pub fn faster(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
