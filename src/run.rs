@@ -376,7 +376,6 @@ impl Runner {
             after_step(&mut self.state.sim)?;
             let k = self.state.sim.steps;
             let last = k == self.state.total_steps;
-
             if k.is_multiple_of(self.state.series_every) || last {
                 self.record()?;
             }

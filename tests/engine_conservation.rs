@@ -73,13 +73,18 @@ fn run_bed(threads: usize) -> Vec<u64> {
             prep.sim.pair_contacts() > 500,
             "the bed should be in contact"
         );
-        p.position
-            .iter()
-            .chain(&p.velocity)
-            .chain(&p.omega)
-            .flat_map(|v| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
-            .collect()
+        state_bits(p)
     })
+}
+
+/// The bits of every position, velocity and angular velocity.
+fn state_bits(p: &arachis::particles::Particles) -> Vec<u64> {
+    p.position
+        .iter()
+        .chain(&p.velocity)
+        .chain(&p.omega)
+        .flat_map(|v| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
+        .collect()
 }
 
 #[test]
@@ -106,13 +111,7 @@ fn bed_bits(deferred: bool) -> Vec<u64> {
         }
     }
     assert!(!s.kick_pending());
-    let p = &s.particles;
-    p.position
-        .iter()
-        .chain(&p.velocity)
-        .chain(&p.omega)
-        .flat_map(|v| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
-        .collect()
+    state_bits(&s.particles)
 }
 
 #[test]

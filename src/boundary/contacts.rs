@@ -177,21 +177,15 @@ impl BoundaryContacts {
                     let i = c * CHUNK + k;
                     let (x, v, w) = (&mut xc[k], &mut vc[k], &mut wc[k]);
                     if let Some(d) = &pass.drift {
+                        let body = MassProperties {
+                            mass: mass[i],
+                            inertia: inertia[i],
+                            fixity: fixity[i],
+                        };
                         if let Some(close) = &d.close {
-                            let body = MassProperties {
-                                mass: mass[i],
-                                inertia: inertia[i],
-                                fixity: fixity[i],
-                            };
                             speed2 = faster(speed2, close.close(&body, f, t, v, w));
                         }
-                        let h = d.half_step;
-                        if !fixity[i].translation {
-                            *v += *f * (h / mass[i]);
-                        }
-                        if !fixity[i].rotation {
-                            *w += *t * (h / inertia[i]);
-                        }
+                        body.kick(f, t, v, w, d.half_step);
                         *x += *v * pass.dt;
                         if let Some(a) = d.anchor {
                             moved = moved.max((*x - a[i]).norm_squared());

@@ -29,6 +29,20 @@ pub struct MassProperties {
     pub fixity: Fixity,
 }
 
+impl MassProperties {
+    /// Kicks the velocity `v` and angular velocity `w` by the force `f` and torque `t` over
+    /// `h` seconds, leaving prescribed motions as they are.
+    #[inline]
+    pub fn kick(&self, f: &Vec3, t: &Vec3, v: &mut Vec3, w: &mut Vec3, h: f64) {
+        if !self.fixity.translation {
+            *v += *f * (h / self.mass);
+        }
+        if !self.fixity.rotation {
+            *w += *t * (h / self.inertia);
+        }
+    }
+}
+
 impl BodyForces {
     /// Adds gravity and damping to the force `f` and torque `t` (N, N·m) and kicks the velocity
     /// `v` and angular velocity `w` by the half step. Returns |v|², or NaN when a velocity is
@@ -49,12 +63,7 @@ impl BodyForces {
             *t -= *w * (c * b.inertia);
         }
         if h != 0.0 {
-            if !b.fixity.translation {
-                *v += *f * (h / m);
-            }
-            if !b.fixity.rotation {
-                *w += *t * (h / b.inertia);
-            }
+            b.kick(f, t, v, w, h);
         }
         // NaN and infinities propagate through the sum (finite values near f64::MAX, which
         // could overflow it, are far beyond any guard anyway). Positions need no test: a
