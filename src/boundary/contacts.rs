@@ -6,7 +6,7 @@
 //! nothing once the buffers have grown, and the per-body sums are thread-count independent.
 
 use super::screen::Screen;
-use super::{Body, BodyLoad, SurfaceContact};
+use super::{Body, BodyLoad, ClearanceView, Surface, SurfaceContact};
 use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
@@ -92,6 +92,9 @@ pub struct Drift<'a> {
     /// Positions at the last neighbour rebuild, to measure how far each particle has moved
     /// (`None`: not measured).
     pub anchor: Option<&'a [Vec3]>,
+    /// The particles' gaps to the meshes at the anchor: a particle that cannot have reached
+    /// a mesh since skips the mesh queries (needs `anchor`).
+    pub clearance: Option<ClearanceView<'a>>,
 }
 
 /// One particle as a boundary contact sees it.
@@ -176,6 +179,7 @@ impl BoundaryContacts {
                 for (k, (f, t)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
                     let i = c * CHUNK + k;
                     let (x, v, w) = (&mut xc[k], &mut vc[k], &mut wc[k]);
+                    let mut meshes = true;
                     if let Some(d) = &pass.drift {
                         let body = MassProperties {
                             mass: mass[i],
@@ -188,13 +192,15 @@ impl BoundaryContacts {
                         body.kick(f, t, v, w, d.half_step);
                         *x += *v * pass.dt;
                         if let Some(a) = d.anchor {
-                            moved = moved.max((*x - a[i]).norm_squared());
+                            let moved2 = (*x - a[i]).norm_squared();
+                            moved = moved.max(moved2);
+                            meshes = !d.clearance.is_some_and(|c| c.clear(i, moved2));
                         }
                     }
                     *f = Vec3::zeros();
                     *t = Vec3::zeros();
                     let r = radius[i];
-                    if !screen.may_touch(x, r) {
+                    if !screen.may_touch(x, r, meshes) {
                         new.offsets.push(new.list.len() as u32);
                         continue;
                     }
@@ -210,6 +216,9 @@ impl BoundaryContacts {
                     let history = old.row(k);
                     let mut used = 0u64;
                     for (b, body) in pass.bodies.iter().enumerate() {
+                        if !meshes && matches!(body.surface, Surface::Mesh(_)) {
+                            continue;
+                        }
                         body.surface.for_each_contact(&sphere.x, r, |sc| {
                             let (shear, roll) =
                                 take_history(history, b as u32, &sc.normal, &mut used);

@@ -2,6 +2,7 @@
 //! machine parts (triangle meshes on rapier bodies, placed by [`crate::machine`]). Each
 //! boundary is a body whose reaction force and torque are summed every step.
 
+mod clearance;
 pub mod contacts;
 mod screen;
 
@@ -10,6 +11,7 @@ use crate::walls::HalfSpace;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 
+pub use clearance::{ClearanceView, MeshClearance};
 pub use contacts::{BoundaryContact, BoundaryContacts};
 
 /// A point where a particle of radius R touches a boundary surface.

@@ -31,15 +31,16 @@ impl Screen {
         s
     }
 
-    /// Whether a sphere at `x` of radius `r` (m) may touch some body: false only when it
-    /// overlaps no plane and lies outside every mesh's bounding box (exactly the cases in
-    /// which [`Surface::for_each_contact`] finds nothing).
+    /// Whether a sphere at `x` of radius `r` (m) may touch some body (only the planes when
+    /// not `meshes`): false only when it overlaps no plane and lies outside every mesh's
+    /// bounding box (exactly the cases in which [`Surface::for_each_contact`] finds nothing).
     #[inline]
-    pub fn may_touch(&self, x: &Vec3, r: f64) -> bool {
+    pub fn may_touch(&self, x: &Vec3, r: f64, meshes: bool) -> bool {
         self.planes.iter().any(|(p, n)| (x - p).dot(n) < r)
-            || self
-                .boxes
-                .iter()
-                .any(|(lo, hi)| !sphere_outside_box(lo, hi, x, r))
+            || (meshes
+                && self
+                    .boxes
+                    .iter()
+                    .any(|(lo, hi)| !sphere_outside_box(lo, hi, x, r)))
     }
 }

@@ -37,8 +37,14 @@ const SAME_POINT: f64 = 1e-6;
 const DESCENT_COS: f64 = 1e-9;
 /// Candidates held on the stack before spilling to the heap.
 const INLINE: usize = 16;
-/// Largest number of cells of a part's cell index (4 bytes each).
+/// Largest number of cells of a part's cell index (5 bytes each).
 const MAX_CELLS: usize = 1 << 22;
+/// A cell index outgrown by the particles is rebuilt for this × their largest radius.
+const INDEX_HEADROOM: f64 = 1.25;
+/// Largest clearance a cell records, in cells (farther cells record this).
+const MAX_CLEAR_CELLS: u8 = u8::MAX;
+/// Relative safety on clearance bounds, against rounding in the contact search.
+const CLEAR_SAFETY: f64 = 1e-9;
 
 /// Which side of a mesh particles touch.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -108,6 +114,12 @@ const NO_CANDIDATE: Candidate = Candidate {
 /// it can touch are then those of the cell holding its centre: one lookup instead of a BVH
 /// descent, and none at all for the particles away from the walls. Built from the BVH (which
 /// gives the triangles near each cell) and parry's exact box–triangle distance.
+///
+/// Each cell also records its clearance: how many cells (in the 26-neighbourhood) separate it
+/// from the nearest cell that lists a triangle. A point in a cell of clearance k ≥ 1 lies at
+/// least (k − 1)·h + margin from the mesh: the straight path to its closest point on the mesh
+/// leaves the block of 2k − 1 cells around it, all empty, after at least (k − 1)·h, and from
+/// the block's surface (which belongs to an empty cell) the mesh is farther than the margin.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct CellIndex {
     origin: Vec3,
@@ -119,6 +131,9 @@ struct CellIndex {
     occupied: Vec<u64>,
     offsets: Vec<u32>,
     triangles: Vec<u32>,
+    /// Clearance of each cell, in cells (0: lists triangles; capped at [`MAX_CLEAR_CELLS`]).
+    #[serde(default)]
+    clear: Vec<u8>,
 }
 
 impl CellIndex {
@@ -190,6 +205,7 @@ impl CellIndex {
         for k in 0..n {
             offsets[k + 1] += offsets[k];
         }
+        let clear = clearances(&occupied, dims);
         CellIndex {
             origin,
             inv_h: 1.0 / h,
@@ -198,12 +214,13 @@ impl CellIndex {
             occupied,
             offsets,
             triangles: pairs.into_iter().map(|(_, t)| t).collect(),
+            clear,
         }
     }
 
-    /// The triangles that a sphere centred at `x` (local) of radius ≤ `margin` can touch.
+    /// The cell holding `x` (local), if inside the grid.
     #[inline]
-    fn near(&self, x: &Vec3) -> &[u32] {
+    fn cell(&self, x: &Vec3) -> Option<usize> {
         let f = (x - self.origin) * self.inv_h;
         let d = &self.dims;
         if !(f.x >= 0.0
@@ -213,14 +230,88 @@ impl CellIndex {
             && f.y < d[1] as f64
             && f.z < d[2] as f64)
         {
-            return &[];
+            return None;
         }
-        let cell = f.x as usize + d[0] * (f.y as usize + d[1] * f.z as usize);
+        Some(f.x as usize + d[0] * (f.y as usize + d[1] * f.z as usize))
+    }
+
+    /// A lower bound on the distance from `x` (local) to the mesh, m. Inside the grid, from
+    /// the clearance of the cell holding `x`; outside, from the cell holding its projection
+    /// P(x) on the grid's box: the mesh lies in that box, so for every mesh point q,
+    /// |x − q|² ≥ |x − P(x)|² + |P(x) − q|².
+    fn distance_lower_bound(&self, x: &Vec3) -> f64 {
+        let h = 1.0 / self.inv_h;
+        let hi = self.origin
+            + Vec3::new(
+                self.dims[0] as f64,
+                self.dims[1] as f64,
+                self.dims[2] as f64,
+            ) * h;
+        let p = x.sup(&self.origin).inf(&hi);
+        let f = (p - self.origin) * self.inv_h;
+        let [i, j, k] = [0, 1, 2].map(|a| (f[a].max(0.0) as usize).min(self.dims[a] - 1));
+        let cell = i + self.dims[0] * (j + self.dims[1] * k);
+        let inside = match self.clear.get(cell) {
+            Some(&c) if c > 0 => f64::from(c - 1) * h + self.margin,
+            _ => 0.0,
+        };
+        ((x - p).norm_squared() + inside * inside).sqrt() * (1.0 - CLEAR_SAFETY)
+    }
+
+    /// The triangles that a sphere centred at `x` (local) of radius ≤ `margin` can touch.
+    #[inline]
+    fn near(&self, x: &Vec3) -> &[u32] {
+        let Some(cell) = self.cell(x) else {
+            return &[];
+        };
         if self.occupied[cell / 64] & (1 << (cell % 64)) == 0 {
             return &[];
         }
         &self.triangles[self.offsets[cell] as usize..self.offsets[cell + 1] as usize]
     }
+}
+
+/// The clearance of every cell of a grid of `dims` cells whose `occupied` bits mark the cells
+/// that list triangles: the number of steps to the nearest occupied cell, each step to one of
+/// the 26 neighbours (breadth first, so exact), capped at [`MAX_CLEAR_CELLS`]. All
+/// [`MAX_CLEAR_CELLS`] when no cell is occupied.
+fn clearances(occupied: &[u64], dims: [usize; 3]) -> Vec<u8> {
+    let n = dims[0] * dims[1] * dims[2];
+    let mut clear = vec![MAX_CLEAR_CELLS; n];
+    let mut front: Vec<u32> = (0..n)
+        .filter(|&c| occupied[c / 64] & (1 << (c % 64)) != 0)
+        .map(|c| c as u32)
+        .collect();
+    for &c in &front {
+        clear[c as usize] = 0;
+    }
+    let mut next = Vec::new();
+    let mut depth = 0u8;
+    while !front.is_empty() && depth + 1 < MAX_CLEAR_CELLS {
+        depth += 1;
+        for &c in &front {
+            let c = c as usize;
+            let (x, y, z) = (
+                c % dims[0],
+                (c / dims[0]) % dims[1],
+                c / (dims[0] * dims[1]),
+            );
+            for nz in z.saturating_sub(1)..(z + 2).min(dims[2]) {
+                for ny in y.saturating_sub(1)..(y + 2).min(dims[1]) {
+                    for nx in x.saturating_sub(1)..(x + 2).min(dims[0]) {
+                        let m = nx + dims[0] * (ny + dims[1] * nz);
+                        if clear[m] > depth {
+                            clear[m] = depth;
+                            next.push(m as u32);
+                        }
+                    }
+                }
+            }
+        }
+        std::mem::swap(&mut front, &mut next);
+        next.clear();
+    }
+    clear
 }
 
 /// A triangle mesh surface: the parry mesh and its topology in the local frame, and the
@@ -249,6 +340,13 @@ pub struct MeshSurface {
     translation: Vec3,
     world_min: Vec3,
     world_max: Vec3,
+    /// Largest distance of a vertex from the local origin, m.
+    #[serde(default)]
+    reach: f64,
+    /// Running bound on how far any point of the surface has moved since it was built: the
+    /// sum over pose changes of |Δtranslation| + ‖Δrotation‖_F · reach, m.
+    #[serde(default)]
+    travel: f64,
 }
 
 impl std::fmt::Debug for MeshSurface {
@@ -356,6 +454,7 @@ impl MeshSurface {
             fill[e[1] as usize] += 1;
         }
         let aabb = trimesh.local_aabb();
+        let reach = verts.iter().map(|v| v.norm()).fold(0.0, f64::max);
         let mut s = MeshSurface {
             mesh: trimesh,
             face_normal,
@@ -373,6 +472,8 @@ impl MeshSurface {
             translation: Vec3::zeros(),
             world_min: Vec3::zeros(),
             world_max: Vec3::zeros(),
+            reach,
+            travel: 0.0,
         };
         s.set_pose(&UnitQuaternion::identity(), &Vec3::zeros());
         s
@@ -389,6 +490,17 @@ impl MeshSurface {
                 self.local_max,
                 max_radius,
             ));
+        }
+    }
+
+    /// Builds the cell index (see [`MeshSurface::build_index`]) unless one already serves
+    /// spheres of radius `max_radius` (m). A grown index gets [`INDEX_HEADROOM`] × the
+    /// radius, so that a feed of slightly larger spheres does not rebuild it each time.
+    pub fn ensure_index(&mut self, max_radius: f64) {
+        match &self.index {
+            Some(ix) if ix.margin >= max_radius => {}
+            Some(_) => self.build_index(max_radius * INDEX_HEADROOM),
+            None => self.build_index(max_radius),
         }
     }
 
@@ -409,7 +521,11 @@ impl MeshSurface {
 
     /// Places the mesh: world = rotation · local + translation.
     pub fn set_pose(&mut self, rotation: &UnitQuaternion<f64>, translation: &Vec3) {
-        self.rotation = *rotation.to_rotation_matrix().matrix();
+        let rotation = *rotation.to_rotation_matrix().matrix();
+        // A point p (local) moves by ΔR·p + Δt: at most ‖ΔR‖_F·|p| + |Δt|.
+        self.travel += (translation - self.translation).norm()
+            + (rotation - self.rotation).norm() * self.reach;
+        self.rotation = rotation;
         self.translation = *translation;
         let (lo, hi) = (self.local_min, self.local_max);
         let mut wmin = Vec3::repeat(f64::INFINITY);
@@ -426,6 +542,27 @@ impl MeshSurface {
         }
         self.world_min = wmin;
         self.world_max = wmax;
+    }
+
+    /// Running bound on how far any point of the surface has moved since it was built, m:
+    /// between two readings, no point moved farther than their difference.
+    pub fn travel(&self) -> f64 {
+        self.travel
+    }
+
+    /// A lower bound on the distance from `x` (world) to the surface at its pose, m: from
+    /// the cell index's clearances (see [`CellIndex`]) and the local bounding box.
+    pub fn distance_lower_bound(&self, x: &Vec3) -> f64 {
+        let xl = self.rotation.tr_mul(&(x - self.translation));
+        let outside = (self.local_min - xl)
+            .sup(&(xl - self.local_max))
+            .sup(&Vec3::zeros())
+            .norm()
+            * (1.0 - CLEAR_SAFETY);
+        match &self.index {
+            Some(ix) => outside.max(ix.distance_lower_bound(&xl)),
+            None => outside,
+        }
     }
 
     /// World-frame bounding box of the mesh at its pose (conservative), m.

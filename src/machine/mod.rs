@@ -160,18 +160,12 @@ impl Machine {
         m
     }
 
-    /// The part bodies at t = 0, to be appended to the simulation's bodies at index `first`,
-    /// with their meshes' cell indices built for spheres up to `max_radius` (m).
-    /// (Called once, by [`Simulation::attach_machine`](crate::solver::Simulation::attach_machine).)
-    pub fn take_bodies(&mut self, first: usize, max_radius: f64) -> Vec<Body> {
+    /// The part bodies at t = 0, to be appended to the simulation's bodies at index `first`.
+    /// (Called once, by [`Simulation::attach_machine`](crate::solver::Simulation::attach_machine),
+    /// which builds the meshes' cell indices for its particles at each neighbour rebuild.)
+    pub fn take_bodies(&mut self, first: usize) -> Vec<Body> {
         self.first_body = first;
-        let mut bodies = std::mem::take(&mut self.initial);
-        for b in &mut bodies {
-            if let Surface::Mesh(m) = &mut b.surface {
-                m.build_index(max_radius);
-            }
-        }
-        bodies
+        std::mem::take(&mut self.initial)
     }
 
     /// Names of the parts, in order.

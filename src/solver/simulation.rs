@@ -5,7 +5,7 @@ use super::kick::{faster, BodyForces, MassProperties};
 use super::pair_forces::{add_pair_loads, add_pair_loads_tracked, NonConservative};
 use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
 use crate::boundary::contacts::{BoundaryPass, Drift};
-use crate::boundary::{Body, BodyLoad, BoundaryContacts};
+use crate::boundary::{Body, BodyLoad, BoundaryContacts, MeshClearance, Surface};
 use crate::machine::Machine;
 use crate::model::hertz_mindlin::hertz_normal_energy;
 use crate::model::{InteractionTable, Material};
@@ -86,6 +86,9 @@ pub struct Simulation {
     #[serde(default)]
     kick_pending: bool,
     pairs: PairList,
+    /// Not stored: a restored run measures it at its next rebuild (it only saves work).
+    #[serde(skip)]
+    clearance: MeshClearance,
     boundary: BoundaryContacts,
     body_loads: Vec<BodyLoad>,
     contacts: usize,
@@ -136,6 +139,7 @@ impl Simulation {
             energy: EnergyMeter::default(),
             kick_pending: false,
             pairs: PairList::default(),
+            clearance: MeshClearance::default(),
             boundary: BoundaryContacts::default(),
             body_loads: vec![BodyLoad::default(); nb],
             contacts: 0,
@@ -254,8 +258,7 @@ impl Simulation {
     /// Attaches a machine: its part bodies join `bodies` after the existing ones.
     pub fn attach_machine(&mut self, mut machine: Machine) {
         let first = self.bodies.len();
-        let r_max = self.particles.max_radius();
-        self.bodies.extend(machine.take_bodies(first, r_max));
+        self.bodies.extend(machine.take_bodies(first));
         machine.sync_bodies(&mut self.bodies);
         self.body_loads
             .resize(self.bodies.len(), BodyLoad::default());
@@ -374,6 +377,7 @@ impl Simulation {
         n * (5 * 24 + 3 * 8 + 2 + 4 + 1 + 1 + 2 + 4)
             + self.pairs.memory_bytes()
             + self.boundary.memory_bytes()
+            + self.clearance.memory_bytes()
             + self.bonds.memory_bytes()
     }
 
@@ -390,6 +394,18 @@ impl Simulation {
                 |_, _| true,
             );
             self.bonds.schedule(&self.pairs.labels);
+            // Particles fed in later (a pod feed) may be the first or the largest ones.
+            let r_max = self.particles.max_radius();
+            for b in &mut self.bodies {
+                if let Surface::Mesh(m) = &mut b.surface {
+                    m.ensure_index(r_max);
+                }
+            }
+            self.clearance.measure(
+                &self.bodies,
+                &self.particles.position,
+                &self.particles.radius,
+            );
             self.rebuilds += 1;
         }
     }
@@ -413,6 +429,7 @@ impl Simulation {
                 close: self.kick_pending.then(|| self.body_forces(true)),
                 half_step: 0.5 * self.dt,
                 anchor: anchored.then_some(anchor.as_slice()),
+                clearance: self.clearance.view(&self.bodies, n),
             }),
         };
         if self.track_energy {

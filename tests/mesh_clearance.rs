@@ -1,0 +1,195 @@
+//! The mesh clearance that lets the boundary pass skip the mesh queries of particles far from
+//! every part: its distance bound never exceeds the true distance, a mesh's travel bounds how
+//! far any of its points has moved, and a paddle sweeping a resting charge finds every contact
+//! that a full search finds.
+
+mod machine_common;
+use arachis::geometry::{MeshSurface, Side};
+use arachis::machine::Drive;
+use arachis::particles::Sphere;
+use arachis::Vec3;
+use machine_common::*;
+use nalgebra::UnitQuaternion;
+use parry3d_f64::math::Vector as PVec;
+use parry3d_f64::query::PointQuery;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The LIGGGHTS-anchor-like drum (R = 50 mm, L = 40 mm, 32 segments) with its cell index for
+/// spheres up to 1.5 mm.
+fn indexed_drum() -> MeshSurface {
+    let mut s = MeshSurface::new(&mesh(&drum(0.05, 0.04, 32)), Side::Both);
+    s.build_index(1.5e-3);
+    s
+}
+
+#[test]
+fn the_distance_bound_never_exceeds_the_distance_to_the_mesh() {
+    // 20 000 seeded points in a box 30 mm larger than the drum all round, the drum turned and
+    // moved: the bound must not exceed parry's exact point–mesh distance (the mesh is at the
+    // same pose) by more than 1e-15 m. It must also be useful: at least (d − m)/√3 − 3h for
+    // points inside the drum's bounding box at d ≥ 10 mm from its surface (m = 1.5 mm margin,
+    // h = 3 mm cells: the cell holding the point is at least (d − m)/(√3 h) − 2 cells from one
+    // within the margin of a triangle), and at least the distance to the bounding box outside.
+    let mut s = indexed_drum();
+    let rot = UnitQuaternion::from_axis_angle(&Vec3::x_axis(), 0.3)
+        * UnitQuaternion::from_axis_angle(&Vec3::y_axis(), 1.1);
+    let shift = Vec3::new(0.2, -0.1, 0.05);
+    s.set_pose(&rot, &shift);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let (m, h) = (1.5e-3, 3e-3);
+    let mut useful = 0;
+    for _ in 0..20_000 {
+        let local = Vec3::new(
+            rng.random_range(-0.08..0.08),
+            rng.random_range(-0.03..0.07),
+            rng.random_range(-0.08..0.08),
+        );
+        let world = rot * local + shift;
+        let exact = s
+            .trimesh()
+            .distance_to_local_point(PVec::new(local.x, local.y, local.z), false);
+        let bound = s.distance_lower_bound(&world);
+        assert!(
+            bound <= exact + 1e-15,
+            "at {local:?}: bound {bound} > distance {exact}"
+        );
+        let outside = (Vec3::new(-0.05, 0.0, -0.05) - local)
+            .sup(&(local - Vec3::new(0.05, 0.04, 0.05)))
+            .sup(&Vec3::zeros())
+            .norm();
+        assert!(
+            bound >= outside * (1.0 - 1e-6),
+            "at {local:?}: bound {bound} < {outside}"
+        );
+        if outside == 0.0 && exact >= 0.01 {
+            assert!(
+                bound >= (exact - m) / 3f64.sqrt() - 3.0 * h,
+                "at {local:?}: bound {bound} too loose for distance {exact}"
+            );
+            useful += 1;
+        }
+    }
+    assert!(
+        useful > 500,
+        "only {useful} points inside, 10 mm or more away"
+    );
+}
+
+#[test]
+fn no_point_of_a_moving_mesh_moves_farther_than_its_travel() {
+    // 200 seeded pose changes (turns up to 0.2 rad about random axes, shifts up to 5 mm): for
+    // every pair of poses (i, j), each vertex moved at most travel(j) − travel(i) (+1e-15 m).
+    let mut s = indexed_drum();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut rot = UnitQuaternion::identity();
+    let mut shift = Vec3::zeros();
+    let mut history = vec![(s.travel(), s.world_vertices())];
+    for _ in 0..200 {
+        let axis = nalgebra::Unit::new_normalize(Vec3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        ));
+        rot = UnitQuaternion::from_axis_angle(&axis, rng.random_range(0.0..0.2)) * rot;
+        shift += Vec3::new(
+            rng.random_range(-5e-3..5e-3),
+            rng.random_range(-5e-3..5e-3),
+            rng.random_range(-5e-3..5e-3),
+        );
+        s.set_pose(&rot, &shift);
+        history.push((s.travel(), s.world_vertices()));
+    }
+    for (i, (ti, vi)) in history.iter().enumerate() {
+        for (tj, vj) in &history[i + 1..] {
+            let farthest = vi
+                .iter()
+                .zip(vj)
+                .map(|(a, b)| (a - b).norm())
+                .fold(0.0, f64::max);
+            assert!(
+                farthest <= tj - ti + 1e-15,
+                "moved {farthest} > travel {}",
+                tj - ti
+            );
+        }
+    }
+}
+
+#[test]
+fn a_paddle_sweeping_a_resting_charge_finds_every_contact_a_full_search_finds() {
+    // Spheres of 1.5 mm on a lattice in the lower half of a fixed drum (R = 50 mm) settle for
+    // 0.03 s; then a paddle inside (a plate from 5 to 45 mm off the axis, across the drum's
+    // length) turns at 300 rpm and sweeps through the resting charge, faster than the charge
+    // moves (so its travel, not the particles, must make them query it again). At every 20th
+    // of 10 000 steps the run's boundary contacts (particles far from both parts skipped
+    // their mesh queries) must equal, in number, the contacts found by querying both parts
+    // for every particle at the same positions and poses.
+    let (rd, l, r) = (0.05, 0.04, 1.5e-3);
+    let mut spheres = Vec::new();
+    for i in -10..=10 {
+        for k in -14..=-6 {
+            for j in 0..4 {
+                let p = Vec3::new(
+                    i as f64 * 3.2e-3,
+                    0.006 + j as f64 * 9e-3,
+                    k as f64 * 3.2e-3,
+                );
+                if (p.x * p.x + p.z * p.z).sqrt() < rd - 2.0 * r {
+                    spheres.push(Sphere::new(p, r, 0));
+                }
+            }
+        }
+    }
+    let drive = Drive::Rotation {
+        rpm: 300.0,
+        axis: Vec3::y(),
+        centre: Vec3::zeros(),
+        ramp: 0.0,
+        start: 0.03,
+    };
+    let plate = |x: f64, y: f64| Vec3::new(x, y, 0.0);
+    let paddle = [
+        [
+            plate(0.005, 0.002),
+            plate(0.045, 0.002),
+            plate(0.045, 0.038),
+        ],
+        [
+            plate(0.005, 0.002),
+            plate(0.045, 0.038),
+            plate(0.005, 0.038),
+        ],
+    ];
+    let mut sim = machine_sim(
+        &spheres,
+        &interaction(0.5, 0.5),
+        vec![
+            part("drum", &drum(rd, l, 32), Drive::Fixed),
+            part("paddle", &paddle, drive),
+        ],
+        Vec3::new(0.0, 0.0, -9.81),
+        1e-5,
+    );
+    sim.step_forces_only();
+    let mut touching_steps = 0;
+    for step in 0..10_000 {
+        sim.step();
+        if step % 20 != 0 {
+            continue;
+        }
+        let mut full = 0;
+        for (x, r) in sim.particles.position.iter().zip(&sim.particles.radius) {
+            for body in &sim.bodies {
+                body.surface.for_each_contact(x, *r, |_| full += 1);
+            }
+        }
+        assert_eq!(sim.boundary_contacts(), full, "step {step}");
+        touching_steps += usize::from(full > 0);
+    }
+    assert!(
+        touching_steps > 300,
+        "the charge reached the drum at only {touching_steps} checks"
+    );
+    assert!(sim.rebuilds() > 5, "too few rebuilds to exercise the gaps");
+}
