@@ -123,6 +123,26 @@ fn pods_too_large_for_the_inlet_are_refused_before_the_run() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+#[test]
+fn a_non_positive_skin_fraction_is_refused_with_its_line() {
+    let out = tmp("skin");
+    let e = run_sheller(
+        &sheller_file(),
+        &short(&["skin_fraction=0.0"]),
+        &out,
+        ProgressMode::Lines,
+        None,
+    )
+    .err()
+    .expect("a zero skin must fail");
+    let i = input_error(e);
+    assert!(i.file.ends_with("sheller.ron"), "{i}");
+    assert!(i.to_string().contains("skin_fraction"), "{i}");
+    assert!(i.line.is_some(), "{i}");
+    assert!(!out.join("series.csv").exists(), "nothing ran");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 fn sweep_file(dir: &Path, body: &str) -> PathBuf {
     std::fs::create_dir_all(dir).unwrap();
     let p = dir.join("sweep.ron");

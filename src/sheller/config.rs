@@ -127,6 +127,12 @@ pub struct ShellerConfig {
     /// Fraction of the bond limit used as the step.
     #[serde(default = "bond_fraction")]
     pub bond_step_fraction: f64,
+    /// Verlet skin as a fraction of the smaller of the pods' two sphere radii (default 0.4, the
+    /// library's). The pods' fast particles rebuild the neighbour list every few steps; a
+    /// wider skin rebuilds less often for a few more pairs to check (1.0: the time loop of the
+    /// default run's first 0.05 s is 25 % shorter; see README for why it is not the default).
+    #[serde(default = "skin_fraction")]
+    pub skin_fraction: f64,
     /// Outputs.
     #[serde(default)]
     pub output: ShellerOutput,
@@ -140,6 +146,10 @@ pub struct ShellerConfig {
 
 fn bond_fraction() -> f64 {
     crate::bonds::limits::DEFAULT_BOND_FRACTION
+}
+
+fn skin_fraction() -> f64 {
+    crate::solver::simulation::DEFAULT_SKIN_FRACTION
 }
 
 /// A sheller ready to run.
@@ -172,6 +182,14 @@ impl ShellerConfig {
                     .error("drum_rpm", format!("must be positive, got {r}"))
                     .into());
             }
+        }
+        if !(c.skin_fraction.is_finite() && c.skin_fraction > 0.0) {
+            return Err(doc
+                .error(
+                    "skin_fraction",
+                    format!("must be positive, got {}", c.skin_fraction),
+                )
+                .into());
         }
         if c.feed.count == 0 {
             return Err(doc.error("feed.count", "at least one pod").into());
@@ -255,7 +273,7 @@ impl ShellerConfig {
             ron::to_string(&materials.interactions).expect("serialisable"),
             machine.display(),
             self.duration,
-            0.4 * self.pod.shell.sphere_radius.min(self.pod.kernels.sphere_radius),
+            self.skin_fraction * self.pod.shell.sphere_radius.min(self.pod.kernels.sphere_radius),
             self.output.series_every,
             self.output.snapshot_every,
             ron::to_string(&self.checkpoint).expect("serialisable"),
