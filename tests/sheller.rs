@@ -104,43 +104,37 @@ fn a_missing_part_mesh_is_named() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
-#[test]
-fn pods_too_large_for_the_inlet_are_refused_before_the_run() {
-    let out = tmp("inlet");
+/// Runs the short sheller with `extra` overrides in a fresh directory named `name`, which
+/// must be refused as bad input before anything runs; returns the error.
+fn refused_before_the_run(name: &str, extra: &[&str]) -> arachis::error::InputError {
+    let out = tmp(name);
     let e = run_sheller(
         &sheller_file(),
-        &short(&["dimensions.inlet_width=10.0"]),
+        &short(extra),
         &out,
         ProgressMode::Lines,
         None,
     )
     .err()
-    .expect("pods wider than the inlet must fail");
-    let i = input_error(e);
-    assert!(i.file.ends_with("sheller.ron"), "{i}");
-    assert!(i.message.contains("inlet"), "{i}");
+    .unwrap_or_else(|| panic!("{extra:?} must fail"));
     assert!(!out.join("series.csv").exists(), "nothing ran");
     let _ = std::fs::remove_dir_all(&out);
+    let i = input_error(e);
+    assert!(i.file.ends_with("sheller.ron"), "{i}");
+    i
+}
+
+#[test]
+fn pods_too_large_for_the_inlet_are_refused_before_the_run() {
+    let i = refused_before_the_run("inlet", &["dimensions.inlet_width=10.0"]);
+    assert!(i.message.contains("inlet"), "{i}");
 }
 
 #[test]
 fn a_non_positive_skin_fraction_is_refused_with_its_line() {
-    let out = tmp("skin");
-    let e = run_sheller(
-        &sheller_file(),
-        &short(&["skin_fraction=0.0"]),
-        &out,
-        ProgressMode::Lines,
-        None,
-    )
-    .err()
-    .expect("a zero skin must fail");
-    let i = input_error(e);
-    assert!(i.file.ends_with("sheller.ron"), "{i}");
+    let i = refused_before_the_run("skin", &["skin_fraction=0.0"]);
     assert!(i.to_string().contains("skin_fraction"), "{i}");
     assert!(i.line.is_some(), "{i}");
-    assert!(!out.join("series.csv").exists(), "nothing ran");
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 fn sweep_file(dir: &Path, body: &str) -> PathBuf {
