@@ -91,7 +91,7 @@ pub fn create_bonds(
             continue;
         }
         row.clear();
-        grid.for_each_candidate(&p.position[i], |j| {
+        grid.for_each_candidate(i, |j| {
             let j = j as usize;
             if j > i && p.cluster[j] == p.cluster[i] {
                 let reach = (p.radius[i] + p.radius[j])

@@ -35,6 +35,10 @@ pub struct PairList {
     pub anchor: Vec<Vec3>,
     /// Skin distance, m.
     pub skin: f64,
+    /// Particle indices in the cell order of the last rebuild (where the next one starts its
+    /// sort).
+    #[serde(skip)]
+    pub cell_order: Vec<u32>,
 }
 
 impl PairList {
@@ -67,7 +71,7 @@ impl PairList {
         let n = positions.len();
         let r_max = radii.iter().cloned().fold(0.0, f64::max);
         let cell = (2.0 * r_max + skin).max(1e-12);
-        let grid = CellGrid::build(positions, cell);
+        let grid = CellGrid::build_from(&self.cell_order, positions, cell);
         let old = std::mem::take(self);
         let old_has_roll = !old.roll.is_empty();
 
@@ -84,7 +88,7 @@ impl PairList {
                 for i in lo..hi {
                     row.clear();
                     let (pi, ri) = (positions[i], radii[i]);
-                    grid.for_each_candidate(&pi, |j| {
+                    grid.for_each_candidate(i, |j| {
                         let ju = j as usize;
                         if ju > i {
                             let cut = ri + radii[ju] + skin;
@@ -160,6 +164,7 @@ impl PairList {
             labels,
             anchor: positions.to_vec(),
             skin,
+            cell_order: grid.order(),
         };
     }
 
@@ -181,5 +186,79 @@ impl PairList {
             + self.strips.memory_bytes()
             + self.labels.capacity() * 4
             + self.anchor.capacity() * 24
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Every pair (i < j) closer than r_i + r_j + skin, by brute force.
+    fn brute_force(x: &[Vec3], r: &[f64], skin: f64) -> Vec<(u32, u32)> {
+        let mut out = Vec::new();
+        for i in 0..x.len() {
+            for j in i + 1..x.len() {
+                let cut = r[i] + r[j] + skin;
+                if (x[j] - x[i]).norm_squared() < cut * cut {
+                    out.push((i as u32, j as u32));
+                }
+            }
+        }
+        out
+    }
+
+    /// The list holds exactly the brute-force pairs, rows ascending, for spheres of radius
+    /// ratio 1:5 in a dense cluster and a sparse cloud — at a first build, after the spheres
+    /// moved (the sort starts from the last cell order), and after more spheres arrived.
+    #[test]
+    fn pair_list_matches_brute_force_for_polydisperse_spheres() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let sphere = |rng: &mut ChaCha8Rng, half: f64| {
+            let x = Vec3::new(
+                rng.random_range(-half..half),
+                rng.random_range(-half..half),
+                rng.random_range(-half..half),
+            );
+            let r = if rng.random_bool(0.2) { 1e-3 } else { 2e-4 };
+            (x, r)
+        };
+        let (mut x, mut r): (Vec<Vec3>, Vec<f64>) = (0..1500)
+            .map(|k| sphere(&mut rng, if k % 3 == 0 { 0.05 } else { 0.003 }))
+            .unzip();
+        let skin = 1e-4;
+        let mut list = PairList::default();
+        for round in 0..3 {
+            if round == 1 {
+                for p in &mut x {
+                    *p += Vec3::new(
+                        rng.random_range(-5e-4..5e-4),
+                        rng.random_range(-5e-4..5e-4),
+                        rng.random_range(-5e-4..5e-4),
+                    );
+                }
+            }
+            if round == 2 {
+                let (more_x, more_r): (Vec<Vec3>, Vec<f64>) =
+                    (0..300).map(|_| sphere(&mut rng, 0.003)).unzip();
+                x.extend(more_x);
+                r.extend(more_r);
+            }
+            list.rebuild(&x, &r, skin, false, |_, _| true);
+            let got: Vec<(u32, u32)> = list
+                .owner
+                .iter()
+                .copied()
+                .zip(list.partner.iter().copied())
+                .collect();
+            let want = brute_force(&x, &r, skin);
+            assert!(
+                want.len() > 5000,
+                "round {round}: only {} pairs",
+                want.len()
+            );
+            assert_eq!(got, want, "round {round}");
+        }
     }
 }
