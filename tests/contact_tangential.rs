@@ -2,7 +2,9 @@
 
 mod common;
 use arachis::model::{Material, RollingModel};
-use arachis::particles::Sphere;
+use arachis::boundary::{Body, Surface};
+use arachis::particles::{Fixity, Sphere};
+use arachis::walls::HalfSpace;
 use arachis::Vec3;
 use common::*;
 
@@ -146,4 +148,104 @@ fn type_a_rolling_friction_decelerates_at_five_sevenths_mu_r_g() {
     // Still rolling, not sliding.
     let slip = s.particles.velocity[0].x - s.particles.omega[0].y * r;
     assert!(slip.abs() < 1e-3 * v0, "slip {slip}");
+}
+
+/// A plane body of material 0 through `point` with unit `normal` towards the particles.
+fn plane(point: Vec3, normal: Vec3) -> Body {
+    Body {
+        surface: Surface::Planes(vec![HalfSpace {
+            point,
+            normal,
+            velocity: Vec3::zeros(),
+        }]),
+        ..floor(0.0)
+    }
+}
+
+/// Spins a sphere held in place (free to turn) among `neighbours` (held fixed) and `walls`,
+/// with type A rolling friction only (no sliding friction), and checks it against the closed
+/// form: each contact c resists with the constant moment μr Fc ac, so |ω| falls linearly at
+/// α = Σ μr Fc ac / I and stops at t = ω0 / α — never growing, never reversing. `contacts`
+/// gives each contact's Hertz force Fc = 4/3 E* √R* δ^1.5 (R*, δ) and lever ac.
+fn spin_down_under_rolling_friction(
+    neighbours: &[Vec3],
+    walls: Vec<Body>,
+    contacts: &[(f64, f64, f64)],
+) {
+    let (r, mu_r): (f64, f64) = (1e-3, 0.3);
+    let it = interaction(0.5, 0.0, mu_r, RollingModel::ConstantTorque);
+    let mat = soft_material("a");
+    let e_star = mat.young() / (2.0 * (1.0 - mat.poisson.powi(2)));
+    let m = mat.density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let inertia = 0.4 * m * r * r;
+    let alpha: f64 = contacts
+        .iter()
+        .map(|&(r_eff, delta, arm)| mu_r * 4.0 / 3.0 * e_star * r_eff.sqrt() * delta.powf(1.5) * arm)
+        .sum::<f64>()
+        / inertia;
+    let dt = mat.rayleigh_step(r) * 0.2;
+    let stop_steps = 300.0;
+    let w0 = alpha * stop_steps * dt;
+    let mut centre = Sphere::new(Vec3::zeros(), r, 0);
+    centre.omega = Vec3::new(0.8, -0.36, 0.48) * w0;
+    let mut spheres = vec![centre];
+    spheres.extend(neighbours.iter().map(|x| Sphere::new(*x, r, 0)));
+    let mut s = sim(&spheres, &it, walls, Vec3::zeros(), dt);
+    s.particles.fixity[0] = Fixity {
+        translation: true,
+        rotation: false,
+    };
+    for f in &mut s.particles.fixity[1..] {
+        *f = Fixity {
+            translation: true,
+            rotation: true,
+        };
+    }
+    let mut last = w0;
+    for step in 1..=(1.1 * stop_steps) as u64 {
+        s.step();
+        let w = s.particles.omega[0].norm();
+        // Tolerance: rounding only.
+        assert!(w <= last * (1.0 + 1e-12), "step {step}: |ω| grew from {last} to {w}");
+        if step == stop_steps as u64 / 2 {
+            // Half way the closed form gives ω0 / 2. Tolerance 1 %.
+            assert!(
+                (w / (0.5 * w0) - 1.0).abs() < 0.01,
+                "half way: |ω| {w} vs closed form {}",
+                0.5 * w0
+            );
+        }
+        last = w;
+    }
+    assert!(last < 1e-6 * w0, "still spinning at {last} rad/s after the stop time");
+}
+
+#[test]
+fn type_a_rolling_friction_stops_a_sphere_squeezed_by_six_neighbours() {
+    // Before the cap was shared among a sphere's contacts, each of the six undid the whole
+    // spin on its own and |ω| tripled every step (1 rad/s to 14 000 rad/s in 10 steps).
+    let r = 1e-3;
+    let d = 1.8 * r;
+    let axes = [Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()];
+    let neighbours: Vec<Vec3> = axes.iter().map(|a| a * d).collect();
+    let delta = 2.0 * r - d;
+    spin_down_under_rolling_friction(&neighbours, vec![], &[(0.5 * r, delta, r - 0.5 * delta); 6]);
+}
+
+#[test]
+fn type_a_rolling_friction_stops_a_sphere_pressed_into_a_corner() {
+    // Three walls and two neighbours: the cap is shared between boundary and particle
+    // contacts.
+    let r = 1e-3;
+    let (dw, dp) = (0.9 * r, 1.85 * r);
+    let walls = vec![
+        plane(Vec3::new(0.0, 0.0, -dw), Vec3::z()),
+        plane(Vec3::new(0.0, 0.0, dw), -Vec3::z()),
+        plane(Vec3::new(-dw, 0.0, 0.0), Vec3::x()),
+    ];
+    let neighbours = [Vec3::new(0.0, dp, 0.0), Vec3::new(0.0, -dp, 0.0)];
+    let (delta_w, delta_p) = (r - dw, 2.0 * r - dp);
+    let wall = (r, delta_w, r - delta_w);
+    let pair = (0.5 * r, delta_p, r - 0.5 * delta_p);
+    spin_down_under_rolling_friction(&neighbours, walls, &[wall, wall, wall, pair, pair]);
 }

@@ -79,6 +79,9 @@ pub struct BoundaryPass<'a> {
     /// The step's first half kick and drift, done to each particle just before its contacts
     /// are found (one pass over the particles instead of two); `None` evaluates in place.
     pub drift: Option<Drift<'a>>,
+    /// Number of particle pairs each particle is in (shares the type A rolling cap with the
+    /// particle contacts; empty: none).
+    pub pair_degree: &'a [u32],
 }
 
 /// The first half of a velocity-Verlet step: v += F/m · h, ω += T/I · h, x += v Δt.
@@ -107,6 +110,9 @@ struct Sphere {
     m: f64,
     inertia: f64,
     material: u16,
+    /// Rolling contacts that may act on it: its particle pairs and its boundary contacts at
+    /// the last step (at least 1).
+    sharing: f64,
 }
 
 impl BoundaryContacts {
@@ -118,6 +124,14 @@ impl BoundaryContacts {
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// Number of boundary contacts of particle `i` at the last evaluation.
+    #[inline]
+    pub fn count_of(&self, i: usize) -> usize {
+        self.chunks
+            .get(i / CHUNK)
+            .map_or(0, |c| c.row(i % CHUNK).len())
     }
 
     /// Bytes held.
@@ -204,6 +218,8 @@ impl BoundaryContacts {
                         new.offsets.push(new.list.len() as u32);
                         continue;
                     }
+                    let history = old.row(k);
+                    let pairs = pass.pair_degree.get(i).copied().unwrap_or(0) as usize;
                     let sphere = Sphere {
                         x: *x,
                         v: *v,
@@ -212,8 +228,8 @@ impl BoundaryContacts {
                         m: mass[i],
                         inertia: inertia[i],
                         material: material[i],
+                        sharing: (pairs + history.len()).max(1) as f64,
                     };
-                    let history = old.row(k);
                     let mut used = 0u64;
                     for (b, body) in pass.bodies.iter().enumerate() {
                         if !meshes && matches!(body.surface, Surface::Mesh(_)) {
@@ -329,6 +345,7 @@ fn contact_force(
         inertia_j: f64::INFINITY,
         mass_i: p.m,
         mass_j: f64::INFINITY,
+        sharing: p.sharing,
     };
     let (t_roll, _) = rolling_torque(
         coeffs.rolling,

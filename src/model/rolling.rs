@@ -9,7 +9,11 @@ use serde::{Deserialize, Serialize};
 pub enum RollingModel {
     /// Type A: τ = −μr |Fn| R ω̂ (ω̂ the unit relative angular velocity). Cannot hold a
     /// static pile still; the torque is capped so that it never reverses the relative spin
-    /// within one step, which removes the chatter at rest.
+    /// within one step, which removes the chatter at rest. A sphere with z such contacts
+    /// shares that cap z ways (each contact may undo only 1/z of the spin, as in the
+    /// constraint averaging of position-based dynamics). Capped one by one, three walls or five
+    /// equal neighbours together reverse the spin more than once over, and it grows every
+    /// step.
     #[default]
     ConstantTorque,
     /// Type C (elastic–plastic spring–dashpot): spring kr = 2.25 Sn μr² R*², limited to
@@ -66,6 +70,9 @@ pub struct RollingState {
     pub mass_i: f64,
     /// Mass of j, kg (∞ for geometry).
     pub mass_j: f64,
+    /// Rolling contacts that may act on the busier of i and j this step (≥ 1; an upper
+    /// bound is safe): the type A cap is shared between them.
+    pub sharing: f64,
 }
 
 /// Rolling torques on i and on j, N·m. `spring` is the type C rolling spring (history).
@@ -87,8 +94,10 @@ pub fn rolling_torque(
                 return (Vec3::zeros(), Vec3::zeros());
             }
             let m = mu_r * s.normal_force;
-            // Change of |ω_rel| this torque pair would make in one step; cap at |ω_rel|.
-            let spin_down = m * (s.lever_i / s.inertia_i + s.lever_j / s.inertia_j) * dt;
+            // Change of |ω_rel| this torque pair would make in one step, times the contacts
+            // sharing the spin; cap so that together they undo at most |ω_rel|.
+            let spin_down =
+                m * (s.lever_i / s.inertia_i + s.lever_j / s.inertia_j) * dt * s.sharing;
             let cap = if spin_down > w { w / spin_down } else { 1.0 };
             let dir = s.omega_rel / w;
             (dir * (-m * s.lever_i * cap), dir * (m * s.lever_j * cap))

@@ -39,6 +39,11 @@ pub struct PairList {
     /// sort).
     #[serde(skip)]
     pub cell_order: Vec<u32>,
+    /// Number of pairs each particle is in (an upper bound on its particle contacts; shares
+    /// the type A rolling cap, see [`crate::model::RollingModel`]). Follows from the pairs,
+    /// so checkpoints do not store it.
+    #[serde(skip)]
+    pub degree: Vec<u32>,
 }
 
 impl PairList {
@@ -153,6 +158,7 @@ impl PairList {
 
         let labels = labels(positions, cell);
         let strips = Strips::new(total, &labels, |k| (owner[k] as usize, partner[k] as usize));
+        let degree = degrees(n, &owner, &partner);
 
         *self = PairList {
             offsets,
@@ -165,15 +171,24 @@ impl PairList {
             anchor: positions.to_vec(),
             skin,
             cell_order: grid.order(),
+            degree,
         };
     }
 
-    /// Rebuilds the strip schedule from the stored pairs and labels (after deserialising).
+    /// Rebuilds the strip schedule and the degrees from the stored pairs and labels (after
+    /// deserialising).
     pub fn restore_schedule(&mut self) {
         let (owner, partner) = (&self.owner, &self.partner);
         self.strips = Strips::new(self.partner.len(), &self.labels, |k| {
             (owner[k] as usize, partner[k] as usize)
         });
+        self.degree = degrees(self.offsets.len().saturating_sub(1), owner, partner);
+    }
+
+    /// Number of pairs particle `i` is in (0 before the first build).
+    #[inline]
+    pub fn degree_of(&self, i: usize) -> u32 {
+        self.degree.get(i).copied().unwrap_or(0)
     }
 
     /// Bytes held.
@@ -186,7 +201,18 @@ impl PairList {
             + self.strips.memory_bytes()
             + self.labels.capacity() * 4
             + self.anchor.capacity() * 24
+            + self.degree.capacity() * 4
     }
+}
+
+/// Number of pairs each of `n` particles is in.
+fn degrees(n: usize, owner: &[u32], partner: &[u32]) -> Vec<u32> {
+    let mut d = vec![0u32; n];
+    for (&i, &j) in owner.iter().zip(partner) {
+        d[i as usize] += 1;
+        d[j as usize] += 1;
+    }
+    d
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Particle–particle contacts, scattered straight into the particles' force and torque arrays
 //! on the strip schedule (deterministic and race-free, see [`crate::neighbors::strips`]).
 
+use crate::boundary::BoundaryContacts;
 use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
@@ -25,6 +26,19 @@ pub struct Kinematics<'a> {
     pub inertia: &'a [f64],
     /// Material indices.
     pub material: &'a [u16],
+    /// Number of pairs each particle is in.
+    pub pair_degree: &'a [u32],
+    /// This step's boundary contacts.
+    pub walls: &'a BoundaryContacts,
+}
+
+impl Kinematics<'_> {
+    /// Rolling contacts that may act on particle `i` this step: its pairs and its boundary
+    /// contacts.
+    #[inline]
+    fn rolling_contacts(&self, i: usize) -> usize {
+        self.pair_degree.get(i).copied().unwrap_or(0) as usize + self.walls.count_of(i)
+    }
 }
 
 /// What the pair pass adds up, folded per strip and then in strip order (so the totals do
@@ -95,6 +109,7 @@ pub struct NonConservative<'a> {
 pub fn add_pair_loads(
     pairs: &mut PairList,
     p: &mut Particles,
+    walls: &BoundaryContacts,
     table: &InteractionTable,
     dt: f64,
 ) -> (usize, f64) {
@@ -102,7 +117,7 @@ pub fn add_pair_loads(
         force: &mut [],
         torque: &mut [],
     };
-    let t = scatter::<false>(pairs, p, table, dt, &mut none);
+    let t = scatter::<false>(pairs, p, walls, table, dt, &mut none);
     (t.contacts, t.worst.ratio())
 }
 
@@ -112,17 +127,19 @@ pub fn add_pair_loads(
 pub fn add_pair_loads_tracked(
     pairs: &mut PairList,
     p: &mut Particles,
+    walls: &BoundaryContacts,
     table: &InteractionTable,
     dt: f64,
     nc: &mut NonConservative,
 ) -> (PairTotals, f64) {
-    let t = scatter::<true>(pairs, p, table, dt, nc);
+    let t = scatter::<true>(pairs, p, walls, table, dt, nc);
     (t, t.worst.ratio())
 }
 
 fn scatter<const TRACK: bool>(
     pairs: &mut PairList,
     p: &mut Particles,
+    walls: &BoundaryContacts,
     table: &InteractionTable,
     dt: f64,
     nc: &mut NonConservative,
@@ -135,6 +152,8 @@ fn scatter<const TRACK: bool>(
         mass: &p.mass,
         inertia: &p.inertia,
         material: &p.material,
+        pair_degree: &pairs.degree,
+        walls,
     };
     let force = SharedMut::new(&mut p.force);
     let torque = SharedMut::new(&mut p.torque);
@@ -252,6 +271,7 @@ fn pair_load<const TRACK: bool>(
             inertia_j: p.inertia[j],
             mass_i: mi,
             mass_j: mj,
+            sharing: p.rolling_contacts(i).max(p.rolling_contacts(j)).max(1) as f64,
         };
         let (tri, trj) = rolling_torque(
             coeffs.rolling,

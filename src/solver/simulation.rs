@@ -431,6 +431,7 @@ impl Simulation {
                 anchor: anchored.then_some(anchor.as_slice()),
                 clearance: self.clearance.view(&self.bodies, n),
             }),
+            pair_degree: &self.pairs.degree,
         };
         if self.track_energy {
             self.energy.start(n);
@@ -465,6 +466,7 @@ impl Simulation {
             let (t, overlap) = add_pair_loads_tracked(
                 &mut self.pairs,
                 &mut self.particles,
+                &self.boundary,
                 &self.table,
                 self.dt,
                 &mut nc,
@@ -472,7 +474,13 @@ impl Simulation {
             pair_elastic = t.elastic;
             (t.contacts, overlap)
         } else {
-            add_pair_loads(&mut self.pairs, &mut self.particles, &self.table, self.dt)
+            add_pair_loads(
+                &mut self.pairs,
+                &mut self.particles,
+                &self.boundary,
+                &self.table,
+                self.dt,
+            )
         };
         self.contacts = contacts;
         self.health.max_overlap = overlap;
