@@ -1,8 +1,8 @@
 //! Tangential contact and rolling resistance against closed forms.
 
 mod common;
-use arachis::model::{Material, RollingModel};
 use arachis::boundary::{Body, Surface};
+use arachis::model::{Material, RollingModel};
 use arachis::particles::{Fixity, Sphere};
 use arachis::walls::HalfSpace;
 use arachis::Vec3;
@@ -180,7 +180,9 @@ fn spin_down_under_rolling_friction(
     let inertia = 0.4 * m * r * r;
     let alpha: f64 = contacts
         .iter()
-        .map(|&(r_eff, delta, arm)| mu_r * 4.0 / 3.0 * e_star * r_eff.sqrt() * delta.powf(1.5) * arm)
+        .map(|&(r_eff, delta, arm)| {
+            mu_r * 4.0 / 3.0 * e_star * r_eff.sqrt() * delta.powf(1.5) * arm
+        })
         .sum::<f64>()
         / inertia;
     let dt = mat.rayleigh_step(r) * 0.2;
@@ -206,7 +208,10 @@ fn spin_down_under_rolling_friction(
         s.step();
         let w = s.particles.omega[0].norm();
         // Tolerance: rounding only.
-        assert!(w <= last * (1.0 + 1e-12), "step {step}: |ω| grew from {last} to {w}");
+        assert!(
+            w <= last * (1.0 + 1e-12),
+            "step {step}: |ω| grew from {last} to {w}"
+        );
         if step == stop_steps as u64 / 2 {
             // Half way the closed form gives ω0 / 2. Tolerance 1 %.
             assert!(
@@ -217,7 +222,10 @@ fn spin_down_under_rolling_friction(
         }
         last = w;
     }
-    assert!(last < 1e-6 * w0, "still spinning at {last} rad/s after the stop time");
+    assert!(
+        last < 1e-6 * w0,
+        "still spinning at {last} rad/s after the stop time"
+    );
 }
 
 #[test]
@@ -226,7 +234,14 @@ fn type_a_rolling_friction_stops_a_sphere_squeezed_by_six_neighbours() {
     // spin on its own and |ω| tripled every step (1 rad/s to 14 000 rad/s in 10 steps).
     let r = 1e-3;
     let d = 1.8 * r;
-    let axes = [Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()];
+    let axes = [
+        Vec3::x(),
+        -Vec3::x(),
+        Vec3::y(),
+        -Vec3::y(),
+        Vec3::z(),
+        -Vec3::z(),
+    ];
     let neighbours: Vec<Vec3> = axes.iter().map(|a| a * d).collect();
     let delta = 2.0 * r - d;
     spin_down_under_rolling_friction(&neighbours, vec![], &[(0.5 * r, delta, r - 0.5 * delta); 6]);

@@ -67,11 +67,14 @@ const BED: &str = r#"Scenario(
 fn run_bed(threads: usize) -> Vec<u64> {
     with_threads(threads, || {
         let (_dir, mut prep) = prepare_scenario(BED);
-        prep.sim.run_steps(3000);
+        // 4000 steps: the bed has landed (about 1000 contacts; at 3000 it is still landing,
+        // 460–530 contacts depending on the details).
+        prep.sim.run_steps(4000);
         let p = &prep.sim.particles;
         assert!(
             prep.sim.pair_contacts() > 500,
-            "the bed should be in contact"
+            "the bed should be in contact ({})",
+            prep.sim.pair_contacts()
         );
         state_bits(p)
     })

@@ -25,13 +25,13 @@ fn ov(items: &[&str]) -> Vec<Override> {
     items.iter().map(|s| Override::parse(s).unwrap()).collect()
 }
 
-/// A short run: 4 pods dropped straight onto the drum top, 15 ms.
+/// A short run: 4 pods dropped through the inlet onto the drum, 15 ms.
 fn short(extra: &[&str]) -> Vec<Override> {
     let mut v = vec![
         "feed.count=4",
         "feed.per_insertion=4",
-        "feed.min=(-40.0, 10.0, 152.0)",
-        "feed.max=(0.0, 140.0, 180.0)",
+        "feed.min=(58.0, 10.0, 165.0)",
+        "feed.max=(100.0, 140.0, 190.0)",
         "feed.velocity=(0.0, 0.0, -3.0)",
         "duration=0.015",
         "output.snapshot_every=0.0",

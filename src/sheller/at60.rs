@@ -47,11 +47,19 @@ pub struct At60Dimensions {
     /// Tangential width of the feed inlet in the upper cover: 70 mm (three to four pods side
     /// by side).
     pub inlet_width: f64,
-    /// Position of the inlet centre on the cover: 100° (just past the top, on the side the
-    /// bars come up, so pods fall into the rising bars).
+    /// Position of the inlet centre on the cover: 60°, on the side where the bars go down
+    /// (the drum turns from the top towards +x), so a bar that strikes a falling pod drives it
+    /// down the cover towards the concave. At 100°, just past the top where the bars still
+    /// rise, the bars threw pods back up through the inlet and out of the open hopper
+    /// (README, the sheller).
     pub inlet_angle: f64,
     /// Height of the feed hopper above the cover: 120 mm.
     pub hopper_height: f64,
+    /// Whether the hopper is closed at its top: yes. The lid stands for the column of pods
+    /// that fills a working hopper: a pod the bars fling up through the inlet falls back
+    /// instead of leaving the machine (without it, pods left through the open top, README).
+    /// The feed inserts pods below it.
+    pub hopper_lid: bool,
     /// Vertical distance from the drum axis down to the vibrating screen's centre: 220 mm.
     pub screen_depth: f64,
     /// Length of the vibrating screen (along x): 500 mm.
@@ -74,8 +82,9 @@ impl Default for At60Dimensions {
             concave_bar_thickness: 5.0,
             concave_gap: 10.0,
             inlet_width: 70.0,
-            inlet_angle: 100.0,
+            inlet_angle: 60.0,
             hopper_height: 120.0,
+            hopper_lid: true,
             screen_depth: 220.0,
             screen_length: 500.0,
             screen_slope: 5.0,
@@ -233,7 +242,7 @@ impl At60Dimensions {
     }
 
     /// The feed hopper above the inlet: two walls flaring out from the window's edges, closed
-    /// at both ends.
+    /// at both ends, and at the top when `hopper_lid`.
     pub fn hopper(&self) -> MeshBuilder {
         let (i0, i1) = self.inlet_arc();
         let rc = self.concave_radius();
@@ -252,6 +261,9 @@ impl At60Dimensions {
         // End walls of the funnel.
         for y in [y0, ly] {
             m.quad(e0 + y, e1 + y, t1 + y, t0 + y);
+        }
+        if self.hopper_lid {
+            m.quad(t0 + y0, t1 + y0, t1 + ly, t0 + ly);
         }
         m
     }
