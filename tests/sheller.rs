@@ -228,6 +228,7 @@ fn a_sweep_runs_one_point_alone_then_the_rest_then_collects() {
         "{table}"
     );
     assert!(files.iter().any(|f| f.ends_with("sweep_rates.png")));
+    assert!(files.iter().any(|f| f.ends_with("sweep_shell_damage.png")));
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5, "{csv}");
     let _ = std::fs::remove_dir_all(&dir);

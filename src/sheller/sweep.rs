@@ -347,10 +347,11 @@ impl Sweep {
             let stat = |f: &dyn Fn(&SweepResult) -> f64| {
                 mean_std(&here.iter().map(|r| f(r)).collect::<Vec<_>>())
             };
-            let (sh, bk, pw) = (
+            let (sh, bk, pw, dm) = (
                 stat(&|r| 100.0 * r.shelling_rate),
                 stat(&|r| 100.0 * r.breakage_rate),
                 stat(&|r| r.drum_power),
+                stat(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN)),
             );
             let _ = writeln!(
                 md,
@@ -358,10 +359,10 @@ impl Sweep {
                 here.len(),
                 fmt_ms(sh),
                 fmt_ms(bk),
-                fmt_ms(stat(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN))),
+                fmt_ms(dm),
                 fmt_ms(pw)
             );
-            rows.push((s, here, sh, bk, pw));
+            rows.push((s, here, sh, bk, pw, dm));
         }
         let missing: Vec<usize> = (0..self.points.len())
             .filter(|&k| results[k].is_none())
@@ -380,7 +381,7 @@ impl Sweep {
             let mean = |f: &dyn Fn(&(f64, f64)) -> f64, pick: usize| -> Vec<(f64, f64)> {
                 have.iter()
                     .map(|r| {
-                        let v = [r.2, r.3, r.4][pick];
+                        let v = [r.2, r.3, r.4, r.5][pick];
                         (r.0, f(&v))
                     })
                     .collect()
@@ -414,6 +415,19 @@ impl Sweep {
                 "W",
                 &[Series::new("each seed", each(&|r| r.drum_power))],
                 &[Series::new("mean", mean(&|v| v.0, 2))],
+            )?;
+            files.push(png);
+            let png = out.join("sweep_shell_damage.png");
+            chart(
+                &png,
+                "Broken shell bonds per pod against drum speed",
+                "drum speed (rpm)",
+                "broken shell bonds per pod",
+                &[Series::new(
+                    "each seed",
+                    each(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN)),
+                )],
+                &[Series::new("mean", mean(&|v| v.0, 3))],
             )?;
             files.push(png);
         }
