@@ -2,8 +2,9 @@
 
 use std::ops::Range;
 
-/// The span of the finite values with 5 % padding each side (±1 around a single value);
-/// `None` if there is no finite value.
+/// The span of the finite values with 5 % padding each side (±1 around a single value),
+/// never below zero when no value is negative (rates, counts, powers); `None` if there is no
+/// finite value.
 pub(crate) fn padded(values: impl Iterator<Item = f64>) -> Option<Range<f64>> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
@@ -18,5 +19,30 @@ pub(crate) fn padded(values: impl Iterator<Item = f64>) -> Option<Range<f64>> {
     } else {
         lo.abs().max(1.0)
     };
-    Some(lo - pad..hi + pad)
+    let start = if lo >= 0.0 {
+        (lo - pad).max(0.0)
+    } else {
+        lo - pad
+    };
+    Some(start..hi + pad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::padded;
+
+    #[test]
+    fn pads_five_percent_each_side() {
+        let r = padded([-1.0, 3.0].into_iter()).unwrap();
+        assert!((r.start + 1.2).abs() < 1e-12 && (r.end - 3.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn non_negative_data_starts_at_zero() {
+        let r = padded([0.0, 0.0, f64::NAN].into_iter()).unwrap();
+        assert_eq!(r, 0.0..1.0);
+        let r = padded([0.5, 10.5].into_iter()).unwrap();
+        assert_eq!(r.start, 0.0);
+        assert!(padded([f64::NAN].into_iter()).is_none());
+    }
 }
