@@ -347,12 +347,14 @@ impl Sweep {
             let stat = |f: &dyn Fn(&SweepResult) -> f64| {
                 mean_std(&here.iter().map(|r| f(r)).collect::<Vec<_>>())
             };
-            let (sh, bk, pw, dm) = (
+            // Mean ± std of shelling %, breakage %, drum power and broken shell bonds per pod.
+            let stats = [
                 stat(&|r| 100.0 * r.shelling_rate),
                 stat(&|r| 100.0 * r.breakage_rate),
                 stat(&|r| r.drum_power),
                 stat(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN)),
-            );
+            ];
+            let [sh, bk, pw, dm] = stats;
             let _ = writeln!(
                 md,
                 "| {s} | {} | {} | {} | {} | {} |",
@@ -362,7 +364,7 @@ impl Sweep {
                 fmt_ms(dm),
                 fmt_ms(pw)
             );
-            rows.push((s, here, sh, bk, pw, dm));
+            rows.push((s, here, stats));
         }
         let missing: Vec<usize> = (0..self.points.len())
             .filter(|&k| results[k].is_none())
@@ -378,13 +380,8 @@ impl Sweep {
         }
         let have: Vec<_> = rows.iter().filter(|r| !r.1.is_empty()).collect();
         if !have.is_empty() {
-            let mean = |f: &dyn Fn(&(f64, f64)) -> f64, pick: usize| -> Vec<(f64, f64)> {
-                have.iter()
-                    .map(|r| {
-                        let v = [r.2, r.3, r.4, r.5][pick];
-                        (r.0, f(&v))
-                    })
-                    .collect()
+            let mean = |pick: usize| -> Vec<(f64, f64)> {
+                have.iter().map(|r| (r.0, r.2[pick].0)).collect()
             };
             let each = |f: &dyn Fn(&SweepResult) -> f64| -> Vec<(f64, f64)> {
                 have.iter()
@@ -402,8 +399,8 @@ impl Sweep {
                     Series::new("breakage, each seed", each(&|r| 100.0 * r.breakage_rate)),
                 ],
                 &[
-                    Series::new("shelling rate (mean)", mean(&|v| v.0, 0)),
-                    Series::new("kernel breakage rate (mean)", mean(&|v| v.0, 1)),
+                    Series::new("shelling rate (mean)", mean(0)),
+                    Series::new("kernel breakage rate (mean)", mean(1)),
                 ],
             )?;
             files.push(png);
@@ -414,7 +411,7 @@ impl Sweep {
                 "drum speed (rpm)",
                 "W",
                 &[Series::new("each seed", each(&|r| r.drum_power))],
-                &[Series::new("mean", mean(&|v| v.0, 2))],
+                &[Series::new("mean", mean(2))],
             )?;
             files.push(png);
             let png = out.join("sweep_shell_damage.png");
@@ -427,7 +424,7 @@ impl Sweep {
                     "each seed",
                     each(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN)),
                 )],
-                &[Series::new("mean", mean(&|v| v.0, 3))],
+                &[Series::new("mean", mean(3))],
             )?;
             files.push(png);
         }
