@@ -5,12 +5,17 @@
 //!
 //! `cargo run --release --example calibrate` (outputs and reports in `out/calibrate`).
 //!
+//! The coarse-graining rule does not keep a pod's critical load across resolutions (README,
+//! validation), so a machine run should use bonds calibrated at its own resolution:
+//! `cargo run --release --example calibrate -- --shell-radius 0.0008 --kernel-radius 0.0005
+//! --kernel-density-kept --out out/calibrate_0.8mm` calibrates the sheller's pod.
+//!
 //! With the paper's bond parameters this model's pod is far weaker and more compliant than a
 //! real pod (it fails at ≈0.15 N, README's validation section says why), so the chain starts
 //! where the paper says it started — "the range of bonding parameter values that best matched
 //! the actual compression tests" — with a range-finding stage: the shell bonds' stiffness is
-//! scaled so an unbreakable pod carries 41.85 N at 1.2 mm, then their strength so the pod
-//! fails near 41.85 N. The screening ranges are centred there (the paper's relative widths);
+//! scaled (secant steps, to 1 %) so an unbreakable pod carries 41.85 N at 1.2 mm, then their
+//! strength so the pod fails near 41.85 N. The screening ranges are centred there (the paper's relative widths);
 //! the kernel ranges are the paper's. Factors are on log scales (bond parameters span decades).
 
 use arachis::doe::Term;
@@ -18,12 +23,33 @@ use arachis::error::{Error, Result};
 use arachis::experiments::compression_config::compress;
 use arachis::experiments::study::{point_overrides, run_study, Study, StudyDesign, StudyFactor};
 use arachis::io::document::Override;
+use clap::Parser;
 use std::path::{Path, PathBuf};
+
+/// The calibration chain on a pod of the resolution given.
+#[derive(Parser)]
+struct Args {
+    /// Shell sphere radius, m (the study file's 0.6 mm if not given).
+    #[arg(long)]
+    shell_radius: Option<f64>,
+    /// Kernel sphere radius, m (the pod model's default if not given).
+    #[arg(long)]
+    kernel_radius: Option<f64>,
+    /// Keep the kernel material's density instead of matching the reference kernels' mass
+    /// (`coarse_graining.match_kernel_mass: false`, as the sheller's pods).
+    #[arg(long)]
+    kernel_density_kept: bool,
+    /// Output directory.
+    #[arg(long, default_value = "out/calibrate")]
+    out: PathBuf,
+}
 
 /// The physical critical load (paper, section 2.2.3), N.
 const TARGET: f64 = 41.85;
 /// Steps of the ascent.
 const ASCENT_STEPS: usize = 8;
+/// Secant passes of the range-finding stiffness.
+const STIFFNESS_PASSES: usize = 4;
 
 fn factor(name: &str, pair: usize, field: &str, low: f64, high: f64) -> StudyFactor {
     StudyFactor {
@@ -44,10 +70,11 @@ fn write_study(dir: &Path, name: &str, study: &Study) -> Result<PathBuf> {
 }
 
 fn main() -> std::process::ExitCode {
+    let args = Args::parse();
     let pool = rayon::ThreadPoolBuilder::new()
         .build()
         .expect("thread pool");
-    match pool.install(chain) {
+    match pool.install(|| chain(&args)) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -56,14 +83,32 @@ fn main() -> std::process::ExitCode {
     }
 }
 
-fn chain() -> Result<()> {
+fn chain(args: &Args) -> Result<()> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let experiment = root.join("examples/studies/compression_coarse.ron");
-    let out = Path::new("out/calibrate");
+    let out = args.out.as_path();
+    // The pod's resolution, applied to every run of the chain.
+    let mut resolution = Vec::new();
+    if let Some(r) = args.shell_radius {
+        resolution.push(format!("pod.shell.sphere_radius={r:e}"));
+    }
+    if let Some(r) = args.kernel_radius {
+        resolution.push(format!("pod.kernels.sphere_radius={r:e}"));
+    }
+    if args.kernel_density_kept {
+        resolution.push("coarse_graining.match_kernel_mass=false".into());
+    }
+    let overrides = |set: &[String]| -> Vec<Override> {
+        resolution
+            .iter()
+            .chain(set)
+            .map(|s| Override::parse(s).unwrap())
+            .collect()
+    };
     // 0. Range finding.
     println!("0. Range finding");
     let run = |set: &[String], name: &str| -> Result<(Option<f64>, f64)> {
-        let ov: Vec<Override> = set.iter().map(|s| Override::parse(s).unwrap()).collect();
+        let ov = overrides(set);
         let (_, rep) = compress(&experiment, &ov, &out.join("0_range").join(name))?;
         let peak = rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max);
         Ok((rep.critical_load, peak))
@@ -78,11 +123,29 @@ fn chain() -> Result<()> {
     };
     let (kn0, kt0, sc0, tc0) = (7.81e10, 9.0e8, 2.17e5, 2.25e5);
     // Stiffness: an unbreakable pod pressed 1.2 mm.
-    let mut elastic = shell(kn0, kt0, 1e3 * sc0, 1e3 * tc0);
-    elastic.push("test.max_displacement=0.0012".into());
-    let (_, f_el) = run(&elastic, "stiffness")?;
-    let sk = TARGET / f_el;
-    println!("   paper's stiffness: {f_el:.3} N at 1.2 mm; stiffness ×{sk:.1}");
+    // The pod's force is not proportional to the bond stiffness (its Hertz contacts with the
+    // plates and between its spheres are in series and in parallel with the bonds), so the
+    // scale is found by secant steps on log F against log scale.
+    let elastic = |scale: f64, pass: usize| -> Result<f64> {
+        let mut set = shell(scale * kn0, scale * kt0, 1e9 * sc0, 1e9 * tc0);
+        set.push("test.max_displacement=0.0012".into());
+        Ok(run(&set, &format!("stiffness_{pass}"))?.1)
+    };
+    let f_el = elastic(1.0, 0)?;
+    println!("   paper's stiffness: {f_el:.3} N at 1.2 mm");
+    let (mut s_prev, mut f_prev) = (1.0, f_el);
+    let mut sk = TARGET / f_el;
+    for pass in 1..=STIFFNESS_PASSES {
+        let f = elastic(sk, pass)?;
+        println!("   stiffness ×{sk:.4}: {f:.3} N at 1.2 mm");
+        if (f / TARGET - 1.0).abs() < 0.01 {
+            break;
+        }
+        let slope = ((f / f_prev).ln() / (sk / s_prev).ln()).max(0.05);
+        (s_prev, f_prev) = (sk, f);
+        sk *= (TARGET / f).powf(1.0 / slope);
+    }
+    println!("   stiffness ×{sk:.4}");
     // Strength: two secant corrections of a failure load proportional to the strength.
     let mut ss = 1.0;
     for pass in 0..2 {
@@ -116,7 +179,7 @@ fn chain() -> Result<()> {
     ];
     let base = |design, model: &str, factors: Vec<StudyFactor>, set: Vec<String>| Study {
         experiment: experiment.display().to_string(),
-        set,
+        set: resolution.iter().cloned().chain(set).collect(),
         factors,
         design,
         model: model.into(),
@@ -309,7 +372,7 @@ fn chain() -> Result<()> {
     for (f, v) in bb_factors.iter().zip(&values) {
         println!("   {} = {v:.4e}", f.name);
     }
-    let mut ov: Vec<Override> = fixed.iter().map(|s| Override::parse(s).unwrap()).collect();
+    let mut ov = overrides(&fixed);
     ov.extend(point_overrides(
         &Study {
             set: vec![],
@@ -319,6 +382,10 @@ fn chain() -> Result<()> {
         0,
         &opt.real,
     ));
+    println!("   the calibrated bonds (for a materials file):");
+    for o in ov.iter().filter(|o| o.path.starts_with("materials.")) {
+        println!("   {o}");
+    }
     let (_, rep) = compress(&experiment, &ov, &out.join("4_verification"))?;
     println!(
         "   verification run: critical load {} (target {TARGET} N)",

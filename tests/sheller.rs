@@ -1,7 +1,8 @@
 //! The sheller as a user drives it: a second drum swapped in through the RON path runs and
 //! reports; bad input (a missing part mesh, pods too large for the inlet, an empty sweep
 //! range) gives clear errors; a sweep runs a point alone, resumes the rest and collects; a
-//! stopped sheller run resumed to its end reports exactly what an unbroken run reports.
+//! stopped sheller run resumed to its end reports exactly what an unbroken run reports; the
+//! outcome over time ends on the run's own rates.
 //! Runs are a few milliseconds of machine time with a few pods, so they stay fast.
 
 use arachis::error::Error;
@@ -36,6 +37,7 @@ fn short(extra: &[&str]) -> Vec<Override> {
         "duration=0.015",
         "output.snapshot_every=0.0",
         "output.section_times=[0.015]",
+        "output.outcome_every=0.005",
         "checkpoint.every_minutes=None",
     ];
     v.extend_from_slice(extra);
@@ -72,6 +74,36 @@ fn second_drum_swapped_through_the_machine_path_runs_and_reports() {
         ] {
             assert!(out.join(f).exists(), "{mesh}: {f} written");
         }
+        // The outcome over time: a row every 5 ms, the last one the run's own rates.
+        let timeline = std::fs::read_to_string(out.join("outcome.csv")).unwrap();
+        let rows: Vec<Vec<f64>> = timeline
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+        assert_eq!(times.len(), 3, "{mesh}: {timeline}");
+        for (t, want) in times.iter().zip([0.005, 0.010, 0.015]) {
+            assert!(
+                (t - want).abs() < 1e-5,
+                "{mesh}: row at {t} s, not {want} s"
+            );
+        }
+        let last = rows.last().unwrap();
+        assert_eq!(last[1], 4.0, "{mesh}: pods in the machine");
+        assert_eq!(
+            last[2] + last[3] + last[4],
+            4.0,
+            "{mesh}: every pod has an outcome"
+        );
+        assert_eq!(last[5], report.shelling_rate, "{mesh}: final shelling rate");
+        assert_eq!(last[7], report.breakage_rate, "{mesh}: final breakage rate");
+        assert_eq!(
+            last[10] + last[11] + last[12],
+            report.run.particles as f64,
+            "{mesh}: every sphere is somewhere"
+        );
+        assert!(out.join("outcome_over_time.png").exists());
         let summary = std::fs::read_to_string(out.join("parts_summary.csv")).unwrap();
         torques.push(summary);
         let _ = std::fs::remove_dir_all(&out);
@@ -275,7 +307,7 @@ fn a_stopped_sheller_run_resumes_to_the_same_report() {
 
     let (_, report) = resume_sheller(&broken, ProgressMode::Lines, None).unwrap();
     assert_eq!(report.fed, 4);
-    for f in ["pods.csv", "parts_summary.csv", "series.csv"] {
+    for f in ["pods.csv", "parts_summary.csv", "series.csv", "outcome.csv"] {
         let a = std::fs::read(whole.join(f)).unwrap();
         let b = std::fs::read(broken.join(f)).unwrap();
         assert!(a == b, "{f} differs after the resume");

@@ -82,6 +82,8 @@ pub struct ShellerOutput {
     pub snapshot_every: f64,
     /// Times of the PNG section views, s.
     pub section_times: Vec<f64>,
+    /// Interval of the outcome over time (`outcome.csv`), s (0: none).
+    pub outcome_every: f64,
 }
 
 impl Default for ShellerOutput {
@@ -90,6 +92,7 @@ impl Default for ShellerOutput {
             series_every: 2e-3,
             snapshot_every: 0.05,
             section_times: vec![0.15, 0.3, 0.6],
+            outcome_every: 0.01,
         }
     }
 }
@@ -188,6 +191,15 @@ impl ShellerConfig {
                 .error(
                     "skin_fraction",
                     format!("must be positive, got {}", c.skin_fraction),
+                )
+                .into());
+        }
+        let every = c.output.outcome_every;
+        if !(every.is_finite() && every >= 0.0) {
+            return Err(doc
+                .error(
+                    "output.outcome_every",
+                    format!("must be zero (none) or positive, got {every}"),
                 )
                 .into());
         }

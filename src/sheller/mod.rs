@@ -6,3 +6,4 @@ pub mod mesh_builder;
 pub mod outcome;
 pub mod run;
 pub mod sweep;
+pub mod timeline;

@@ -5,6 +5,7 @@
 use super::config::{PreparedSheller, ShellerConfig};
 use super::mesh_builder::MeshBuilder;
 use super::outcome::{pod_result, rates, PodResult};
+use super::timeline::Timeline;
 use crate::error::{Error, Result};
 use crate::experiments::release::{kernel_release, pod_outcome, PodOutcome};
 use crate::io::document::Override;
@@ -265,6 +266,12 @@ fn drive(
         .map(|&t| section(t))
         .filter(|p| p.is_file())
         .collect();
+    // The outcome over time: rows at whole multiples of the interval, after t0.
+    let every = config.output.outcome_every;
+    let mut timeline = (every > 0.0)
+        .then(|| Timeline::open(out, t0 + 0.5 * dt0))
+        .transpose()?;
+    let mut next_outcome = ((t0 + 0.5 * dt0) / every.max(f64::MIN_POSITIVE)).floor() + 1.0;
     let mut hook = |sim: &mut Simulation| -> Result<()> {
         while next < times.len() && sim.time + 0.5 * sim.dt >= times[next] {
             sim.complete_kick();
@@ -273,9 +280,23 @@ fn drive(
             files.push(png);
             next += 1;
         }
+        if let Some(t) = &mut timeline {
+            if sim.time + 0.5 * sim.dt >= next_outcome * every {
+                t.record(&config, sim)?;
+                next_outcome += 1.0;
+            }
+        }
         Ok(())
     };
     let run = runner.run_with(mode, &mut hook)?;
+    if let Some(t) = &mut timeline {
+        // The last row is the end state, whatever the interval.
+        let sim = runner.sim();
+        if t.last() < sim.time - 0.5 * sim.dt {
+            t.record(&config, sim)?;
+        }
+        files.extend(t.plot()?);
+    }
     finish(prep, &runner, run, out, files)
 }
 

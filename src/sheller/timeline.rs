@@ -1,0 +1,147 @@
+//! The outcome over time: how many pods are shelled, partly shelled and unshelled, how many
+//! kernels are broken and where the spheres are, every `output.outcome_every` seconds of a
+//! sheller run (`outcome.csv`, drawn as `outcome_over_time.png`). It tells a designer how much
+//! machine time the pods need, and whether a short run had reached its end state.
+//!
+//! Rates are over the pods the run feeds (`feed.count`), so the last row's shelling rate is the
+//! run's.
+
+use super::config::ShellerConfig;
+use super::outcome::pod_result;
+use super::run::region;
+use crate::error::{Error, Result};
+use crate::experiments::release::PodOutcome;
+use crate::plot::{line_chart, Series};
+use crate::solver::Simulation;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The file's columns.
+const HEADER: &str = "time,pods_in_machine,shelled,partly_shelled,unshelled,shelling_rate,kernels_broken,breakage_rate,shell_bonds_broken,kernel_bonds_broken,spheres_drum,spheres_hopper,spheres_below\n";
+
+/// `outcome.csv` of a run, open for appending.
+pub struct Timeline {
+    path: PathBuf,
+    file: std::fs::File,
+    /// Time of the last row, s (−∞ before the first).
+    last: f64,
+}
+
+impl Timeline {
+    /// Opens `out/outcome.csv`, keeping the rows up to time `t0` (s) of a run being continued
+    /// from a checkpoint and dropping later ones (they are recomputed).
+    pub fn open(out: &Path, t0: f64) -> Result<Self> {
+        let path = out.join("outcome.csv");
+        let mut text = String::from(HEADER);
+        let mut last = f64::NEG_INFINITY;
+        if let Ok(old) = std::fs::read_to_string(&path) {
+            for line in old.lines().skip(1) {
+                let t = line.split(',').next().and_then(|v| v.parse::<f64>().ok());
+                if let Some(t) = t.filter(|&t| t <= t0) {
+                    text.push_str(line);
+                    text.push('\n');
+                    last = t;
+                }
+            }
+        }
+        std::fs::write(&path, &text).map_err(|e| Error::io(&path, e))?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(|e| Error::io(&path, e))?;
+        Ok(Timeline { path, file, last })
+    }
+
+    /// Time of the last row, s (−∞ before the first).
+    pub fn last(&self) -> f64 {
+        self.last
+    }
+
+    /// Appends the outcome of the pods in the machine now.
+    pub fn record(&mut self, c: &ShellerConfig, sim: &Simulation) -> Result<()> {
+        self.last = sim.time;
+        let p = &sim.particles;
+        let pods: std::collections::BTreeSet<u32> = p
+            .cluster
+            .iter()
+            .copied()
+            .filter(|&k| k != u32::MAX)
+            .collect();
+        let results: Vec<_> = pods
+            .iter()
+            .map(|&pod| pod_result(sim, pod, |_| String::new()))
+            .collect();
+        let count = |o: PodOutcome| results.iter().filter(|r| r.outcome == o).count();
+        let fed = c.feed.count.max(results.len());
+        let shelled = count(PodOutcome::Shelled);
+        let broken: usize = results.iter().map(|r| r.kernels_broken).sum();
+        // Kernels of the pods still to come are counted at the mean of those fed so far.
+        let kernels: usize = results.iter().map(|r| r.kernels).sum();
+        let kernels_fed = kernels as f64 * fed as f64 / results.len().max(1) as f64;
+        let (mut drum, mut hopper, mut below) = (0, 0, 0);
+        for x in &p.position {
+            match region(c, x).as_str() {
+                "drum" => drum += 1,
+                "hopper" => hopper += 1,
+                _ => below += 1,
+            }
+        }
+        let row = format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            sim.time,
+            results.len(),
+            shelled,
+            count(PodOutcome::PartlyShelled),
+            count(PodOutcome::Unshelled),
+            shelled as f64 / fed as f64,
+            broken,
+            broken as f64 / kernels_fed.max(1.0),
+            results.iter().map(|r| r.shell_bonds_broken).sum::<usize>(),
+            results.iter().map(|r| r.kernel_bonds_broken).sum::<usize>(),
+            drum,
+            hopper,
+            below,
+        );
+        self.file
+            .write_all(row.as_bytes())
+            .map_err(|e| Error::io(&self.path, e))
+    }
+
+    /// Draws `outcome_over_time.png` beside the CSV: shelling and breakage rates and the
+    /// share of spheres in the drum chamber, the hopper and below the concave, in %. Nothing
+    /// (None) for a file of fewer than two rows.
+    pub fn plot(&self) -> Result<Option<PathBuf>> {
+        let text = std::fs::read_to_string(&self.path).map_err(|e| Error::io(&self.path, e))?;
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        let pick =
+            |k: usize| -> Vec<(f64, f64)> { rows.iter().map(|r| (r[0], 100.0 * r[k])).collect() };
+        let share = |k: usize| -> Vec<(f64, f64)> {
+            rows.iter()
+                .map(|r| (r[0], 100.0 * r[k] / (r[10] + r[11] + r[12]).max(1.0)))
+                .collect()
+        };
+        let png = self.path.with_file_name("outcome_over_time.png");
+        line_chart(
+            &png,
+            "Pods over time: shelling and breakage rates, where the spheres are",
+            "time (s)",
+            "%",
+            &[
+                Series::new("shelling rate (of pods fed)", pick(5)),
+                Series::new("kernel breakage rate", pick(7)),
+                Series::new("spheres in the drum chamber", share(10)),
+                Series::new("spheres in the hopper", share(11)),
+                Series::new("spheres below the concave", share(12)),
+            ],
+        )?;
+        Ok(Some(png))
+    }
+}
