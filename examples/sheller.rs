@@ -26,7 +26,10 @@ struct Options {
     /// Simulated time, s.
     #[arg(long)]
     duration: Option<f64>,
-    /// Full resolution: the paper's 0.2 mm shell spheres (hours; see README).
+    /// Full resolution: the paper's 0.2 mm shell spheres (hours; see README). The default
+    /// materials are calibrated at 0.8 mm and do not carry over: calibrate at 0.2 mm first
+    /// (`--example calibrate -- --shell-radius 0.0002`) and pass that file with
+    /// `--set materials=...`.
     #[arg(long)]
     full: bool,
     /// Output directory.
