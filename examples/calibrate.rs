@@ -15,8 +15,9 @@
 //! where the paper says it started — "the range of bonding parameter values that best matched
 //! the actual compression tests" — with a range-finding stage: the shell bonds' stiffness is
 //! scaled (secant steps, to 1 %) so an unbreakable pod carries 41.85 N at 1.2 mm, then their
-//! strength so the pod fails near 41.85 N. The screening ranges are centred there (the paper's relative widths);
-//! the kernel ranges are the paper's. Factors are on log scales (bond parameters span decades).
+//! strength so the pod fails near 41.85 N. The screening ranges are centred there (the paper's
+//! relative widths); the kernel ranges are the paper's. Factors are on log scales (bond
+//! parameters span decades).
 
 use arachis::doe::Term;
 use arachis::error::{Error, Result};

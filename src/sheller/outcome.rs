@@ -51,6 +51,16 @@ fn find(parent: &mut [usize], mut x: usize) -> usize {
     x
 }
 
+/// The pods with spheres in the simulation now, in id order.
+pub fn pods_present(sim: &Simulation) -> std::collections::BTreeSet<u32> {
+    sim.particles
+        .cluster
+        .iter()
+        .copied()
+        .filter(|&c| c != u32::MAX)
+        .collect()
+}
+
 /// Fragment sizes (sphere counts, largest first) of kernel `kernel` of pod `pod`.
 pub fn kernel_fragments(sim: &Simulation, pod: u32, kernel: u8) -> Vec<usize> {
     let p = &sim.particles;

@@ -4,7 +4,7 @@
 
 use super::config::{PreparedSheller, ShellerConfig};
 use super::mesh_builder::MeshBuilder;
-use super::outcome::{pod_result, rates, PodResult};
+use super::outcome::{pod_result, pods_present, rates, PodResult};
 use super::timeline::Timeline;
 use crate::error::{Error, Result};
 use crate::experiments::release::{kernel_release, pod_outcome, PodOutcome};
@@ -107,14 +107,8 @@ pub fn write_section(c: &ShellerConfig, sim: &Simulation, path: &Path) -> Result
     let p = &sim.particles;
     let d = &c.dimensions;
     let y0 = d.drum_length / 2.0 * 1e-3;
-    let pods: std::collections::BTreeSet<u32> = p
-        .cluster
-        .iter()
-        .cloned()
-        .filter(|&c| c != u32::MAX)
-        .collect();
     let mut state = std::collections::HashMap::new();
-    for &pod in &pods {
+    for pod in pods_present(sim) {
         let k = kernel_release(sim, pod);
         state.insert(pod, (pod_outcome(&k), k));
     }
@@ -266,12 +260,10 @@ fn drive(
         .map(|&t| section(t))
         .filter(|p| p.is_file())
         .collect();
-    // The outcome over time: rows at whole multiples of the interval, after t0.
     let every = config.output.outcome_every;
     let mut timeline = (every > 0.0)
-        .then(|| Timeline::open(out, t0 + 0.5 * dt0))
+        .then(|| Timeline::open(out, t0 + 0.5 * dt0, every))
         .transpose()?;
-    let mut next_outcome = ((t0 + 0.5 * dt0) / every.max(f64::MIN_POSITIVE)).floor() + 1.0;
     let mut hook = |sim: &mut Simulation| -> Result<()> {
         while next < times.len() && sim.time + 0.5 * sim.dt >= times[next] {
             sim.complete_kick();
@@ -281,9 +273,8 @@ fn drive(
             next += 1;
         }
         if let Some(t) = &mut timeline {
-            if sim.time + 0.5 * sim.dt >= next_outcome * every {
+            if t.due(sim) {
                 t.record(&config, sim)?;
-                next_outcome += 1.0;
             }
         }
         Ok(())

@@ -7,7 +7,7 @@
 //! run's.
 
 use super::config::ShellerConfig;
-use super::outcome::pod_result;
+use super::outcome::{pod_result, pods_present};
 use super::run::region;
 use crate::error::{Error, Result};
 use crate::experiments::release::PodOutcome;
@@ -25,12 +25,17 @@ pub struct Timeline {
     file: std::fs::File,
     /// Time of the last row, s (−∞ before the first).
     last: f64,
+    /// Interval of the rows, s; they fall at whole multiples of it.
+    every: f64,
+    /// The multiple of `every` the next row is due at.
+    next: f64,
 }
 
 impl Timeline {
-    /// Opens `out/outcome.csv`, keeping the rows up to time `t0` (s) of a run being continued
-    /// from a checkpoint and dropping later ones (they are recomputed).
-    pub fn open(out: &Path, t0: f64) -> Result<Self> {
+    /// Opens `out/outcome.csv` for rows every `every` s (> 0), keeping the rows up to time
+    /// `t0` (s) of a run being continued from a checkpoint and dropping later ones (they are
+    /// recomputed).
+    pub fn open(out: &Path, t0: f64, every: f64) -> Result<Self> {
         let path = out.join("outcome.csv");
         let mut text = String::from(HEADER);
         let mut last = f64::NEG_INFINITY;
@@ -49,7 +54,13 @@ impl Timeline {
             .append(true)
             .open(&path)
             .map_err(|e| Error::io(&path, e))?;
-        Ok(Timeline { path, file, last })
+        Ok(Timeline {
+            path,
+            file,
+            last,
+            every,
+            next: (t0 / every).floor() + 1.0,
+        })
     }
 
     /// Time of the last row, s (−∞ before the first).
@@ -57,19 +68,20 @@ impl Timeline {
         self.last
     }
 
-    /// Appends the outcome of the pods in the machine now.
+    /// Whether the step `sim` has just taken reached the next row's time.
+    pub fn due(&self, sim: &Simulation) -> bool {
+        sim.time + 0.5 * sim.dt >= self.next * self.every
+    }
+
+    /// Appends the outcome of the pods in the machine now; the next row falls due at the
+    /// following multiple of the interval.
     pub fn record(&mut self, c: &ShellerConfig, sim: &Simulation) -> Result<()> {
         self.last = sim.time;
+        self.next = ((sim.time + 0.5 * sim.dt) / self.every).floor() + 1.0;
         let p = &sim.particles;
-        let pods: std::collections::BTreeSet<u32> = p
-            .cluster
-            .iter()
-            .copied()
-            .filter(|&k| k != u32::MAX)
-            .collect();
-        let results: Vec<_> = pods
-            .iter()
-            .map(|&pod| pod_result(sim, pod, |_| String::new()))
+        let results: Vec<_> = pods_present(sim)
+            .into_iter()
+            .map(|pod| pod_result(sim, pod, |_| String::new()))
             .collect();
         let count = |o: PodOutcome| results.iter().filter(|r| r.outcome == o).count();
         let fed = c.feed.count.max(results.len());
