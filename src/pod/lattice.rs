@@ -42,3 +42,21 @@ pub fn fcc_sites(spacing: f64, offset: Vec3, lo: Vec3, hi: Vec3) -> Vec<Vec3> {
 pub fn axis_plane_spacing(spacing: f64) -> f64 {
     spacing / std::f64::consts::SQRT_2
 }
+
+/// The twelve nearest-neighbour offsets of the lattice of [`fcc_sites`], m: every
+/// permutation of (±h, ±h, 0) with h = spacing/√2.
+pub fn fcc_neighbour_offsets(spacing: f64) -> [Vec3; 12] {
+    let h = axis_plane_spacing(spacing);
+    let mut out = [Vec3::zeros(); 12];
+    let mut n = 0;
+    for zero_axis in 0..3 {
+        for (a, b) in [(h, h), (h, -h), (-h, h), (-h, -h)] {
+            let mut v = Vec3::zeros();
+            v[(zero_axis + 1) % 3] = a;
+            v[(zero_axis + 2) % 3] = b;
+            out[n] = v;
+            n += 1;
+        }
+    }
+    out
+}

@@ -18,6 +18,17 @@
 //! the defaults (t = 1 mm, r = 0.2 mm) t_m = t. A sphere radius above the thickness is
 //! refused ([`PodError::ShellSpheresTooLarge`]).
 //!
+//! # Only spheres of the sheet
+//! A clipped lattice can leave a sphere alone on top of the layer, in a hollow of the plane
+//! below: a plane spacing r√2 proud of all its neighbours, held by 3 or 4 bonds. At coarse
+//! radii the lattice placement below favoured such pimples, since they reach the pod's
+//! extremes: at 0.8 mm spheres the compression plates met two of them per side, 1.13 mm
+//! before the rest of the shell. A site whose every kept neighbour lies more than half a
+//! plane spacing below it, along the surface normal, is removed (repeated until none is
+//! left), and the placement judges
+//! each face by sites that would stay. (Bond counts alone cannot tell a pimple: where the
+//! band holds a single lattice plane, spheres of the sheet also have only 4.)
+//!
 //! # Lattice placement
 //! Cube axes along the pod axes, centred on the centre of the bounds up to a shift: of the 64
 //! shifts by multiples of half the axis plane spacing (r/√2) in each axis, the one whose kept
@@ -33,9 +44,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::error::{in_range, positive, PodError};
-use super::lattice::{axis_plane_spacing, fcc_sites};
+use super::lattice::{axis_plane_spacing, fcc_neighbour_offsets, fcc_sites};
 use super::surface::PodSurface;
 use crate::Vec3;
+use rustc_hash::FxHashMap;
 
 /// Default shell (hull) thickness, m. The paper gives none. Schüler et al. (PLoS ONE 9(8)
 /// e102913, 2014, Table 1) measured a mean 1.2 mm on peanut pods 15.9 mm in diameter and
@@ -204,6 +216,13 @@ impl ShellLayer {
                 depth >= lo_depth && depth <= hi_depth
             }
         };
+        let neighbours = fcc_neighbour_offsets(spacing);
+        let seated = |p: &Vec3| {
+            accept(p) && {
+                let around = neighbours.iter().map(|d| p + d).filter(|q| accept(q));
+                !proud(p, &outward_normal(surface, p, 0.01 * r), around, plane)
+            }
+        };
 
         // The lattice offset: of the 64 shifts by multiples of half the plane spacing, the one
         // whose kept spheres come closest to all six faces of the bounds. For each face only
@@ -231,7 +250,7 @@ impl ShellLayer {
                     sites.sort_by(|x, y| y.0.total_cmp(&x.0));
                     let reach = sites
                         .iter()
-                        .find(|(_, p)| accept(p))
+                        .find(|(_, p)| seated(p))
                         .map_or(half[k] - slab, |(h, _)| *h)
                         + r;
                     worst = worst.max(half[k] - reach);
@@ -244,9 +263,81 @@ impl ShellLayer {
                 best = (worst, offset);
             }
         }
-        fcc_sites(spacing, best.1, bounds.min, bounds.max)
+        let kept: Vec<Vec3> = fcc_sites(spacing, best.1, bounds.min, bounds.max)
             .into_par_iter()
             .filter(|p| accept(p))
-            .collect()
+            .collect();
+        remove_pimples(kept, best.1, spacing, |p| {
+            outward_normal(surface, p, 0.01 * r)
+        })
     }
+}
+
+/// `true` when a sphere at `p` (m) with outward surface normal `normal` and neighbours at
+/// `neighbours` sits proud of the sheet: every neighbour lies more than half a plane spacing
+/// `plane` (m) below it along the normal. A sphere of the sheet has neighbours beside it or
+/// above it.
+fn proud(p: &Vec3, normal: &Vec3, mut neighbours: impl Iterator<Item = Vec3>, plane: f64) -> bool {
+    neighbours.all(|q| (q - p).dot(normal) < -0.5 * plane)
+}
+
+/// Outward unit normal of the outer surface nearest `p` (m): the gradient of the signed
+/// distance, by central differences of step `step` (m).
+fn outward_normal(surface: &(impl PodSurface + ?Sized), p: &Vec3, step: f64) -> Vec3 {
+    let mut g = Vec3::zeros();
+    for k in 0..3 {
+        let mut e = Vec3::zeros();
+        e[k] = step;
+        g[k] = surface.outer_distance(&(p + e)) - surface.outer_distance(&(p - e));
+    }
+    g.try_normalize(0.0).unwrap_or_else(Vec3::z)
+}
+
+/// Removes, until none is left, the sites that sit [`proud`] of the others (the order of the
+/// rest is kept). `offset` and `spacing` are the lattice's, `normal` the outward normal at a
+/// site.
+fn remove_pimples(
+    sites: Vec<Vec3>,
+    offset: Vec3,
+    spacing: f64,
+    normal: impl Fn(&Vec3) -> Vec3 + Sync,
+) -> Vec<Vec3> {
+    let h = axis_plane_spacing(spacing);
+    let key = |p: &Vec3| {
+        let c = (p - offset) / h;
+        (c.x.round() as i64, c.y.round() as i64, c.z.round() as i64)
+    };
+    let index: FxHashMap<(i64, i64, i64), usize> =
+        sites.iter().enumerate().map(|(i, p)| (key(p), i)).collect();
+    let steps: Vec<(i64, i64, i64)> = fcc_neighbour_offsets(spacing)
+        .iter()
+        .map(|d| key(&(offset + d)))
+        .collect();
+    let normals: Vec<Vec3> = sites.par_iter().map(&normal).collect();
+    let mut alive = vec![true; sites.len()];
+    loop {
+        let pimples: Vec<usize> = (0..sites.len())
+            .filter(|&i| alive[i])
+            .filter(|&i| {
+                let (a, b, c) = key(&sites[i]);
+                let around = steps
+                    .iter()
+                    .filter_map(|(x, y, z)| index.get(&(a + x, b + y, c + z)))
+                    .filter(|&&j| alive[j])
+                    .map(|&j| sites[j]);
+                proud(&sites[i], &normals[i], around, h)
+            })
+            .collect();
+        if pimples.is_empty() {
+            break;
+        }
+        for i in pimples {
+            alive[i] = false;
+        }
+    }
+    sites
+        .into_iter()
+        .zip(alive)
+        .filter_map(|(p, a)| a.then_some(p))
+        .collect()
 }
