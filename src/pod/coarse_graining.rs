@@ -17,6 +17,11 @@
 //!   [`CoarseGraining::match_kernel_mass`]).
 //!
 //! At the reference radii every factor is 1.
+//!
+//! Measured, the rule does not keep the critical load within 10 % (README, pods: −9 % to −77 %
+//! from 0.25 to 0.8 mm, not monotonic in r; the handful of lattice spheres under a plate
+//! depends on where the lattice planes fall), so runs use bonds calibrated at their own
+//! resolution and the rule serves for the mass and the calibration's starting range.
 
 use super::template::PodTemplate;
 use super::{PodError, PodParams};
