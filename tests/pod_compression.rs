@@ -6,8 +6,10 @@ use arachis::experiments::compression_config::compress;
 use arachis::io::document::Override;
 use std::path::{Path, PathBuf};
 
-fn config(dir: &Path, pod: &str) -> PathBuf {
-    let materials = Path::new(env!("CARGO_MANIFEST_DIR")).join("materials/peanut.ron");
+/// A compression file in `dir` for the pod `pod` (RON) with the materials file `materials`
+/// (under the project root).
+fn config(dir: &Path, materials: &str, pod: &str) -> PathBuf {
+    let materials = Path::new(env!("CARGO_MANIFEST_DIR")).join(materials);
     let text = format!(
         r#"Compression(
     materials: "{}",
@@ -23,27 +25,26 @@ fn config(dir: &Path, pod: &str) -> PathBuf {
     path
 }
 
-fn critical_load(set: &[&str]) -> (f64, Vec<bool>) {
+/// The critical load (N) and the kernels' release of a pod built from `pod` with `materials`
+/// and `set` overrides.
+fn critical_load_of(materials: &str, pod: &str, set: &[&str]) -> (f64, Vec<bool>) {
     let dir = tempfile::tempdir().unwrap();
-    let path = config(dir.path(), "(shell: (sphere_radius: 0.0006))");
+    let path = config(dir.path(), materials, pod);
     let ov: Vec<Override> = set.iter().map(|s| Override::parse(s).unwrap()).collect();
     let (_, r) = compress(&path, &ov, &dir.path().join("out")).unwrap();
     (
-        r.critical_load.expect("the shell should fail within 2 mm"),
+        r.critical_load.expect("the shell should fail"),
         r.result.kernels.iter().map(|k| k.released).collect(),
     )
 }
 
-/// The critical load of a pod built from `pod` (RON) with the materials file `materials`
-/// (under the project root) and `set` overrides.
-fn critical_load_of(materials: &str, pod: &str, set: &[&str]) -> f64 {
-    let dir = tempfile::tempdir().unwrap();
-    let path = config(dir.path(), pod);
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join(materials);
-    let mut ov = vec![Override::parse(&format!("materials=\"{}\"", file.display())).unwrap()];
-    ov.extend(set.iter().map(|s| Override::parse(s).unwrap()));
-    let (_, r) = compress(&path, &ov, &dir.path().join("out")).unwrap();
-    r.critical_load.expect("the shell should fail")
+/// The same for the coarse pod of most tests here: 0.6 mm shell spheres, the paper's bonds.
+fn critical_load(set: &[&str]) -> (f64, Vec<bool>) {
+    critical_load_of(
+        "materials/peanut.ron",
+        "(shell: (sphere_radius: 0.0006))",
+        set,
+    )
 }
 
 // Plate speed. Tolerance: 3 % between two speeds (the paper's 2 mm/min is too slow to
@@ -52,41 +53,39 @@ fn critical_load_of(materials: &str, pod: &str, set: &[&str]) -> f64 {
 // rate-independent to 3 %: with the paper's bonds at 0.6 mm its failure is the crushing of a
 // few spheres under the plate, 0.162 N at 0.05 m/s against 0.145 N at 0.1 m/s (README).
 
+/// Asserts that the critical loads at plate speeds `slow` and `fast` (m/s) agree within 3 %.
+fn assert_rate_independent(materials: &str, pod: &str, set: &[&str], slow: &str, fast: &str) {
+    let load = |speed: &str| {
+        let speed = format!("test.plate_speed={speed}");
+        let all: Vec<&str> = set.iter().copied().chain([speed.as_str()]).collect();
+        critical_load_of(materials, pod, &all).0
+    };
+    let (at_slow, at_fast) = (load(slow), load(fast));
+    assert!(
+        (at_fast / at_slow - 1.0).abs() < 0.03,
+        "{slow} m/s: {at_slow} N, {fast} m/s: {at_fast} N"
+    );
+}
+
 #[test]
 fn plate_speed_does_not_change_the_critical_load_of_the_paper_pod() {
-    let load = |speed: &str| {
-        critical_load_of(
-            "materials/peanut.ron",
-            "(shell: (sphere_radius: 0.0002))",
-            &[
-                &format!("test.plate_speed={speed}"),
-                "test.max_displacement=0.0004",
-            ],
-        )
-    };
-    let (slow, fast) = (load("0.05"), load("0.1"));
-    assert!(
-        (fast / slow - 1.0).abs() < 0.03,
-        "0.05 m/s: {slow} N, 0.1 m/s: {fast} N"
+    assert_rate_independent(
+        "materials/peanut.ron",
+        "(shell: (sphere_radius: 0.0002))",
+        &["test.max_displacement=0.0004"],
+        "0.05",
+        "0.1",
     );
 }
 
 #[test]
 fn plate_speed_does_not_change_the_critical_load_of_the_sheller_pod() {
-    let load = |speed: &str| {
-        critical_load_of(
-            "materials/peanut_calibrated_0.8mm.ron",
-            "(shell: (sphere_radius: 0.0008), kernels: (sphere_radius: 0.0005))",
-            &[
-                &format!("test.plate_speed={speed}"),
-                "coarse_graining.match_kernel_mass=false",
-            ],
-        )
-    };
-    let (slow, fast) = (load("0.05"), load("0.2"));
-    assert!(
-        (fast / slow - 1.0).abs() < 0.03,
-        "0.05 m/s: {slow} N, 0.2 m/s: {fast} N"
+    assert_rate_independent(
+        "materials/peanut_calibrated_0.8mm.ron",
+        "(shell: (sphere_radius: 0.0008), kernels: (sphere_radius: 0.0005))",
+        &["coarse_graining.match_kernel_mass=false"],
+        "0.05",
+        "0.2",
     );
 }
 
@@ -132,7 +131,7 @@ fn bad_pod_input_is_refused_with_file_line_and_field() {
     ];
     for (pod, field) in cases {
         let dir = tempfile::tempdir().unwrap();
-        let path = config(dir.path(), pod);
+        let path = config(dir.path(), "materials/peanut.ron", pod);
         let err = compress(&path, &[], &dir.path().join("out"))
             .err()
             .expect("should be refused")

@@ -25,9 +25,9 @@
 //! extremes: at 0.8 mm spheres the compression plates met two of them per side, 1.13 mm
 //! before the rest of the shell. A site whose every kept neighbour lies more than half a
 //! plane spacing below it, along the surface normal, is removed (repeated until none is
-//! left), and the placement judges
-//! each face by sites that would stay. (Bond counts alone cannot tell a pimple: where the
-//! band holds a single lattice plane, spheres of the sheet also have only 4.)
+//! left), and the placement judges each face by sites that would stay. (Bond counts alone
+//! cannot tell a pimple: where the band holds a single lattice plane, spheres of the sheet
+//! also have only 4.)
 //!
 //! # Lattice placement
 //! Cube axes along the pod axes, centred on the centre of the bounds up to a shift: of the 64
@@ -216,11 +216,12 @@ impl ShellLayer {
                 depth >= lo_depth && depth <= hi_depth
             }
         };
+        let normal = |p: &Vec3| outward_normal(surface, p, 0.01 * r);
         let neighbours = fcc_neighbour_offsets(spacing);
         let seated = |p: &Vec3| {
             accept(p) && {
                 let around = neighbours.iter().map(|d| p + d).filter(|q| accept(q));
-                !proud(p, &outward_normal(surface, p, 0.01 * r), around, plane)
+                !proud(p, &normal(p), around, plane)
             }
         };
 
@@ -267,9 +268,7 @@ impl ShellLayer {
             .into_par_iter()
             .filter(|p| accept(p))
             .collect();
-        remove_pimples(kept, best.1, spacing, |p| {
-            outward_normal(surface, p, 0.01 * r)
-        })
+        remove_pimples(kept, best.1, spacing, normal)
     }
 }
 
