@@ -40,21 +40,34 @@ fn outermost_drops(t: &PodTemplate) -> Vec<(usize, f64, f64)> {
 
 #[test]
 fn the_outermost_shell_sphere_has_a_neighbour_beside_it_at_every_radius() {
-    for r_mm in [0.25, 0.4, 0.5, 0.6, 0.8] {
+    // The lattice as placed along the pod's axes, and turned (as the resolution study turns it).
+    let cases = [0.25, 0.4, 0.5, 0.6, 0.8]
+        .map(|r| (r, [0.0; 3]))
+        .into_iter()
+        .chain([(0.4, [20.0, -35.0, 50.0]), (0.8, [-108.8, 48.1, 67.0])]);
+    for (r_mm, rotation) in cases {
         let mut params = PodParams::default();
         params.shell.sphere_radius = r_mm * 1e-3;
+        params.shell.lattice_rotation = rotation;
         params.kernels.sphere_radius = 0.5e-3;
         let t = PodTemplate::build(&params, 1).unwrap();
         let plane = 2.0 * params.shell.sphere_radius / std::f64::consts::SQRT_2;
+        // A pimple's neighbours all lie a plane spacing (r√2 or more) lower; a sheet
+        // sphere's beside it, lower only by the surface's curvature over one spacing when
+        // the cube axes are the pod's, and by up to a terrace step (0.85 r measured over 16
+        // orientations) when the lattice is turned.
+        let limit = if rotation == [0.0; 3] {
+            0.5 * plane
+        } else {
+            params.shell.sphere_radius
+        };
         for (axis, sign, drop) in outermost_drops(&t) {
-            // A pimple's neighbours all lie a plane spacing lower; a sheet sphere's beside it
-            // (lower only by the surface's curvature over one spacing).
             assert!(
-                drop > -0.5 * plane,
-                "r = {r_mm} mm, axis {axis} {sign:+}: the outermost sphere's nearest \
-                 neighbour is {:.3} mm lower (plane spacing {:.3} mm)",
+                drop > -limit,
+                "r = {r_mm} mm, lattice {rotation:?}, axis {axis} {sign:+}: the outermost sphere's nearest \
+                 neighbour is {:.3} mm lower (limit {:.3} mm)",
                 -drop * 1e3,
-                plane * 1e3
+                limit * 1e3
             );
         }
     }

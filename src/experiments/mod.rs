@@ -5,4 +5,5 @@ pub mod compression;
 pub mod compression_config;
 pub mod release;
 pub mod repose;
+pub mod resolution;
 pub mod study;

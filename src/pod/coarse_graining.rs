@@ -3,25 +3,28 @@
 //! reference pod (0.2 mm shell spheres, the paper's resolution).
 //!
 //! The shell is a thin plate loaded by the plates (or a drum's bars) at a few points. A
-//! bonded lattice of spheres of radius r behaves as a continuum of modulus E ≈ c·kn·2r and
-//! strength σ ≈ c'·σc (c, c' fixed by the packing and λ). A point-loaded thin shell of
-//! thickness t has a stiffness ∝ E t² and a first-failure load ∝ σ t² (Reissner; bending
-//! near the load). A coarse shell is modelled thicker, t_m = max(t, 4r) (the lattice needs
-//! a diameter of depth to form one sheet), so keeping E t_m² and σ t_m² gives:
+//! bonded lattice of spheres of radius r whose centres fill a band of depths w wide is, on
+//! average over the lattice's orientations, a layer of thickness w (it holds the spheres of a
+//! solid layer w thick at the packing's density), of modulus E ≈ c·kn·2r and strength
+//! σ ≈ c'·σc (c, c' fixed by the packing and λ). A point-loaded thin shell of thickness w has
+//! a stiffness ∝ E w² and a first-failure load ∝ σ w² (Reissner; bending near the load). The
+//! band is t_m − 2r with t_m = max(t, 4r) (the lattice needs a band one diameter wide to form
+//! one sheet, so a coarse shell is modelled thicker, inwards), and w₀ = t − 2r₀ at the
+//! reference. Keeping E w² and σ w² gives:
 //!
-//! - kn, kt (shell–shell) × (r₀ / r) · (t / t_m)²;
-//! - σc, τc (shell–shell) × (t / t_m)²;
+//! - kn, kt (shell–shell) × (r₀ / r) · (w₀ / w)²;
+//! - σc, τc (shell–shell) × (w₀ / w)²;
 //! - kn, kt (kernel–kernel) × (r_k₀ / r_k) (a solid body: keep E, strength unchanged);
 //! - shell and kernel densities × (reference mass / coarse mass) of their spheres, so the pod
 //!   weighs what the reference pod weighs (the kernels' optionally: see
 //!   [`CoarseGraining::match_kernel_mass`]).
 //!
-//! At the reference radii every factor is 1.
+//! At the reference radii every factor is 1. (An earlier form used the modelled thickness t_m
+//! for w; from 0.25 mm up it scaled bonds 1/1.44 of this one, and its pods came out 35–48 %
+//! weaker than the reference on average.)
 //!
-//! Measured, the rule does not keep the critical load within 10 % (README, pods: −9 % to −77 %
-//! from 0.25 to 0.8 mm, not monotonic in r; the handful of lattice spheres under a plate
-//! depends on where the lattice planes fall), so runs use bonds calibrated at their own
-//! resolution and the rule serves for the mass and the calibration's starting range.
+//! Measured over lattice orientations (`cargo run --release --example coarse_graining`,
+//! README, pods): being measured.
 
 use super::template::PodTemplate;
 use super::{PodError, PodParams};
@@ -123,9 +126,10 @@ impl CoarseGraining {
             masses(&PodTemplate::build(&reference, seed)?)
         };
         let (shell, kernel) = masses(template);
-        let t = params.shell.thickness;
-        let tm = template.shell.model_thickness;
-        let thin = (t / tm).powi(2);
+        let r0 = self.reference_shell_radius;
+        let reference_band = params.shell.thickness.max(4.0 * r0) - 2.0 * r0;
+        let (lo, hi) = template.shell.centre_depths;
+        let thin = (reference_band / (hi - lo)).powi(2);
         Ok(ScaleFactors {
             shell_stiffness: self.reference_shell_radius / r * thin,
             shell_strength: thin,

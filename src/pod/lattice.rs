@@ -60,3 +60,54 @@ pub fn fcc_neighbour_offsets(spacing: f64) -> [Vec3; 12] {
     }
     out
 }
+
+/// An FCC lattice placed in space: its sites are `offset + R·q` for the sites q of
+/// [`fcc_sites`] (unshifted), R the lattice's orientation. The shell rotates its lattice
+/// against the pod to sample how the lattice's planes fall against the surface.
+#[derive(Clone, Copy, Debug)]
+pub struct PlacedLattice {
+    /// Nearest-neighbour distance, m.
+    pub spacing: f64,
+    /// A site of the lattice, m.
+    pub offset: Vec3,
+    /// Orientation of the cube axes.
+    pub rotation: nalgebra::Rotation3<f64>,
+}
+
+impl PlacedLattice {
+    /// Sites inside the box [`lo`, `hi`] (m), in a fixed order (that of [`fcc_sites`] in the
+    /// lattice's own frame).
+    pub fn sites(&self, lo: Vec3, hi: Vec3) -> Vec<Vec3> {
+        if self.rotation == nalgebra::Rotation3::identity() {
+            return fcc_sites(self.spacing, self.offset, lo, hi);
+        }
+        let (mut llo, mut lhi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
+        for corner in 0..8 {
+            let c = Vec3::new(
+                if corner & 1 == 0 { lo.x } else { hi.x },
+                if corner & 2 == 0 { lo.y } else { hi.y },
+                if corner & 4 == 0 { lo.z } else { hi.z },
+            );
+            let q = self.rotation.inverse_transform_vector(&(c - self.offset));
+            llo = llo.inf(&q);
+            lhi = lhi.sup(&q);
+        }
+        fcc_sites(self.spacing, Vec3::zeros(), llo, lhi)
+            .into_iter()
+            .map(|q| self.offset + self.rotation * q)
+            .filter(|p| (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k]))
+            .collect()
+    }
+
+    /// The twelve nearest-neighbour offsets, m, in the order of [`fcc_neighbour_offsets`].
+    pub fn neighbour_offsets(&self) -> [Vec3; 12] {
+        fcc_neighbour_offsets(self.spacing).map(|d| self.rotation * d)
+    }
+
+    /// Integer lattice coordinates of a site `p` (m), in units of half the cube edge.
+    pub fn key(&self, p: &Vec3) -> (i64, i64, i64) {
+        let c = self.rotation.inverse_transform_vector(&(p - self.offset))
+            / axis_plane_spacing(self.spacing);
+        (c.x.round() as i64, c.y.round() as i64, c.z.round() as i64)
+    }
+}

@@ -44,7 +44,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::error::{in_range, positive, PodError};
-use super::lattice::{axis_plane_spacing, fcc_neighbour_offsets, fcc_sites};
+use super::lattice::{axis_plane_spacing, PlacedLattice};
 use super::surface::PodSurface;
 use crate::Vec3;
 use rustc_hash::FxHashMap;
@@ -86,6 +86,9 @@ pub struct ShellParams {
     /// Density of shell spheres, kg/m³, used for the template's mass
     /// (default [`SHELL_DENSITY`]).
     pub density: f64,
+    /// Orientation of the lattice's cube axes against the pod's axes: a rotation vector
+    /// (axis × angle), degrees (default none: cube axes along length, width, thickness).
+    pub lattice_rotation: [f64; 3],
 }
 
 impl Default for ShellParams {
@@ -96,6 +99,7 @@ impl Default for ShellParams {
             contact_tolerance: DEFAULT_CONTACT_TOLERANCE,
             suture_strength: DEFAULT_SUTURE_STRENGTH,
             density: SHELL_DENSITY,
+            lattice_rotation: [0.0; 3],
         }
     }
 }
@@ -120,6 +124,15 @@ impl ShellParams {
         )?;
         positive("shell.suture_strength", self.suture_strength)?;
         positive("shell.density", self.density)?;
+        for a in self.lattice_rotation {
+            in_range(
+                "shell.lattice_rotation",
+                a,
+                -360.0,
+                360.0,
+                "degrees, each component between -360 and 360",
+            )?;
+        }
         Ok(())
     }
 }
@@ -138,6 +151,11 @@ pub struct ShellLayer {
 }
 
 impl ShellLayer {
+    /// The lattice orientation of `params`, as a rotation.
+    pub fn lattice_rotation(params: &ShellParams) -> nalgebra::Rotation3<f64> {
+        nalgebra::Rotation3::new(Vec3::from(params.lattice_rotation) * std::f64::consts::PI / 180.0)
+    }
+
     /// The layer for validated shell parameters.
     pub fn new(params: &ShellParams) -> Result<Self, PodError> {
         params.validate()?;
@@ -172,8 +190,13 @@ impl ShellLayer {
         (0.0..=self.model_thickness).contains(&d)
     }
 
-    /// Centres of the shell spheres, m, in a fixed order.
-    pub fn sphere_centres(&self, surface: &(impl PodSurface + ?Sized)) -> Vec<Vec3> {
+    /// Centres of the shell spheres, m, in a fixed order, for a lattice whose cube axes are
+    /// turned by `rotation` against the pod's axes.
+    pub fn sphere_centres(
+        &self,
+        surface: &(impl PodSurface + ?Sized),
+        rotation: nalgebra::Rotation3<f64>,
+    ) -> Vec<Vec3> {
         let r = self.sphere_radius;
         let spacing = 2.0 * r;
         let plane = axis_plane_spacing(spacing);
@@ -217,7 +240,12 @@ impl ShellLayer {
             }
         };
         let normal = |p: &Vec3| outward_normal(surface, p, 0.01 * r);
-        let neighbours = fcc_neighbour_offsets(spacing);
+        let lattice = |offset: Vec3| PlacedLattice {
+            spacing,
+            offset,
+            rotation,
+        };
+        let neighbours = lattice(centre).neighbour_offsets();
         let seated = |p: &Vec3| {
             accept(p) && {
                 let around = neighbours.iter().map(|d| p + d).filter(|q| accept(q));
@@ -233,7 +261,8 @@ impl ShellLayer {
         let mut best = (f64::INFINITY, centre);
         for code in 0..64usize {
             let (a, b, c) = (code % 4, (code / 4) % 4, code / 16);
-            let offset = centre + Vec3::new(a as f64, b as f64, c as f64) * (0.5 * plane);
+            let shift = Vec3::new(a as f64, b as f64, c as f64) * (0.5 * plane);
+            let offset = centre + rotation * shift;
             let mut worst: f64 = 0.0;
             'faces: for k in 0..3 {
                 for sign in [-1.0, 1.0] {
@@ -243,7 +272,8 @@ impl ShellLayer {
                     } else {
                         hi[k] = lo[k] + slab;
                     }
-                    let mut sites: Vec<(f64, Vec3)> = fcc_sites(spacing, offset, lo, hi)
+                    let mut sites: Vec<(f64, Vec3)> = lattice(offset)
+                        .sites(lo, hi)
                         .into_iter()
                         .filter(|p| candidate[cell_of(p)])
                         .map(|p| (sign * (p[k] - centre[k]), p))
@@ -264,11 +294,13 @@ impl ShellLayer {
                 best = (worst, offset);
             }
         }
-        let kept: Vec<Vec3> = fcc_sites(spacing, best.1, bounds.min, bounds.max)
+        let placed = lattice(best.1);
+        let kept: Vec<Vec3> = placed
+            .sites(bounds.min, bounds.max)
             .into_par_iter()
             .filter(|p| accept(p))
             .collect();
-        remove_pimples(kept, best.1, spacing, normal)
+        remove_pimples(kept, &placed, normal)
     }
 }
 
@@ -293,24 +325,20 @@ fn outward_normal(surface: &(impl PodSurface + ?Sized), p: &Vec3, step: f64) -> 
 }
 
 /// Removes, until none is left, the sites that sit [`proud`] of the others (the order of the
-/// rest is kept). `offset` and `spacing` are the lattice's, `normal` the outward normal at a
-/// site.
+/// rest is kept). `lattice` is the sites' lattice, `normal` the outward normal at a site.
 fn remove_pimples(
     sites: Vec<Vec3>,
-    offset: Vec3,
-    spacing: f64,
+    lattice: &PlacedLattice,
     normal: impl Fn(&Vec3) -> Vec3 + Sync,
 ) -> Vec<Vec3> {
-    let h = axis_plane_spacing(spacing);
-    let key = |p: &Vec3| {
-        let c = (p - offset) / h;
-        (c.x.round() as i64, c.y.round() as i64, c.z.round() as i64)
-    };
+    let h = axis_plane_spacing(lattice.spacing);
+    let key = |p: &Vec3| lattice.key(p);
     let index: FxHashMap<(i64, i64, i64), usize> =
         sites.iter().enumerate().map(|(i, p)| (key(p), i)).collect();
-    let steps: Vec<(i64, i64, i64)> = fcc_neighbour_offsets(spacing)
+    let steps: Vec<(i64, i64, i64)> = lattice
+        .neighbour_offsets()
         .iter()
-        .map(|d| key(&(offset + d)))
+        .map(|d| key(&(lattice.offset + d)))
         .collect();
     let normals: Vec<Vec3> = sites.par_iter().map(&normal).collect();
     let mut alive = vec![true; sites.len()];
