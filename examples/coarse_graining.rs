@@ -1,7 +1,8 @@
 //! Does the coarse-graining rule keep a pod's critical load? The compression test of
 //! `examples/compression.ron` (the paper's bonds through the rule) at several shell sphere
 //! radii, each over several uniformly random orientations of the shell's lattice; the mean
-//! at each radius beside the reference (the first radius) — `resolution.csv`,
+//! critical load (of the pods that failed with a sharp drop) and the mean peak force (of
+//! all) at each radius beside the reference (the first radius) — `resolution.csv`,
 //! `resolution_loads.csv`, `resolution.png` in the output directory.
 //!
 //! `cargo run --release --example coarse_graining` (0.2, 0.25, 0.3, 0.4, 0.6 mm × 8
@@ -54,16 +55,21 @@ fn main() -> ExitCode {
     };
     match spec.run(&a.out, a.quiet) {
         Ok((summaries, files)) => {
-            println!("radius    runs  drops   mean load       sd   vs reference");
+            println!(
+                "radius    runs  drops  mean critical load     sd  vs reference  \
+                 mean peak  vs reference"
+            );
             for s in &summaries {
                 println!(
-                    "{:5.3} mm  {:4}  {:5}  {:9.4} N {:8.4} N  {:+7.1} %",
+                    "{:5.3} mm  {:4}  {:5}  {:16.4} N {:8.4} N  {:+10.1} %  {:8.4} N  {:+10.1} %",
                     s.radius * 1e3,
                     s.runs,
                     s.loads.len(),
                     s.mean,
                     s.sd,
-                    100.0 * s.deviation
+                    100.0 * s.deviation,
+                    s.mean_peak,
+                    100.0 * s.peak_deviation
                 );
             }
             for f in files {

@@ -64,8 +64,8 @@ fn the_outermost_shell_sphere_has_a_neighbour_beside_it_at_every_radius() {
         for (axis, sign, drop) in outermost_drops(&t) {
             assert!(
                 drop > -limit,
-                "r = {r_mm} mm, lattice {rotation:?}, axis {axis} {sign:+}: the outermost sphere's nearest \
-                 neighbour is {:.3} mm lower (limit {:.3} mm)",
+                "r = {r_mm} mm, lattice {rotation:?}, axis {axis} {sign:+}: the outermost \
+                 sphere's nearest neighbour is {:.3} mm lower (limit {:.3} mm)",
                 -drop * 1e3,
                 limit * 1e3
             );

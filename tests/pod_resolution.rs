@@ -1,5 +1,5 @@
 //! The resolution study's parts: uniformly random lattice orientations, the coarse-graining
-//! rule's factors, and a small study run twice (the second run reuses the stored points).
+//! rule's factors, and a small study extended by one orientation (it reuses the stored points).
 
 use arachis::experiments::resolution::{lattice_rotation, ResolutionSpec};
 use arachis::pod::{CoarseGraining, PodParams, PodTemplate};
@@ -100,14 +100,19 @@ fn a_small_study_runs_and_continues_from_its_stored_points() {
             .unwrap()
     };
     let before: Vec<_> = (0..4).map(stamp).collect();
-    let (again, _) = spec.run(dir.path(), true).unwrap();
+    // Run again with one more orientation: the four points are reused, two are added.
+    let more = ResolutionSpec {
+        orientations: 3,
+        ..spec.clone()
+    };
+    let (again, _) = more.run(dir.path(), true).unwrap();
     assert_eq!(
         (0..4).map(stamp).collect::<Vec<_>>(),
         before,
         "points were run again"
     );
-    assert_eq!(
-        first.iter().map(|s| s.loads.clone()).collect::<Vec<_>>(),
-        again.iter().map(|s| s.loads.clone()).collect::<Vec<_>>()
-    );
+    assert!(again.iter().all(|s| s.runs == 3));
+    for (a, b) in first.iter().zip(&again) {
+        assert_eq!(a.peaks[..], b.peaks[..2]);
+    }
 }

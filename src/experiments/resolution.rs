@@ -3,8 +3,8 @@
 //!
 //! A coarse shell is one or two lattice planes deep, and what a plate presses first is a
 //! handful of spheres whose number depends on where the lattice planes fall against the
-//! surface. Turning the lattice changes that (at 0.4 mm spheres, four orientations gave
-//! 0.15 to 0.35 N with the paper's bonds). A machine meets its pods in every orientation, so
+//! surface. Turning the lattice changes that (with the paper's bonds, eight orientations gave
+//! 0.21 to 0.37 N at 0.2 mm spheres). A machine meets its pods in every orientation, so
 //! the load a coarse-graining rule must keep is the mean over lattice orientations; the
 //! study measures it with the same uniformly random orientations at every radius (paired),
 //! and reports each radius's mean, spread and ratio to the reference radius's mean.
@@ -45,6 +45,9 @@ pub struct RadiusSummary {
     pub radius: f64,
     /// Critical loads of the orientations whose pod failed with a sharp drop, N.
     pub loads: Vec<f64>,
+    /// Peak force of every orientation run, N: the critical load, or the highest force of a
+    /// pod that yielded without a sharp drop.
+    pub peaks: Vec<f64>,
     /// Orientations run.
     pub runs: usize,
     /// Mean critical load, N (NaN without loads).
@@ -53,6 +56,18 @@ pub struct RadiusSummary {
     pub sd: f64,
     /// Mean over the reference radius's mean, − 1.
     pub deviation: f64,
+    /// Mean peak force, N.
+    pub mean_peak: f64,
+    /// Mean peak force over the reference radius's, − 1.
+    pub peak_deviation: f64,
+}
+
+/// Mean and sample standard deviation (NaN where undefined).
+fn mean_sd(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let sd = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    (mean, if n >= 2.0 { sd } else { f64::NAN })
 }
 
 /// Uniformly random lattice orientation `k` (deterministic in `k`), as a rotation vector in
@@ -69,7 +84,19 @@ pub fn lattice_rotation(k: usize) -> [f64; 3] {
 const ROTATION_RANGE: f64 = 180.0;
 
 impl ResolutionSpec {
-    /// The study of every (radius, orientation) point, radius-major.
+    /// The points of radius `i`, in orientation order, with their orientation.
+    fn of_radius<'a>(
+        &self,
+        points: &'a [Option<PointResult>],
+        i: usize,
+    ) -> impl Iterator<Item = (usize, &'a PointResult)> + 'a {
+        let radii = self.radii.len();
+        (0..self.orientations).filter_map(move |k| points[k * radii + i].as_ref().map(|p| (k, p)))
+    }
+
+    /// The study of every (radius, orientation) point: orientation-major (point k·radii + i
+    /// is orientation k at radius i), so that a study extended by more orientations keeps the
+    /// points it has.
     pub fn study(&self) -> Result<Study> {
         let path = self
             .experiment
@@ -89,8 +116,8 @@ impl ResolutionSpec {
         let hi = if hi > lo { hi } else { 2.0 * lo };
         let coded = |v: f64, a: f64, b: f64| 2.0 * (v - a) / (b - a) - 1.0;
         let mut points = Vec::new();
-        for &r in &self.radii {
-            for k in 0..self.orientations {
+        for k in 0..self.orientations {
+            for &r in &self.radii {
                 let mut p = vec![coded(r, lo, hi)];
                 p.extend(lattice_rotation(k).map(|a| a / ROTATION_RANGE));
                 points.push(p);
@@ -150,36 +177,40 @@ impl ResolutionSpec {
         Ok((summaries, files))
     }
 
-    /// Groups the points (radius-major, as [`ResolutionSpec::study`] orders them) by radius.
+    /// Groups the points (ordered as [`ResolutionSpec::study`] orders them) by radius.
     pub fn summarise(&self, points: &[Option<PointResult>]) -> Vec<RadiusSummary> {
-        let n = self.orientations;
         let mut out: Vec<RadiusSummary> = self
             .radii
             .iter()
             .enumerate()
             .map(|(i, &radius)| {
-                let loads: Vec<f64> = points[i * n..(i + 1) * n]
+                let run: Vec<&PointResult> = self.of_radius(points, i).map(|(_, p)| p).collect();
+                let loads: Vec<f64> = run
                     .iter()
-                    .flatten()
                     .filter(|p| p.sharp_drop)
                     .map(|p| p.response)
                     .collect();
-                let m = loads.len() as f64;
-                let mean = loads.iter().sum::<f64>() / m;
-                let sd = (loads.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (m - 1.0)).sqrt();
+                let peaks: Vec<f64> = run.iter().map(|p| p.response).collect();
+                let (mean, sd) = mean_sd(&loads);
                 RadiusSummary {
                     radius,
-                    runs: points[i * n..(i + 1) * n].iter().flatten().count(),
-                    loads,
+                    runs: run.len(),
                     mean,
-                    sd: if m >= 2.0 { sd } else { f64::NAN },
+                    sd,
                     deviation: f64::NAN,
+                    mean_peak: mean_sd(&peaks).0,
+                    peak_deviation: f64::NAN,
+                    loads,
+                    peaks,
                 }
             })
             .collect();
-        let reference = out.first().map_or(f64::NAN, |s| s.mean);
+        let reference = out
+            .first()
+            .map_or((f64::NAN, f64::NAN), |s| (s.mean, s.mean_peak));
         for s in &mut out {
-            s.deviation = s.mean / reference - 1.0;
+            s.deviation = s.mean / reference.0 - 1.0;
+            s.peak_deviation = s.mean_peak / reference.1 - 1.0;
         }
         out
     }
@@ -192,35 +223,34 @@ impl ResolutionSpec {
     ) -> Result<Vec<PathBuf>> {
         let mut table = String::from(
             "shell_radius_mm,orientations_run,sharp_drops,mean_critical_load_N,sd_N,\
-             deviation_from_reference\n",
+             deviation_from_reference,mean_peak_force_N,peak_deviation_from_reference\n",
         );
         for s in summaries {
             table.push_str(&format!(
-                "{},{},{},{:.6},{:.6},{:.4}\n",
+                "{},{},{},{:.6},{:.6},{:.4},{:.6},{:.4}\n",
                 s.radius * 1e3,
                 s.runs,
                 s.loads.len(),
                 s.mean,
                 s.sd,
-                s.deviation
+                s.deviation,
+                s.mean_peak,
+                s.peak_deviation
             ));
         }
         let mut loads = String::from(
             "shell_radius_mm,orientation,rotation_x_deg,rotation_y_deg,rotation_z_deg,\
              critical_load_N,sharp_drop\n",
         );
-        let n = self.orientations;
         for (i, &r) in self.radii.iter().enumerate() {
-            for k in 0..n {
-                if let Some(p) = &points[i * n + k] {
-                    let [x, y, z] = lattice_rotation(k);
-                    loads.push_str(&format!(
-                        "{},{k},{x:.3},{y:.3},{z:.3},{:.6},{}\n",
-                        r * 1e3,
-                        p.response,
-                        p.sharp_drop
-                    ));
-                }
+            for (k, p) in self.of_radius(points, i) {
+                let [x, y, z] = lattice_rotation(k);
+                loads.push_str(&format!(
+                    "{},{k},{x:.3},{y:.3},{z:.3},{:.6},{}\n",
+                    r * 1e3,
+                    p.response,
+                    p.sharp_drop
+                ));
             }
         }
         let mut files = Vec::new();
@@ -231,15 +261,30 @@ impl ResolutionSpec {
         }
         let mm = |s: &RadiusSummary| s.radius * 1e3;
         let each = Series::new(
-            "one lattice orientation",
+            "critical load (sharp drop), one lattice orientation",
             summaries
                 .iter()
                 .flat_map(|s| s.loads.iter().map(move |&l| (mm(s), l)))
                 .collect(),
         );
+        let yielded = Series::new(
+            "peak force (no sharp drop), one lattice orientation",
+            (0..self.radii.len())
+                .flat_map(|i| {
+                    let r = self.radii[i] * 1e3;
+                    self.of_radius(points, i)
+                        .filter(|(_, p)| !p.sharp_drop)
+                        .map(move |(_, p)| (r, p.response))
+                })
+                .collect(),
+        );
         let mean = Series::new(
-            "mean over orientations",
+            "mean critical load",
             summaries.iter().map(|s| (mm(s), s.mean)).collect(),
+        );
+        let mean_peak = Series::new(
+            "mean peak force",
+            summaries.iter().map(|s| (mm(s), s.mean_peak)).collect(),
         );
         let band = |f: f64, name: &str| {
             let reference = summaries.first().map_or(f64::NAN, |s| s.mean);
@@ -251,12 +296,13 @@ impl ResolutionSpec {
         let png = out.join("resolution.png");
         chart(
             &png,
-            "critical load against shell sphere radius",
+            "critical load and peak force against shell sphere radius",
             "shell sphere radius, mm",
-            "critical load, N",
-            &[each],
+            "force, N",
+            &[each, yielded],
             &[
                 mean,
+                mean_peak,
                 band(1.1, "reference +10 %"),
                 band(0.9, "reference −10 %"),
             ],

@@ -30,11 +30,13 @@
 //! also have only 4.)
 //!
 //! # Lattice placement
-//! Cube axes along the pod axes, centred on the centre of the bounds up to a shift: of the 64
-//! shifts by multiples of half the axis plane spacing (r/√2) in each axis, the one whose kept
-//! spheres reach closest to all six faces of the bounds is used (judged on the sites near the
-//! faces only), so the envelope of the shell follows L, W and T as closely as the lattice
-//! allows.
+//! Cube axes along the pod axes (or turned by [`ShellParams::lattice_rotation`]: the lattice
+//! is an artefact of the model, and a study over its orientations separates what the lattice
+//! does from what the pod does), centred on the centre of the bounds up to a shift: of the 64
+//! shifts by multiples of half the axis plane spacing (r/√2) along each cube axis, the one
+//! whose kept spheres reach closest to all six faces of the bounds is used (judged on the
+//! sites near the faces only), so the envelope of the shell follows L, W and T as closely as
+//! the lattice allows.
 //!
 //! # Cost
 //! Exact distances are evaluated only for sites in coarse cells that can reach the band
