@@ -3,8 +3,8 @@
 //!
 //! A coarse shell is one or two lattice planes deep, and what a plate presses first is a
 //! handful of spheres whose number depends on where the lattice planes fall against the
-//! surface. Turning the lattice changes that (with the paper's bonds, eight orientations gave
-//! 0.21 to 0.37 N at 0.2 mm spheres). A machine meets its pods in every orientation, so
+//! surface. Turning the lattice changes that (with the paper's bonds, sixteen orientations
+//! gave 0.19 to 0.37 N at 0.2 mm spheres). A machine meets its pods in every orientation, so
 //! the load a coarse-graining rule must keep is the mean over lattice orientations; the
 //! study measures it with the same uniformly random orientations at every radius (paired),
 //! and reports each radius's mean, spread and ratio to the reference radius's mean.

@@ -23,9 +23,9 @@
 //! for w; from 0.25 mm up it scaled bonds 1/1.44 of this one, and its pods came out 35–48 %
 //! weaker than the reference on average.)
 //!
-//! Measured over eight lattice orientations with the paper's bonds
-//! (`cargo run --release --example coarse_graining`, README, pods), coarse pods come out 13 to
-//! 28 % below the 0.2 mm mean (the earlier form: 35 to 48 %): the rule does not keep the
+//! Measured over sixteen lattice orientations with the paper's bonds
+//! (`cargo run --release --example coarse_graining`, README, pods), coarse pods come out 8 to
+//! 21 % below the 0.2 mm mean (the earlier form: 35 to 48 %): the rule does not keep the
 //! critical load within 10 %, so runs use bonds calibrated at their own resolution and the rule
 //! serves for the mass and the calibration's starting range.
 
