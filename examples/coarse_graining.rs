@@ -6,7 +6,8 @@
 //! `resolution_loads.csv`, `resolution.png` in the output directory.
 //!
 //! `cargo run --release --example coarse_graining` (0.2, 0.25, 0.3, 0.4, 0.6 mm × 8
-//! orientations, to 0.6 mm displacement: the paper's bonds fail below 0.4 mm).
+//! orientations, to 1 mm displacement: with the paper's bonds the 0.2 mm pods fail by
+//! 0.4 mm; about 16 min); `-- --orientations 16` extends it to README's figures.
 //! A stopped study continues where it stopped when run again with the same arguments.
 
 use arachis::experiments::resolution::ResolutionSpec;
@@ -26,11 +27,12 @@ struct Args {
     /// Compression test file.
     #[arg(long, default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/compression.ron"))]
     experiment: PathBuf,
-    /// Override a value of the test file for every point (repeatable).
+    /// Override a value of the test file for every point (repeatable; given, it replaces the
+    /// default).
     #[arg(
         long = "set",
         value_name = "PATH=VALUE",
-        default_value = "test.max_displacement=0.0006"
+        default_value = "test.max_displacement=0.001"
     )]
     set: Vec<String>,
     /// Points simulated at once.
