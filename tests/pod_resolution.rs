@@ -2,11 +2,15 @@
 //! rule's factors, and a small study extended by one orientation (it reuses the stored points).
 
 use arachis::experiments::resolution::{lattice_rotation, ResolutionSpec};
-use arachis::pod::{CoarseGraining, PodParams, PodTemplate};
+use arachis::pod::{CoarseGraining, PodParams, PodTemplate, ShellParams};
 use arachis::Vec3;
 
 fn rotation(k: usize) -> nalgebra::Rotation3<f64> {
-    nalgebra::Rotation3::new(Vec3::from(lattice_rotation(k)) * std::f64::consts::PI / 180.0)
+    ShellParams {
+        lattice_rotation: lattice_rotation(k),
+        ..ShellParams::default()
+    }
+    .lattice_orientation()
 }
 
 /// Haar-uniform rotations: the rotation angle θ has the distribution function

@@ -29,6 +29,7 @@
 //! critical load within 10 %, so runs use bonds calibrated at their own resolution and the rule
 //! serves for the mass and the calibration's starting range.
 
+use super::shell::ShellLayer;
 use super::template::PodTemplate;
 use super::{PodError, PodParams};
 use crate::particles::Layer;
@@ -129,10 +130,8 @@ impl CoarseGraining {
             masses(&PodTemplate::build(&reference, seed)?)
         };
         let (shell, kernel) = masses(template);
-        let r0 = self.reference_shell_radius;
-        let reference_band = params.shell.thickness.max(4.0 * r0) - 2.0 * r0;
-        let (lo, hi) = template.shell.centre_depths;
-        let thin = (reference_band / (hi - lo)).powi(2);
+        let band = |layer: &ShellLayer| layer.centre_depths.1 - layer.centre_depths.0;
+        let thin = (band(&ShellLayer::new(&reference.shell)?) / band(&template.shell)).powi(2);
         Ok(ScaleFactors {
             shell_stiffness: self.reference_shell_radius / r * thin,
             shell_strength: thin,

@@ -79,6 +79,8 @@ impl PlacedLattice {
     /// lattice's own frame).
     pub fn sites(&self, lo: Vec3, hi: Vec3) -> Vec<Vec3> {
         if self.rotation == nalgebra::Rotation3::identity() {
+            // Unturned: the sites of the offset lattice directly, bit for bit as they were
+            // before lattices could turn (the general path rounds through the rotation).
             return fcc_sites(self.spacing, self.offset, lo, hi);
         }
         let (mut llo, mut lhi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));

@@ -107,6 +107,12 @@ impl Default for ShellParams {
 }
 
 impl ShellParams {
+    /// The orientation of the lattice's cube axes ([`ShellParams::lattice_rotation`]) as a
+    /// rotation.
+    pub fn lattice_orientation(&self) -> nalgebra::Rotation3<f64> {
+        nalgebra::Rotation3::new(Vec3::from(self.lattice_rotation) * std::f64::consts::PI / 180.0)
+    }
+
     /// Checks every field.
     pub fn validate(&self) -> Result<(), PodError> {
         positive("shell.thickness", self.thickness)?;
@@ -153,11 +159,6 @@ pub struct ShellLayer {
 }
 
 impl ShellLayer {
-    /// The lattice orientation of `params`, as a rotation.
-    pub fn lattice_rotation(params: &ShellParams) -> nalgebra::Rotation3<f64> {
-        nalgebra::Rotation3::new(Vec3::from(params.lattice_rotation) * std::f64::consts::PI / 180.0)
-    }
-
     /// The layer for validated shell parameters.
     pub fn new(params: &ShellParams) -> Result<Self, PodError> {
         params.validate()?;

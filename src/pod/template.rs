@@ -196,7 +196,7 @@ impl PodTemplate {
         let kernels = fit_kernels(surface, &layer, &params.kernels)?;
 
         let mut spheres: Vec<TemplateSphere> = layer
-            .sphere_centres(surface, ShellLayer::lattice_rotation(&params.shell))
+            .sphere_centres(surface, params.shell.lattice_orientation())
             .into_iter()
             .map(|position| TemplateSphere {
                 position,
