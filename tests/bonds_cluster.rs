@@ -156,3 +156,81 @@ fn bad_bond_input_is_named() {
         );
     }
 }
+
+#[test]
+fn bond_layout_depends_only_on_strip_labels_and_ids() {
+    // The bond pass runs bonds in memory order; the layout must follow from the particles'
+    // strip labels and the bonds' ids alone (not from the layout before), or a rebuild would
+    // change the order of the force sums and so the bits.
+    use arachis::bonds::{Bond, BondState, Bonds};
+    use arachis::model::bond_law::{BondLoad, BondParams, BondSection};
+    use rand::{RngExt, SeedableRng};
+    let params = BondParams {
+        normal_stiffness: 1e10,
+        shear_stiffness: 1e9,
+        normal_strength: 1e5,
+        shear_strength: 1e5,
+        disk_scale: 1.0,
+        scatter: None,
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let particles = 400;
+    let bonds: Vec<Bond> = (0..3000)
+        .map(|_| {
+            let i = rng.random_range(0..particles);
+            let j = (i + rng.random_range(1..particles)) % particles;
+            Bond {
+                i: i as u32,
+                j: j as u32,
+                id: 0,
+                section: BondSection::new(&params, 1e-3, 1e-3, 1.0, 1.0),
+                load: BondLoad::default(),
+                state: BondState::Intact,
+            }
+        })
+        .collect();
+    let labels = |seed: u64| -> Vec<u32> {
+        let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        (0..particles).map(|_| r.random_range(0..9u32)).collect()
+    };
+    let group = |b: &Bond, l: &[u32]| {
+        let (a, c) = (l[b.i as usize], l[b.j as usize]);
+        if a.abs_diff(c) <= 1 {
+            a.min(c)
+        } else {
+            u32::MAX
+        }
+    };
+    let ids = |s: &Bonds| s.list.iter().map(|b| b.id).collect::<Vec<u32>>();
+
+    let mut moved = Bonds::default();
+    moved.extend(bonds.iter().copied());
+    let mut fresh = moved.clone();
+    let (first, second) = (labels(1), labels(2));
+    moved.schedule(&first);
+    // Laid out by (strip, id), every bond once.
+    let keys: Vec<(u32, u32)> = moved
+        .list
+        .iter()
+        .map(|b| (group(b, &first), b.id))
+        .collect();
+    assert!(
+        keys.windows(2).all(|w| w[0] < w[1]),
+        "not in (strip, id) order"
+    );
+    let mut seen = ids(&moved);
+    seen.sort_unstable();
+    assert_eq!(seen, (0..3000).collect::<Vec<u32>>());
+    assert!(moved
+        .list
+        .iter()
+        .all(|b| bonds[b.id as usize].i == b.i && bonds[b.id as usize].j == b.j));
+    // A second rebuild from the first layout equals one from creation order.
+    moved.schedule(&second);
+    fresh.schedule(&second);
+    assert_eq!(ids(&moved), ids(&fresh));
+    // Scheduling again with the same labels moves nothing.
+    let before = ids(&moved);
+    moved.schedule(&second);
+    assert_eq!(ids(&moved), before);
+}

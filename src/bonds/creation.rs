@@ -39,7 +39,8 @@ impl Default for BondCreation {
     }
 }
 
-/// A bond between particles `i` and `j` as they are now, with stiffness and strength factors.
+/// A bond between particles `i` and `j` as they are now, with stiffness and strength factors
+/// (its id is given when it joins a [`Bonds`](super::Bonds) store).
 pub fn new_bond(
     p: &Particles,
     table: &InteractionTable,
@@ -54,6 +55,7 @@ pub fn new_bond(
     Some(Bond {
         i: i as u32,
         j: j as u32,
+        id: 0,
         section: BondSection::new(
             params,
             p.radius[i],

@@ -22,6 +22,9 @@ pub struct Bond {
     pub i: u32,
     /// Second particle.
     pub j: u32,
+    /// Creation index in the store (set by [`Bonds::extend`]): the order in which bonds
+    /// sharing a strip are run and broken bonds are recorded, wherever the bond sits in memory.
+    pub id: u32,
     /// Section and per-bond constants.
     pub section: BondSection,
     /// Stored loads.
@@ -76,18 +79,27 @@ impl Bonds {
         self.list.len() - self.broken.len()
     }
 
-    /// Adds bonds (e.g. those of a pod being inserted); the schedule is rebuilt at the next
-    /// neighbour rebuild.
+    /// Adds bonds (e.g. those of a pod being inserted), numbering them on from the bonds
+    /// already held; the schedule is rebuilt at the next neighbour rebuild.
     pub fn extend(&mut self, bonds: impl IntoIterator<Item = Bond>) {
+        let first = self.list.len();
         self.list.extend(bonds);
+        for (n, b) in self.list[first..].iter_mut().enumerate() {
+            b.id = (first + n) as u32;
+        }
     }
 
-    /// Rebuilds the parallel schedule from the particles' strip labels.
+    /// Rebuilds the parallel schedule from the particles' strip labels, and lays the bonds
+    /// out in schedule order (each strip's bonds by id) so that the bond pass reads memory
+    /// in sequence. The order of every sum is that of the ids, so the layout changes no bits.
     pub fn schedule(&mut self, labels: &[u32]) {
         let list = &self.list;
-        self.strips = Strips::new(list.len(), labels, |k| {
+        let mut strips = Strips::new(list.len(), labels, |k| {
             (list[k].i as usize, list[k].j as usize)
         });
+        strips.sort_groups_by_key(|k| list[k].id);
+        strips.lay_out(&mut self.list);
+        self.strips = strips;
     }
 
     /// Elastic energy stored in the intact bonds, J.

@@ -59,8 +59,9 @@ pub fn add_bond_loads(bonds: &mut Bonds, p: &mut Particles, dt: f64, time: f64) 
     newly
 }
 
-/// Moves the bonds that broke this step into the record, in bond order.
+/// Moves the bonds that broke this step into the record, in id order.
 fn record_breaks(bonds: &mut Bonds, p: &Particles, time: f64) {
+    let mut now: Vec<(u32, BrokenBond)> = Vec::new();
     for b in bonds.list.iter_mut() {
         let BondState::BrokeNow(mode) = b.state else {
             continue;
@@ -69,14 +70,19 @@ fn record_breaks(bonds: &mut Bonds, p: &Particles, time: f64) {
         let (i, j) = (b.i as usize, b.j as usize);
         let w = p.radius[i] / (p.radius[i] + p.radius[j]);
         let (mi, mj) = (p.material[i], p.material[j]);
-        bonds.broken.push(BrokenBond {
-            time,
-            id_i: p.id[i],
-            id_j: p.id[j],
-            position: p.position[i] + (p.position[j] - p.position[i]) * w,
-            mode,
-            materials: (mi.min(mj), mi.max(mj)),
-            cluster: p.cluster[i],
-        });
+        now.push((
+            b.id,
+            BrokenBond {
+                time,
+                id_i: p.id[i],
+                id_j: p.id[j],
+                position: p.position[i] + (p.position[j] - p.position[i]) * w,
+                mode,
+                materials: (mi.min(mj), mi.max(mj)),
+                cluster: p.cluster[i],
+            },
+        ));
     }
+    now.sort_unstable_by_key(|(id, _)| *id);
+    bonds.broken.extend(now.into_iter().map(|(_, r)| r));
 }

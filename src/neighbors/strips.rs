@@ -79,6 +79,43 @@ impl Strips {
         Strips { order, offsets }
     }
 
+    /// Orders the items of each strip (and the far group) by `key(k)` instead of by index.
+    pub fn sort_groups_by_key<K: Ord>(&mut self, key: impl Fn(usize) -> K) {
+        for s in 0..self.offsets.len() - 1 {
+            let (a, b) = (self.offsets[s] as usize, self.offsets[s + 1] as usize);
+            self.order[a..b].sort_by_key(|&k| key(k as usize));
+        }
+    }
+
+    /// Moves `items` (one per scheduled pair) into schedule order, so that each strip's items
+    /// are contiguous and run from first to last; the schedule then refers to them in place.
+    /// The move follows the permutation's cycles, so it needs no second copy of `items`.
+    pub fn lay_out<T: Copy>(&mut self, items: &mut [T]) {
+        assert_eq!(items.len(), self.order.len(), "one item per scheduled pair");
+        let mut placed = vec![false; items.len()];
+        for start in 0..items.len() {
+            if placed[start] {
+                continue;
+            }
+            // Slot m receives the item at order[m]; follow the cycle back to `start`.
+            let first = items[start];
+            let mut m = start;
+            loop {
+                placed[m] = true;
+                let k = self.order[m] as usize;
+                if k == start {
+                    items[m] = first;
+                    break;
+                }
+                items[m] = items[k];
+                m = k;
+            }
+        }
+        for (m, k) in self.order.iter_mut().enumerate() {
+            *k = m as u32;
+        }
+    }
+
     fn group(&self, s: usize) -> &[u32] {
         &self.order[self.offsets[s] as usize..self.offsets[s + 1] as usize]
     }
