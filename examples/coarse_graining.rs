@@ -5,10 +5,12 @@
 //! all) at each radius beside the reference (the first radius) — `resolution.csv`,
 //! `resolution_loads.csv`, `resolution.png` in the output directory.
 //!
-//! `cargo run --release --example coarse_graining` (0.2, 0.25, 0.3, 0.4, 0.6 mm × 8
+//! `cargo run --release --example coarse_graining` (0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8 mm × 8
 //! orientations, to 1 mm displacement: with the paper's bonds the 0.2 mm pods fail by
-//! 0.4 mm; about 16 min); `-- --orientations 16` extends it to README's figures.
-//! A stopped study continues where it stopped when run again with the same arguments.
+//! 0.4 mm; about 17 min); `-- --orientations 16` extends it to README's figures.
+//! A stopped study continues where it stopped when run again with the same arguments (its
+//! points are known by their settings, not by the build that ran them: after a change to
+//! the pod model, give a fresh `--out`).
 
 use arachis::experiments::resolution::ResolutionSpec;
 use clap::Parser;
@@ -19,7 +21,11 @@ use std::process::ExitCode;
 #[derive(Parser)]
 struct Args {
     /// Shell sphere radii, mm, the reference first.
-    #[arg(long, value_delimiter = ',', default_value = "0.2,0.25,0.3,0.4,0.6")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0.2,0.25,0.3,0.4,0.5,0.6,0.8"
+    )]
     radii_mm: Vec<f64>,
     /// Lattice orientations per radius.
     #[arg(long, default_value_t = 8)]

@@ -82,7 +82,7 @@ fn plate_speed_does_not_change_the_critical_load_of_the_paper_pod() {
 fn plate_speed_does_not_change_the_critical_load_of_the_sheller_pod() {
     assert_rate_independent(
         "materials/peanut_calibrated_0.8mm.ron",
-        "(shell: (sphere_radius: 0.0008), kernels: (sphere_radius: 0.0005))",
+        "(shell: (sphere_radius: 0.0008, min_thickness_radii: 4.0), kernels: (sphere_radius: 0.0005))",
         &["coarse_graining.match_kernel_mass=false"],
         "0.05",
         "0.2",

@@ -77,6 +77,12 @@ fn values_out_of_range() {
         ("kernels.gap", |p| p.kernels.gap = -1e-4),
         ("kernels.bond_gap", |p| p.kernels.bond_gap = 0.05),
         ("kernels.count", |p| p.kernels.count = 9),
+        ("shell.min_thickness_radii", |p| {
+            p.shell.min_thickness_radii = 3.5
+        }),
+        ("shell.min_thickness_radii", |p| {
+            p.shell.min_thickness_radii = f64::NAN
+        }),
     ] {
         let e = build(set);
         assert!(matches!(e, PodError::OutOfRange { .. }), "{field}: {e}");
@@ -101,10 +107,13 @@ fn shell_spheres_larger_than_the_shell_thickness() {
         "{e}"
     );
     assert!(e.to_string().contains("shell.thickness = 1.000 mm"), "{e}");
-    // At the limit (r = t) it builds: one full layer, modelled 4r thick.
+    // At the limit (r = t) it builds, modelled κ r thick (5r by default, at least 4r).
     let mut p = PodParams::default();
     p.shell.thickness = 0.6e-3;
     p.shell.sphere_radius = 0.6e-3;
+    let t = PodTemplate::build(&p, 1).unwrap();
+    assert!((t.shell.model_thickness - 3.0e-3).abs() < 1e-15);
+    p.shell.min_thickness_radii = 4.0;
     let t = PodTemplate::build(&p, 1).unwrap();
     assert!((t.shell.model_thickness - 2.4e-3).abs() < 1e-15);
 }

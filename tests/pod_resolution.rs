@@ -60,14 +60,26 @@ fn the_rule_keeps_the_band_of_centres_equivalent() {
         let f = cg.factors(&coarse, &t, 1).unwrap();
         let r = r_mm * 1e-3;
         let w0 = 1.0e-3 - 2.0 * 0.2e-3;
-        let w = 1.0e-3f64.max(4.0 * r) - 2.0 * r;
+        let kappa = ShellParams::default().min_thickness_radii;
+        let w = 1.0e-3f64.max(kappa * r) - 2.0 * r;
         let thin = (w0 / w).powi(2);
         assert!(
             (f.shell_strength / thin - 1.0).abs() < 1e-12,
             "{r_mm} mm: {f:?}"
         );
         assert!((f.shell_stiffness / (0.2 / r_mm * thin) - 1.0).abs() < 1e-12);
-        assert!(f.shell_density > 0.5 && f.shell_density < 2.0);
+        // The shell's mass is kept: the density falls as the layer's volume grows, about as
+        // for a spherical shell of the pod's mean semi-axis R (within 10 %: the pod is not a
+        // sphere, and a lattice fills a band only on average).
+        let s = &coarse.shape;
+        let big_r = (s.length + s.width + s.thickness) / 6.0;
+        let layer = |t: f64| big_r.powi(3) - (big_r - t).powi(3);
+        let expected = layer(1.0e-3) / layer(t.shell.model_thickness);
+        assert!(
+            (f.shell_density / expected - 1.0).abs() < 0.1,
+            "{r_mm} mm: density × {}, spherical shell {expected}",
+            f.shell_density
+        );
     }
 }
 

@@ -66,14 +66,17 @@ fn check(t: &PodTemplate, surface: &dyn PodSurface, p: &PodParams) {
 
 #[test]
 fn coarse_shell_spheres_keep_one_full_layer() {
-    // r = 0.4 and 0.6 mm with the 1 mm shell: the band of centre depths is widened to one
-    // diameter, so the shell is modelled max(t, 4r) thick, inwards, and stays one piece.
-    for r in [0.3e-3, 0.4e-3, 0.6e-3] {
+    // r = 0.3 to 0.6 mm with the 1 mm shell: the shell is modelled max(t, κ r) thick,
+    // inwards (κ = 5 by default: a band of centre depths 3r wide; κ = 4, the least: one
+    // diameter), and stays one piece.
+    for (kappa, r) in [(5.0, 0.3e-3), (5.0, 0.6e-3), (4.0, 0.3e-3), (4.0, 0.4e-3)] {
         let mut p = PodParams::default();
         p.shell.sphere_radius = r;
+        p.shell.min_thickness_radii = kappa;
         let t = PodTemplate::build(&p, 5).unwrap();
-        assert!((t.shell.model_thickness - (4.0 * r).max(1e-3)).abs() < 1e-15);
-        assert!((t.shell.centre_depths.1 - t.shell.centre_depths.0 - 2.0 * r).abs() < 1e-15);
+        assert!((t.shell.model_thickness - (kappa * r).max(1e-3)).abs() < 1e-15);
+        let band = t.shell.centre_depths.1 - t.shell.centre_depths.0;
+        assert!((band - (kappa - 2.0) * r).abs() < 1e-15);
         let shape = PodShape::new(&p.shape).unwrap();
         check(&t, &shape, &p);
         assert!(t.bonds.iter().any(|b| b.suture));

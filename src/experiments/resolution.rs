@@ -1,7 +1,7 @@
 //! Resolution study: a pod's critical load at several shell sphere radii, each measured over
 //! several orientations of the shell's lattice against the pod.
 //!
-//! A coarse shell is one or two lattice planes deep, and what a plate presses first is a
+//! A coarse shell is a few lattice planes deep, and what a plate presses first is a
 //! handful of spheres whose number depends on where the lattice planes fall against the
 //! surface. Turning the lattice changes that (with the paper's bonds, sixteen orientations
 //! gave 0.19 to 0.37 N at 0.2 mm spheres). A machine meets its pods in every orientation, so

@@ -8,9 +8,11 @@
 //! solid layer w thick at the packing's density), of modulus E ≈ c·kn·2r and strength
 //! σ ≈ c'·σc (c, c' fixed by the packing and λ). A point-loaded thin shell of thickness w has
 //! a stiffness ∝ E w² and a first-failure load ∝ σ w² (Reissner; bending near the load). The
-//! band is t_m − 2r with t_m = max(t, 4r) (the lattice needs a band one diameter wide to form
-//! one sheet, so a coarse shell is modelled thicker, inwards), and w₀ = t − 2r₀ at the
-//! reference. Keeping E w² and σ w² gives:
+//! band is t_m − 2r with t_m = max(t, κ r) (a coarse shell is modelled thicker, inwards, at
+//! least κ = 5 radii by default: the reference's own t / r₀, so a coarse shell keeps the
+//! reference's cross-section in radii; [`super::ShellParams::min_thickness_radii`]), and
+//! w₀ = t − 2r₀ at the reference. With the defaults w = 3r and the factors below are
+//! (r₀/r)³ and (r₀/r)². Keeping E w² and σ w² gives:
 //!
 //! - kn, kt (shell–shell) × (r₀ / r) · (w₀ / w)²;
 //! - σc, τc (shell–shell) × (w₀ / w)²;
@@ -19,15 +21,13 @@
 //!   weighs what the reference pod weighs (the kernels' optionally: see
 //!   [`CoarseGraining::match_kernel_mass`]).
 //!
-//! At the reference radii every factor is 1. (An earlier form used the modelled thickness t_m
-//! for w; from 0.25 mm up it scaled bonds 1/1.44 of this one, and its pods came out 35–48 %
-//! weaker than the reference on average.)
+//! At the reference radii every factor is 1.
 //!
 //! Measured over sixteen lattice orientations with the paper's bonds
-//! (`cargo run --release --example coarse_graining`, README, pods), coarse pods come out 8 to
-//! 21 % below the 0.2 mm mean (the earlier form: 35 to 48 %): the rule does not keep the
-//! critical load within 10 %, so runs use bonds calibrated at their own resolution and the rule
-//! serves for the mass and the calibration's starting range.
+//! (`cargo run --release --example coarse_graining -- --orientations 16`, README, pods), the
+//! mean critical load of coarse pods at 0.25, 0.3, 0.4, 0.5, 0.6 and 0.8 mm lies 1 to 8 % below
+//! the 0.2 mm mean. Two earlier forms kept too few layers: κ = 4 (a band of 2r, two lattice
+//! planes) left them 8 to 21 % below, and w = t_m with κ = 4, 35 to 48 %.
 
 use super::shell::ShellLayer;
 use super::template::PodTemplate;

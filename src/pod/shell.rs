@@ -12,11 +12,17 @@
 //! A slab of a lattice only forms a closed, connected sheet at every orientation if the
 //! band of centre depths is at least one sphere diameter wide (over 1000 random orientations
 //! and offsets of an FCC slab, a band of 1.9r left a disconnected piece twice, 2r never;
-//! `tests/pod_lattice.rs` checks 2r at 300 orientations). So the band is t − 2r wide when that is at least 2r, and 2r otherwise:
-//! t_m = max(t, 4r). A shell thinner than 4r is therefore modelled thicker than it is, inwards
-//! (the cavity shrinks accordingly); [`ShellLayer::model_thickness`] reports the value. With
-//! the defaults (t = 1 mm, r = 0.2 mm) t_m = t. A sphere radius above the thickness is
-//! refused ([`PodError::ShellSpheresTooLarge`]).
+//! `tests/pod_lattice.rs` checks 2r at 300 orientations). So the modelled thickness is
+//! t_m = max(t, κ r) with κ ≥ 4 ([`ShellParams::min_thickness_radii`]). The default κ = 5 is
+//! the default shell's t / r at the paper's 0.2 mm spheres: a coarse shell then keeps the
+//! reference's cross-section in radii (a band of centres 3r wide, about three lattice planes
+//! along the cube axes) instead of thinning to two planes. Over eight lattice orientations that
+//! kept the coarse pods' critical load within 4 % of the 0.2 mm pod's at 0.25, 0.4, 0.5 and
+//! 0.6 mm, where κ = 4 left them 13–28 % below (README, pods). A shell thinner than κ r is
+//! therefore modelled thicker than it is, inwards (the cavity shrinks accordingly);
+//! [`ShellLayer::model_thickness`] reports the value. With the defaults (t = 1 mm,
+//! r = 0.2 mm) t_m = t. A sphere radius above the thickness is refused
+//! ([`PodError::ShellSpheresTooLarge`]).
 //!
 //! # Only spheres of the sheet
 //! A clipped lattice can leave a sphere alone on top of the layer, in a hollow of the plane
@@ -71,6 +77,13 @@ pub const DEFAULT_CONTACT_TOLERANCE: f64 = 1e-3;
 pub const DEFAULT_SUTURE_STRENGTH: f64 = 0.5;
 /// Shell density, kg/m³ (paper Table 1).
 pub const SHELL_DENSITY: f64 = 1400.0;
+/// Default least modelled thickness, in shell sphere radii: the default 1.0 mm shell at the
+/// paper's 0.2 mm spheres is 5 radii, so a coarser shell keeps the reference's lattice
+/// cross-section (the same band of centres in radii), scaled.
+pub const DEFAULT_MIN_THICKNESS_RADII: f64 = 5.0;
+/// Smallest least thickness allowed, in radii: a band of centres one diameter wide (module
+/// doc, "At least one full layer").
+pub const MIN_THICKNESS_RADII_FLOOR: f64 = 4.0;
 
 /// Parameters of the shell.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -91,6 +104,9 @@ pub struct ShellParams {
     /// Orientation of the lattice's cube axes against the pod's axes: a rotation vector
     /// (axis × angle), degrees (default none: cube axes along length, width, thickness).
     pub lattice_rotation: [f64; 3],
+    /// Least modelled thickness in sphere radii, κ: the shell is modelled t_m = max(t, κ r)
+    /// thick, inwards; at least 4 (default [`DEFAULT_MIN_THICKNESS_RADII`]).
+    pub min_thickness_radii: f64,
 }
 
 impl Default for ShellParams {
@@ -102,6 +118,7 @@ impl Default for ShellParams {
             suture_strength: DEFAULT_SUTURE_STRENGTH,
             density: SHELL_DENSITY,
             lattice_rotation: [0.0; 3],
+            min_thickness_radii: DEFAULT_MIN_THICKNESS_RADII,
         }
     }
 }
@@ -141,6 +158,13 @@ impl ShellParams {
                 "degrees, each component between -360 and 360",
             )?;
         }
+        in_range(
+            "shell.min_thickness_radii",
+            self.min_thickness_radii,
+            MIN_THICKNESS_RADII_FLOOR,
+            20.0,
+            "sphere radii, between 4 (one sheet) and 20",
+        )?;
         Ok(())
     }
 }
@@ -150,7 +174,7 @@ impl ShellParams {
 pub struct ShellLayer {
     /// Physical thickness t, m.
     pub thickness: f64,
-    /// Modelled thickness t_m = max(t, 4r), m: the cavity starts this deep.
+    /// Modelled thickness t_m = max(t, κ r), m: the cavity starts this deep.
     pub model_thickness: f64,
     /// Sphere radius r, m.
     pub sphere_radius: f64,
@@ -163,7 +187,7 @@ impl ShellLayer {
     pub fn new(params: &ShellParams) -> Result<Self, PodError> {
         params.validate()?;
         let r = params.sphere_radius;
-        let model_thickness = params.thickness.max(4.0 * r);
+        let model_thickness = params.thickness.max(params.min_thickness_radii * r);
         Ok(ShellLayer {
             thickness: params.thickness,
             model_thickness,
