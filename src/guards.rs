@@ -130,8 +130,8 @@ pub fn write_diagnostic(
         }
         for b in sim
             .bonds
-            .list
-            .iter()
+            .by_id()
+            .into_iter()
             .filter(|b| b.i as usize == i || b.j as usize == i)
         {
             let other = if b.i as usize == i { b.j } else { b.i } as usize;

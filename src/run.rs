@@ -529,7 +529,8 @@ pub fn parts_snapshot(sim: &Simulation) -> TriangleSnapshot {
 /// tension), shear force magnitude (N) and tensile and shear stresses σ, τ (Pa).
 pub fn particle_snapshot(s: &Simulation) -> Snapshot<'static> {
     let p = &s.particles;
-    let intact: Vec<&crate::bonds::Bond> = s.bonds.list.iter().filter(|b| b.is_intact()).collect();
+    let mut intact = s.bonds.by_id();
+    intact.retain(|b| b.is_intact());
     let stresses: Vec<(f64, f64)> = intact.iter().map(|b| b.load.stresses(&b.section)).collect();
     Snapshot {
         points: p.position.iter().map(|x| [x.x, x.y, x.z]).collect(),

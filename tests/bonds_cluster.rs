@@ -233,4 +233,14 @@ fn bond_layout_depends_only_on_strip_labels_and_ids() {
     let before = ids(&moved);
     moved.schedule(&second);
     assert_eq!(ids(&moved), before);
+    // Bonds added to a laid-out store (a pod fed in) are numbered on and laid out as if
+    // the store had been built in creation order.
+    let more: Vec<Bond> = bonds[..500].to_vec();
+    moved.extend(more.iter().copied());
+    let mut built = Bonds::default();
+    built.extend(bonds.iter().chain(&more).copied());
+    moved.schedule(&first);
+    built.schedule(&first);
+    assert_eq!(ids(&moved), ids(&built));
+    assert_eq!(moved.len(), 3500);
 }

@@ -102,10 +102,18 @@ impl Bonds {
         self.strips = strips;
     }
 
-    /// Elastic energy stored in the intact bonds, J.
+    /// The bonds in creation (id) order, for outputs that must not depend on where the
+    /// schedule has laid them out.
+    pub fn by_id(&self) -> Vec<&Bond> {
+        let mut all: Vec<&Bond> = self.list.iter().collect();
+        all.sort_unstable_by_key(|b| b.id);
+        all
+    }
+
+    /// Elastic energy stored in the intact bonds (summed in id order), J.
     pub fn energy(&self) -> f64 {
-        self.list
-            .iter()
+        self.by_id()
+            .into_iter()
             .filter(|b| b.is_intact())
             .map(|b| b.load.energy(&b.section))
             .sum()

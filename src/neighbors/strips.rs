@@ -5,7 +5,8 @@
 //! belongs to the strip of its lower label; its two particles then lie in strips s and s + 1.
 //! All even strips run in parallel (strip s writes only to particles of strips s and s + 1,
 //! so two even strips never touch the same particle), then all odd strips, then, one by one,
-//! the rare pairs whose labels are further apart. Within a strip, pairs run in index order.
+//! the rare pairs whose labels are further apart. Within a strip, pairs run in index order
+//! (or in an order of the caller's, [`Strips::sort_groups_by_key`]).
 //! Every particle therefore receives its contributions in an order fixed by the geometry of
 //! the last rebuild, whatever the number of threads: the sums are bitwise reproducible, and
 //! loads are added straight into the particle arrays with no per-pair buffer.
@@ -153,7 +154,7 @@ impl Strips {
         self.order.is_empty()
     }
 
-    /// [`Strips::run`] for any summable result: each strip folds its items in index order and
+    /// [`Strips::run`] for any summable result: each strip folds its items in schedule order and
     /// the strip totals are added in strip order, so a floating-point total does not depend on
     /// the number of threads.
     pub fn run_fold<T>(&self, f: impl Fn(usize) -> T + Sync) -> T

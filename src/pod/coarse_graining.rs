@@ -11,8 +11,8 @@
 //! band is t_m − 2r with t_m = max(t, κ r) (a coarse shell is modelled thicker, inwards, at
 //! least κ = 5 radii by default: the reference's own t / r₀, so a coarse shell keeps the
 //! reference's cross-section in radii; [`super::ShellParams::min_thickness_radii`]), and
-//! w₀ = t − 2r₀ at the reference. With the defaults w = 3r and the factors below are
-//! (r₀/r)³ and (r₀/r)². Keeping E w² and σ w² gives:
+//! w₀ = t − 2r₀ at the reference (for κ ≤ t / r₀). With the defaults w = 3r and the factors
+//! below are (r₀/r)³ and (r₀/r)². Keeping E w² and σ w² gives:
 //!
 //! - kn, kt (shell–shell) × (r₀ / r) · (w₀ / w)²;
 //! - σc, τc (shell–shell) × (w₀ / w)²;
