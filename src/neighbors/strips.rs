@@ -95,7 +95,8 @@ impl Strips {
         assert_eq!(items.len(), self.order.len(), "one item per scheduled pair");
         let mut placed = vec![false; items.len()];
         for start in 0..items.len() {
-            if placed[start] {
+            // An item already in its slot (most of them, between rebuilds) is not copied.
+            if placed[start] || self.order[start] as usize == start {
                 continue;
             }
             // Slot m receives the item at order[m]; follow the cycle back to `start`.
