@@ -19,40 +19,73 @@ fn stiff() -> Material {
     }
 }
 
-/// Impact on the floor with normal speed `vn` and tangential speed `vt`; returns the
-/// velocity and angular velocity after the rebound.
-fn oblique(e: f64, mu: f64, vn: f64, vt: f64) -> (Vec3, Vec3) {
-    let r = 1e-3;
+/// What an impact on the floor left behind.
+struct Impact {
+    /// Velocity after the rebound, m/s.
+    velocity: Vec3,
+    /// Angular velocity after the rebound, rad/s.
+    omega: Vec3,
+    /// ∫|Fn| dt over the contact, the normal force read from the floor's reaction, N·s.
+    abs_normal_impulse: f64,
+    /// Largest tangential force seen on the floor over μ·max(Fn, 0) at the same step.
+    worst_ratio: f64,
+}
+
+/// Impact of a sphere of radius `r` and material `mat` on a floor of the same material, with
+/// normal speed `vn` and tangential speed `vt` (along x); the step is `step_fraction` of the
+/// Rayleigh step.
+fn impact(mat: Material, r: f64, e: f64, mu: f64, vn: f64, vt: f64, step_fraction: f64) -> Impact {
     let it = interaction(e, mu, 0.0, RollingModel::ConstantTorque);
     let mut a = Sphere::new(Vec3::new(0.0, 0.0, r * 1.0001), r, 0);
     a.velocity = Vec3::new(vt, 0.0, -vn);
-    let mats = vec![stiff()];
+    let dt = mat.rayleigh_step(r) * step_fraction;
+    let mats = vec![mat];
     let table = arachis::model::InteractionTable::new(&mats, &[((0, 0), &it)]);
     let p = particles(&[a], &mats);
-    let dt = mats[0].rayleigh_step(r) * 0.02;
     let mut s =
         arachis::solver::Simulation::new(mats, table, p, vec![floor(0.0)], Vec3::zeros(), dt, None);
-    let mut touched = false;
+    let (mut touched, mut abs_jn, mut worst) = (false, 0.0, 0.0_f64);
     for _ in 0..10_000_000 {
         s.step();
         if s.boundary_contacts() > 0 {
             touched = true;
+            let f = s.body_loads()[0].force;
+            abs_jn += f.z.abs() * dt;
+            let ft = (f.x * f.x + f.y * f.y).sqrt();
+            let limit = mu * (-f.z).max(0.0);
+            if ft > 0.0 {
+                worst = worst.max(if limit > 0.0 {
+                    ft / limit
+                } else {
+                    f64::INFINITY
+                });
+            }
         } else if touched {
             break;
         }
     }
     assert!(touched, "never touched the floor");
-    (s.particles.velocity[0], s.particles.omega[0])
+    Impact {
+        velocity: s.particles.velocity[0],
+        omega: s.particles.omega[0],
+        abs_normal_impulse: abs_jn,
+        worst_ratio: worst,
+    }
+}
+
+/// [`impact`] of a 1 mm sphere of the stiff material at 2 % of the Rayleigh step.
+fn oblique(e: f64, mu: f64, vn: f64, vt: f64) -> (Vec3, Vec3) {
+    let i = impact(stiff(), 1e-3, e, mu, vn, vt, 0.02);
+    (i.velocity, i.omega)
 }
 
 #[test]
 fn gross_sliding_matches_coulomb_closed_form() {
     // Rigid sphere, Coulomb impulse Jt = μ Jn with Jn = m(1 + e)vn:
     // vt' = vt − μ(1 + e)vn, ω' = (5 / 2R) μ(1 + e)vn, when vt/vn > (7/2) μ (1 + e).
-    // e = 0.9: with the EDEM/LIGGGHTS Coulomb limit μ|Fn| on the total normal force, the
-    // damping's brief tensile tail adds to ∫|Fn|dt (0.2 % at e = 0.9, 15 % at e = 0.3), so the
-    // rigid closed form is a fair reference only for lightly damped impacts.
-    // Tolerance: 2 % on vt' and ω'.
+    // e = 0.9: friction acts on max(Fn, 0), so the friction impulse exceeds μ Jn by the
+    // damping's brief tensile tail only (well under 1 % at e = 0.9; see the next test for the
+    // bounds at the paper's restitutions). Tolerance: 2 % on vt' and ω'.
     let (e, mu, vn, r) = (0.9, 0.3, 0.5, 1e-3);
     for ratio in [3.0, 5.0, 8.0] {
         let vt = ratio * vn;
@@ -75,6 +108,117 @@ fn gross_sliding_matches_coulomb_closed_form() {
             "normal rebound {}",
             v.z
         );
+    }
+}
+
+#[test]
+fn gross_sliding_friction_impulse_lies_between_mu_jn_and_mu_abs_fn() {
+    // Coulomb friction on a compressive normal force: in gross sliding the friction impulse
+    // Jt is at least μ Jn (Jn = ∫Fn dt, the signed normal impulse m(vn + vn')) and at most
+    // μ ∫|Fn| dt. The upper bound is reached only if friction also acted on the tensile tail of
+    // the damped normal force, the lower one only if friction stopped wherever Fn < 0 and the
+    // pull did not count. The paper's restitutions (0.38–0.57) and a light 0.9; 75° from the
+    // normal, the glass-like case of the issue (R 5 mm, E 48 GPa, ν 0.2, μ 0.35) and the stiff
+    // 1 mm sphere. Tolerances: the bounds hold to 0.5 % of μ Jn (the spring's first steps and
+    // the floor reaction's sampling), and the tangential force never exceeds the limit
+    // μ·max(Fn, 0) by more than rounding.
+    let glass = Material {
+        name: "a".into(),
+        density: 2800.0,
+        shear_modulus: 4.8e10 / 2.4,
+        poisson: 0.2,
+    };
+    let cases: [(Material, f64, f64, f64); 2] =
+        [(glass, 5e-3, 0.35, 3.9), (stiff(), 1e-3, 0.3, 0.5)];
+    for (mat, r, mu, speed) in cases {
+        let m = mat.density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+        let angle = 75f64.to_radians();
+        let (vn, vt) = (speed * angle.cos(), speed * angle.sin());
+        for e in [0.38, 0.5, 0.57, 0.9] {
+            let i = impact(mat.clone(), r, e, mu, vn, vt, 0.02);
+            let jn = m * (vn + i.velocity.z);
+            let jt = m * (vt - i.velocity.x);
+            let lo = mu * jn;
+            let hi = mu * i.abs_normal_impulse;
+            eprintln!(
+                "e {e}, r {r}: vt' {:.4}, ωR {:.4}, vn' {:.4}; Jt/(μJn) {:.4}, Jt/(μ∫|Fn|) {:.4}",
+                i.velocity.x,
+                i.omega.y * r,
+                i.velocity.z,
+                jt / lo,
+                jt / hi
+            );
+            assert!(
+                jt > lo * (1.0 - 0.005) && jt < hi + 0.005 * lo,
+                "e {e}, r {r}: friction impulse {jt} outside [μJn {lo}, μ∫|Fn| {hi}]"
+            );
+            // Spin from the same impulse: ωR = (5/2) Jt / m, less the lever's shortening to
+            // R − δ/2 at the contact point (under 0.5 % at these overlaps).
+            let spin = i.omega.y * r;
+            assert!(
+                (spin / (2.5 * jt / m) - 1.0).abs() < 5e-3,
+                "e {e}: spin × R {spin} vs (5/2)Jt/m {}",
+                2.5 * jt / m
+            );
+            assert!(
+                i.worst_ratio < 1.0 + 1e-9,
+                "e {e}: tangential force {} × the Coulomb limit",
+                i.worst_ratio
+            );
+        }
+    }
+}
+
+#[test]
+fn tangential_force_opposes_a_fast_slip_whatever_the_spring_holds() {
+    // One call of the contact law: a large tangential velocity, and a stored spring left over
+    // from a slip the other way or across it. The tangential force must point against the slip
+    // (negative along it) and sit on the Coulomb limit μ·max(Fn, 0).
+    use arachis::model::hertz_mindlin::{hertz_mindlin, ContactState};
+    let mat = soft_material("a");
+    for e in [0.38, 0.5, 0.9] {
+        let it = interaction(e, 0.4, 0.0, RollingModel::ConstantTorque);
+        let table =
+            arachis::model::InteractionTable::new(std::slice::from_ref(&mat), &[((0, 0), &it)]);
+        let c = table.pair(0, 0);
+        let n = Vec3::z();
+        let r: f64 = 1e-3;
+        let m = mat.density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+        let dt = mat.rayleigh_step(r) * 0.1;
+        let slip = Vec3::new(3.0, 0.0, 0.0);
+        for (vn, old) in [
+            (-0.5, Vec3::zeros()),
+            (-0.5, Vec3::new(-1e-5, 0.0, 0.0)),
+            (0.3, Vec3::new(1e-5, 0.0, 0.0)),
+            (0.3, Vec3::new(0.0, 2e-5, 0.0)),
+        ] {
+            let s = ContactState {
+                overlap: 1e-5,
+                normal: n,
+                r_eff: r,
+                m_eff: m,
+                v_rel: slip + n * vn,
+            };
+            let mut shear = old;
+            let cf = hertz_mindlin(c, &s, &mut shear, dt);
+            let ft = cf.force - n * cf.force.dot(&n);
+            let limit = 0.4 * cf.normal_force.max(0.0);
+            assert!(
+                ft.dot(&slip) <= 0.0,
+                "e {e}, vn {vn}, spring {old:?}: friction {ft:?} pushes along the slip"
+            );
+            assert!(
+                ft.norm() <= limit * (1.0 + 1e-12),
+                "e {e}, vn {vn}: |Ft| {} above the limit {limit}",
+                ft.norm()
+            );
+            // The stored spring now carries the force on its own.
+            let spring = shear * (-8.0 * c.g_star * (r * 1e-5_f64).sqrt());
+            assert!(
+                (spring - ft).norm() <= 1e-12 * limit.max(1e-30),
+                "e {e}, vn {vn}: spring {spring:?} does not carry the sliding force {ft:?}"
+            );
+        }
     }
 }
 

@@ -336,7 +336,7 @@ fn contact_force(
     let roll_state = RollingState {
         normal: sc.normal,
         omega_rel: p.w - body.omega,
-        normal_force: cf.normal_force.abs(),
+        normal_force: cf.compressive(),
         normal_stiffness: cf.normal_stiffness,
         lever_i: lever.norm(),
         lever_j: 0.0,

@@ -1,5 +1,5 @@
 //! Hertz–Mindlin (no slip) contact with restitution damping and a Coulomb-limited tangential
-//! spring (PHYSICS.md §2), as EDEM and LIGGGHTS define it.
+//! spring, as EDEM and LIGGGHTS define it (docs/physics.md, "Particle contact").
 
 use super::interaction::PairCoefficients;
 use crate::Vec3;
@@ -36,6 +36,13 @@ pub struct ContactForce {
 }
 
 impl ContactForce {
+    /// The normal load that friction and rolling resistance act on: the total normal force
+    /// where it presses, zero where the damping makes it pull, N.
+    #[inline]
+    pub fn compressive(&self) -> f64 {
+        self.normal_force.max(0.0)
+    }
+
     /// The non-conservative part of the force on i — everything but the elastic normal force
     /// (normal damping, and the whole tangential force: spring, damping and sliding), N.
     /// Energy tracking sums its power on the relative motion as the contact's dissipation.
@@ -53,8 +60,12 @@ impl ContactForce {
 
 /// Evaluates the contact and updates the tangential spring `shear` (m), which is contact
 /// history: it is first rotated into the current tangent plane (keeping its length), then
-/// incremented by vt·Δt, then truncated so that the total tangential force sits on the
-/// Coulomb limit μs|Fn| when it would exceed it.
+/// incremented by vt·Δt. The trial tangential force (spring and damping) is then held to the
+/// Coulomb limit μs·max(Fn, 0), Fn the total normal force (elastic and damping): in gross
+/// sliding the force lies on the limit along the trial force and the spring alone carries it
+/// (it is reset to −Ft/St, so the next step starts from the limit and the damping, which has
+/// no meaning while sliding, drops out); a contact whose total normal force pulls transmits no
+/// friction. See docs/physics.md, "Coulomb limit".
 #[inline(always)]
 pub fn hertz_mindlin(
     c: &PairCoefficients,
@@ -87,14 +98,13 @@ pub fn hertz_mindlin(
     *shear += vt * dt;
 
     let gamma_t = DAMPING_FACTOR * c.beta * (st * s.m_eff).sqrt();
-    let ft_damping = vt * gamma_t;
-    let mut ft = *shear * (-st) + ft_damping;
-    let limit = c.friction * fn_total.abs();
+    let mut ft = *shear * (-st) + vt * gamma_t;
+    let limit = c.friction * fn_total.max(0.0);
     let ft_len2 = ft.norm_squared();
     if ft_len2 > limit * limit {
         ft *= limit / ft_len2.sqrt();
         *shear = if st > 0.0 {
-            (ft - ft_damping) * (-1.0 / st)
+            ft * (-1.0 / st)
         } else {
             Vec3::zeros()
         };

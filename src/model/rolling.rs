@@ -52,7 +52,7 @@ pub struct RollingState {
     pub normal: Vec3,
     /// Relative angular velocity ωi − ωj, rad/s.
     pub omega_rel: Vec3,
-    /// |Fn|, N.
+    /// Compressive normal force max(Fn, 0), N.
     pub normal_force: f64,
     /// Normal contact stiffness Sn, N/m.
     pub normal_stiffness: f64,

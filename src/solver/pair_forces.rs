@@ -262,7 +262,7 @@ fn pair_load<const TRACK: bool>(
         let roll_state = RollingState {
             normal: n,
             omega_rel: p.omega[i] - p.omega[j],
-            normal_force: cf.normal_force.abs(),
+            normal_force: cf.compressive(),
             normal_stiffness: cf.normal_stiffness,
             lever_i: arm_i,
             lever_j: arm_j,
