@@ -24,15 +24,15 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SUITE = os.path.join(ROOT, "target", "release", "examples", "contact_suite")
-ARACHIS = os.path.join(ROOT, "target", "release", "arachis")
+SUITE = os.path.join(ROOT, "target", os.environ.get("PROFILE_DIR", "release"), "examples", "contact_suite")
+ARACHIS = os.path.join(ROOT, "target", os.environ.get("PROFILE_DIR", "release"), "arachis")
 
 # The glass-like sphere of the contact-fidelity issue: R 5 mm, E 48 GPa, nu 0.2, rho 2800.
 GLASS = dict(radius=5e-3, young=4.8e10, poisson=0.2, density=2800.0)
 
 
 def run(cmd, cwd=None):
-    out = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    out = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace")
     if out.returncode != 0:
         sys.exit(f"failed: {' '.join(cmd)}\n{out.stdout[-2000:]}\n{out.stderr[-2000:]}")
     return out.stdout
@@ -55,6 +55,7 @@ boundary f f f
 newton off
 communicate single vel yes
 units si
+hard_particles yes
 region reg block -{L} {L} -{L} {L} -{L} {L} units box
 create_box 1 reg
 neighbor {skin} bin
@@ -130,7 +131,9 @@ def liggghts_roll(p, mu_r, speed, time, work):
              "primitive type 1 zplane 0.0\n")
     deck += f"create_atoms 1 single 0 0 {r - d} units box\n"
     deck += f"set group all diameter {2 * r} density {p['density']}\n"
-    deck += f"set atom 1 vx {speed} vy 0 vz 0 omega 0 {speed / r} 0\n"
+    # LIGGGHTS 3.8's `set` cannot give a spin: the sphere starts sliding, friction brings it
+    # to rolling within v / (3.5 mu g) (6 ms here), and the fit starts after three times that.
+    deck += f"set atom 1 vx {speed} vy 0 vz 0\n"
     deck += f"""fix integr all nve/sphere
 fix grav all gravity {g} vector 0.0 0.0 -1.0
 variable t equal time
@@ -140,8 +143,10 @@ thermo 100000000
 run {steps}
 """
     liggghts(deck, work)
+    settle = 3 * speed / (3.5 * p["friction"] * g)
     rows = [tuple(map(float, l.split())) for l in open(os.path.join(work, "roll.txt"))
             if l[0] not in "#"]
+    rows = [(t, v) for t, v in rows if t >= settle]
     n = len(rows)
     mt = sum(t for t, _ in rows) / n
     mv = sum(v for _, v in rows) / n
@@ -157,7 +162,14 @@ def pct(a, b):
 def single_contacts(work):
     print("### Single contacts (glass-like sphere: R 5 mm, E 48 GPa, nu 0.2, rho 2800, "
           "3.9 m/s, step 1e-8 s, no gravity)\n")
-    print("| case | quantity | Arachis | LIGGGHTS | Coulomb closed form | Arachis - LIGGGHTS |")
+    print("Each cell: Arachis / LIGGGHTS. vt, vn: the striker's tangential and normal velocity "
+          "after the contact (m/s, normal positive away from the target); spin R: its spin times "
+          "its radius (m/s); Jt / mu Jn: its friction impulse over mu times its normal impulse "
+          "(Coulomb with friction on the compressive normal force gives at least 1, and at most "
+          "the ratio of mu integral |Fn| dt to mu Jn, which is about 1.06 at e 0.38, 1.03 at 0.5 "
+          "and 1.00 at 0.9 here).\n")
+    print("| target, e, angle from normal, regime | vt | vn | spin R | Jt / mu Jn | "
+          "largest difference |")
     print("|---|---|---|---|---|---|")
     for target in ["plane", "sphere"]:
         for e in [0.38, 0.5, 0.9]:
@@ -165,61 +177,49 @@ def single_contacts(work):
                 p = dict(GLASS, restitution=e, friction=0.35, step=1e-8)
                 a = arachis_single("impact", dict(p, target=target, speed=3.9, angle=angle))
                 l = liggghts_impact(p, target, 3.9, angle, work)
-                cf = coulomb(p, target, 3.9, angle, a["vn"])
-                label = f"{target}, e {e}, {angle:.0f} deg"
-                for q in ["vt", "vn", "spinR"]:
-                    print(f"| {label} | {q} | {a[q]:.4f} | {l[q]:.4f} | {cf[q]} | "
-                          f"{a[q] - l[q]:+.4f} |")
+                th = math.radians(angle)
+                vn0, vt0 = 3.9 * math.cos(th), 3.9 * math.sin(th)
+                ratio = {k: (vt0 - r["vt"]) / (p["friction"] * (vn0 + r["vn"]))
+                         for k, r in (("a", a), ("l", l))}
+                # Gross sliding throughout when tan(angle) > 3.5 mu (1 + e), for the plane and
+                # for an equal free sphere alike.
+                sliding = "sliding" if math.tan(th) > 3.5 * p["friction"] * (1 + e) else "stick-slip"
+                worst = max(abs(a[q] - l[q]) / abs(l[q]) for q in ["vt", "vn", "spinR"])
+                cells = " | ".join(f"{a[q]:.4f} / {l[q]:.4f}" for q in ["vt", "vn", "spinR"])
+                print(f"| {target}, {e}, {angle:.0f} deg, {sliding} | {cells} | "
+                      f"{ratio['a']:.3f} / {ratio['l']:.3f} | {100 * worst:.1f} % |", flush=True)
     print()
-    print("### Type A rolling friction on a plane (R 5 mm glass, 0.1 m/s, step 2e-7 s, 0.05 s)\n")
+    print("### Type A rolling friction on a plane (R 5 mm glass from 0.1 m/s, step 2e-7 s, "
+          "fitted over half the stopping time)\n")
     print("| mu_r | Arachis decel, m/s^2 | LIGGGHTS decel | closed form (5/7) mu_r g | Arachis - LIGGGHTS |")
     print("|---|---|---|---|---|")
     for mu_r in [0.05, 0.1, 0.3]:
         p = dict(GLASS, restitution=0.5, friction=0.5, step=2e-7)
-        a = arachis_single("roll", dict(p, rolling_friction=mu_r, speed=0.1, time=0.05))
-        l = liggghts_roll(p, mu_r, 0.1, 0.05, work)
         cf = 5 / 7 * mu_r * 9.81
+        # Sliding phase of the LIGGGHTS start (see liggghts_roll), then half the stopping time.
+        time = 3 * 0.1 / (3.5 * 0.5 * 9.81) + 0.5 * (5 / 7 * 0.1) / cf
+        a = arachis_single("roll", dict(p, rolling_friction=mu_r, speed=0.1, time=time))
+        l = liggghts_roll(p, mu_r, 0.1, time, work)
         print(f"| {mu_r} | {a['decel']:.4f} | {l['decel']:.4f} | {cf:.4f} | "
               f"{pct(a['decel'], l['decel'])} |")
     print()
 
 
-def coulomb(p, target, speed, angle, vn_after):
-    """Rigid-body Coulomb closed form in gross sliding (friction impulse = mu x normal
-    impulse, the normal rebound taken from the run); '-' where the contact would stick."""
-    th = math.radians(angle)
-    vn0, vt0 = speed * math.cos(th), speed * math.sin(th)
-    mu = p["friction"]
-    if target == "plane":
-        dvn = vn0 + vn_after  # normal impulse / m
-        if vt0 <= 3.5 * mu * dvn:
-            return {"vt": "-", "vn": "-", "spinR": "-"}
-        dvt = mu * dvn
-        return {"vt": f"{vt0 - dvt:.4f}", "vn": "-", "spinR": f"{2.5 * dvt:.4f}"}
-    # Equal spheres, target at rest: the striker's normal impulse / m is vn0 + vn_after.
-    dvn = vn0 + vn_after
-    # Relative tangential slip at the contact: vt0 at first; each unit of impulse / m slows
-    # it by (1 + 1 + 2.5 + 2.5) = 7 for the pair.
-    if vt0 <= 7 * mu * dvn:
-        return {"vt": "-", "vn": "-", "spinR": "-"}
-    dvt = mu * dvn
-    return {"vt": f"{vt0 - dvt:.4f}", "vn": "-", "spinR": f"{2.5 * dvt:.4f}"}
-
-
 DRUM_CASES = [
-    # (restitution, friction, rolling friction, rpm)
-    (0.5, 0.5, 0.0, 60.0),
-    (0.9, 0.3, 0.0, 30.0),
-    (0.9, 0.3, 0.1, 30.0),
-    (0.38, 0.42, 0.0, 60.0),
-    (0.38, 0.42, 0.33, 60.0),
+    # (restitution, friction, rolling friction sphere-sphere, rolling friction sphere-wall, rpm)
+    (0.5, 0.5, 0.0, 0.0, 60.0),
+    (0.9, 0.3, 0.0, 0.0, 30.0),
+    (0.9, 0.3, 0.1, 0.0, 30.0),
+    (0.9, 0.3, 0.1, 0.1, 30.0),
+    (0.38, 0.42, 0.0, 0.0, 60.0),
+    (0.38, 0.42, 0.33, 0.0, 60.0),
 ]
+SNAPSHOT_EVERY = 0.1
 
 
 def drum_window(rpm):
     """Settle 0.2 s, spin up 0.5 s, then average over whole revolutions (one at 60 rpm)."""
-    rev = 60.0 / rpm
-    return 0.7, 0.7 + rev
+    return 0.7, 0.7 + 60.0 / rpm
 
 
 def vtu_points(path):
@@ -231,9 +231,9 @@ def vtu_points(path):
     return [vals[i:i + 3] for i in range(0, n, 3)]
 
 
-def dynamic_angle(points, r=0.0015):
-    """Angle of the bed's free surface in the x-z plane, degrees: the top sphere of each
-    3 mm x-bin across the middle of the bed, a least-squares line through their tops."""
+def dynamic_angle(points):
+    """Angle of the bed's free surface in the x-z plane, degrees: the top sphere of each 3 mm
+    x-bin over the middle 60 % of the bed's width, and a least-squares line through them."""
     xs = [p[0] for p in points]
     lo, hi = min(xs), max(xs)
     width = hi - lo
@@ -252,40 +252,57 @@ def dynamic_angle(points, r=0.0015):
     return math.degrees(math.atan(abs(sxz / sxx)))
 
 
-def arachis_drum(e, mu, mu_r, rpm, work):
+def mean(v):
+    return sum(v) / len(v)
+
+
+def arachis_drum(case, work):
+    e, mu, mr_pp, mr_pw, rpm = case
     t0, t1 = drum_window(rpm)
-    out = os.path.join(work, f"a_{e}_{mu}_{mu_r}_{rpm}")
-    run([ARACHIS, "run", os.path.join(ROOT, "examples/scenarios/drum.ron"), "--out", out,
-         "--quiet",
-         "--set", f"interactions.0.restitution={e}",
-         "--set", f"interactions.0.friction={mu}",
-         "--set", f"interactions.0.rolling_friction={mu_r}",
+    out = os.path.join(work, "a_" + "_".join(map(str, case)))
+    # The drum gets a material of its own (the particles' properties), so that the
+    # sphere-wall rolling friction can differ from the sphere-sphere one.
+    materials = ("[(name: \"glass\", density: 2500.0, shear_modulus: 3.846153846153846e6, "
+                 "poisson: 0.3), (name: \"wall\", density: 2500.0, "
+                 "shear_modulus: 3.846153846153846e6, poisson: 0.3)]")
+    interactions = (f"[(materials: (\"glass\", \"glass\"), restitution: {e}, friction: {mu}, "
+                    f"rolling_friction: {mr_pp}), (materials: (\"glass\", \"wall\"), "
+                    f"restitution: {e}, friction: {mu}, rolling_friction: {mr_pw})]")
+    return subprocess.Popen(
+        [ARACHIS, "run", os.path.join(ROOT, "examples/scenarios/drum.ron"), "--out", out,
+         "--quiet", "--set", f"materials={materials}", "--set", f"interactions={interactions}",
+         "--set", "machine.parts.0.material=\"wall\"",
          "--set", f"machine.parts.0.drive.rpm={rpm}",
-         "--set", f"machine.window=({t0}, {t1})",
-         "--set", f"duration={t1}",
-         "--set", "output=(series_every: 0.01, snapshot_every: 0.1)"])
+         "--set", f"machine.window=({t0}, {t1})", "--set", f"duration={t1}",
+         "--set", f"output=(series_every: 0.01, snapshot_every: {SNAPSHOT_EVERY})"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace",
+        env=dict(os.environ, RAYON_NUM_THREADS="1")), out
+
+
+def arachis_drum_result(out, rpm):
+    t0, t1 = drum_window(rpm)
     torque = None
     for line in open(os.path.join(out, "parts_summary.csv")):
         cells = line.strip().split(",")
-        if cells[0] == "drum":
-            header = open(os.path.join(out, "parts_summary.csv")).readline().strip().split(",")
-            torque = float(cells[header.index("torque")])
+        if cells[:2] == ["drum", "torque"]:
+            torque = float(cells[2])
     angles = []
-    snaps = sorted(f for f in os.listdir(out) if f.endswith(".vtu") and "particles" in f)
-    for s in snaps:
-        t = float(re.search(r"([0-9.]+)\.vtu$", s.replace("_", ".")).group(1)) if False else None
-    for s in snaps[-int(round((t1 - t0) / 0.1)):]:
-        angles.append(dynamic_angle(vtu_points(os.path.join(out, s))))
-    return torque, sum(angles) / len(angles)
+    for f in os.listdir(out):
+        m = re.fullmatch(r"particles_(\d+)\.vtu", f)
+        if m and t0 - 1e-9 < int(m.group(1)) * SNAPSHOT_EVERY < t1 + 1e-9:
+            angles.append(dynamic_angle(vtu_points(os.path.join(out, f))))
+    return torque, mean(angles)
 
 
-def liggghts_drum(e, mu, mu_r, rpm, anchor, work):
+def liggghts_drum(case, anchor, work):
+    e, mu, mr_pp, mr_pw, rpm = case
     t0, t1 = drum_window(rpm)
-    d = os.path.join(work, f"l_{e}_{mu}_{mu_r}_{rpm}")
+    d = os.path.join(work, "l_" + "_".join(map(str, case)))
     os.makedirs(d, exist_ok=True)
     run(["python3", os.path.join(anchor, "mkdrum.py")], cwd=d)
-    deck = open(os.path.join(anchor, "drum.in")).read()
-    deck = deck.split("fix rot all move/mesh")[0]
+    deck = open(os.path.join(anchor, "drum.in")).read().split("fix rot all move/mesh")[0]
+    # The mesh gets atom type 2 (the particles' properties) so that sphere-wall rolling
+    # friction can differ; cdt's sphere-sphere lever is R/2 where Arachis's is R, hence 2 mu_r.
     deck = deck.replace("create_box 1 reg", "create_box 2 reg")
     deck = re.sub(r"youngsModulus peratomtype .*", "youngsModulus peratomtype 1.0e7 1.0e7", deck)
     deck = re.sub(r"poissonsRatio peratomtype .*", "poissonsRatio peratomtype 0.3 0.3", deck)
@@ -294,8 +311,8 @@ def liggghts_drum(e, mu, mu_r, rpm, anchor, work):
     deck = re.sub(r"coefficientFriction peratomtypepair 1 .*",
                   f"coefficientFriction peratomtypepair 2 {mu} {mu} {mu} {mu}\n"
                   f"fix m5 all property/global coefficientRollingFriction peratomtypepair 2 "
-                  f"{2 * mu_r} {mu_r} {mu_r} {mu_r}", deck)
-    roll = " rolling_friction cdt" if mu_r > 0 else ""
+                  f"{2 * mr_pp} {mr_pw} {mr_pw} {mr_pw}", deck)
+    roll = " rolling_friction cdt" if mr_pp > 0 or mr_pw > 0 else ""
     deck = deck.replace("pair_style gran model hertz tangential history",
                         "pair_style gran model hertz tangential history" + roll)
     deck = deck.replace("type 1 reference_point", "type 2 reference_point")
@@ -304,39 +321,53 @@ def liggghts_drum(e, mu, mu_r, rpm, anchor, work):
     dt = 1e-5
     n_spin = int(round((t0 - 0.2) / dt))
     n_avg = int(round((t1 - t0) / dt))
-    dump_every = int(round(0.1 / dt))
+    every = int(round(SNAPSHOT_EVERY / dt))
     deck += f"fix rot all move/mesh mesh cad rotate origin 0 0 0 axis 0 1 0 period {60.0 / rpm}\n"
     deck += f"run {n_spin}\n"
     deck += f"fix tq all ave/time 1 {n_avg} {n_avg} f_cad[5] file torque_mean.txt\n"
-    deck += f"dump d all custom {dump_every} dump.*.txt id x y z\n"
-    deck += "dump_modify d sort id\n"
+    deck += f"dump d all custom {every} dump.*.txt id x y z\n"
     deck += f"run {n_avg}\n"
     with open(os.path.join(d, "in.drum"), "w") as f:
         f.write(deck)
-    run(["liggghts", "-in", "in.drum", "-log", "log.drum"], cwd=d)
+    return subprocess.Popen(["liggghts", "-in", "in.drum", "-log", "log.drum"], cwd=d,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            errors="replace"), d
+
+
+def liggghts_drum_result(d):
     torque = [float(l.split()[1]) for l in open(os.path.join(d, "torque_mean.txt"))
               if l[0] != "#"][-1]
     angles = []
-    dumps = sorted((f for f in os.listdir(d) if f.startswith("dump.")),
-                   key=lambda f: int(f.split(".")[1]))
-    for f in dumps[1:]:
-        lines = open(os.path.join(d, f)).read().split("ITEM: ATOMS")[1].strip().split("\n")[1:]
-        pts = [tuple(map(float, l.split()[1:4])) for l in lines]
-        angles.append(dynamic_angle(pts))
-    return torque, sum(angles) / len(angles)
+    for f in os.listdir(d):
+        if f.startswith("dump."):
+            lines = open(os.path.join(d, f)).read().split("ITEM: ATOMS")[1].strip().split("\n")
+            angles.append(dynamic_angle([tuple(map(float, l.split()[1:4])) for l in lines[1:]]))
+    return torque, mean(angles)
+
+
+def wait(proc, what):
+    _, err = proc.communicate()
+    if proc.returncode != 0:
+        sys.exit(f"{what} failed:\n{err[-2000:]}")
 
 
 def drums(anchor, work):
-    print("### Drum bed (the anchor drum: 7 227 spheres, R 50 mm; mean torque about the axis "
-          "over whole revolutions after 0.5 s of turning; dynamic angle of the free surface)\n")
-    print("| e | mu | mu_r | rpm | Arachis torque, N m | LIGGGHTS torque | difference | "
-          "Arachis angle, deg | LIGGGHTS angle | difference |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for e, mu, mu_r, rpm in DRUM_CASES:
-        at, aa = arachis_drum(e, mu, mu_r, rpm, work)
-        lt, la = liggghts_drum(e, mu, mu_r, rpm, anchor, work)
-        print(f"| {e} | {mu} | {mu_r} | {rpm:.0f} | {at:.5f} | {lt:.5f} | {pct(at, lt)} | "
-              f"{aa:.1f} | {la:.1f} | {aa - la:+.1f} |", flush=True)
+    print("### Drum bed (the anchor drum: 7 227 spheres of 3 mm, R 50 mm; mean torque about "
+          "the axis over whole revolutions after 0.5 s of turning; dynamic angle of the free "
+          "surface over the same window; one thread or process each, both codes at once)\n")
+    print("| e | mu | mu_r sphere-sphere | mu_r sphere-wall | rpm | torque, N m: Arachis / "
+          "LIGGGHTS | difference | dynamic angle, deg: Arachis / LIGGGHTS |")
+    print("|---|---|---|---|---|---|---|---|")
+    for case in DRUM_CASES:
+        lp, ld = liggghts_drum(case, anchor, work)
+        ap, ao = arachis_drum(case, work)
+        wait(ap, "Arachis drum")
+        wait(lp, "LIGGGHTS drum")
+        at, aa = arachis_drum_result(ao, case[4])
+        lt, la = liggghts_drum_result(ld)
+        e, mu, mr_pp, mr_pw, rpm = case
+        print(f"| {e} | {mu} | {mr_pp} | {mr_pw} | {rpm:.0f} | {at:.5f} / {lt:.5f} | "
+              f"{pct(at, lt)} | {aa:.1f} / {la:.1f} |", flush=True)
     print()
 
 

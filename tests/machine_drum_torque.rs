@@ -103,3 +103,87 @@ fn reported_drum_torque_is_the_sum_of_r_cross_f_over_its_contacts() {
         .samples(&sim.bodies, sim.body_loads())[0];
     assert!(s.axis_torque < 0.0, "{s:?}");
 }
+
+#[test]
+fn drum_torque_about_its_axis_matches_the_angular_momentum_the_spheres_receive() {
+    // Independent of the code's reference point and contact points: the torque of the drum's
+    // contacts about its known axis (y through the origin) is minus the rate at which the
+    // spheres gain angular momentum about that axis from the drum, ŷ·Σ(x × F + T), with F and
+    // T each sphere's total force (less its weight) and torque — with rolling friction on, so
+    // that the rolling couples' reaction on the drum is checked too. A bed of 40 spheres in a
+    // 60 rpm drum, touching the drum and, at some steps, each other (pair forces cancel in the
+    // sum). Checked
+    // at every 10th step over 0.03 s. Tolerance: 1e-9 of Σ(|x||F| + |T|).
+    let (rd, l) = (0.05, 0.04);
+    let r = 1.5e-3;
+    let mut it = interaction(0.5, 0.5);
+    it.rolling_friction = 0.2;
+    let mut spheres = Vec::new();
+    // Twenty stacks of two along the bottom: one on the drum, one resting on it.
+    for k in 0..20 {
+        let phi = -0.6 + 0.06 * k as f64;
+        let y = 0.01 + 0.004 * (k % 5) as f64;
+        for d in [rd - r * 0.999, rd - r * 2.9988] {
+            spheres.push(Sphere::new(
+                Vec3::new(d * phi.sin(), y, -d * phi.cos()),
+                r,
+                0,
+            ));
+        }
+    }
+    let drive = Drive::Rotation {
+        rpm: 60.0,
+        axis: Vec3::y(),
+        centre: Vec3::zeros(),
+        ramp: 0.0,
+        start: 0.0,
+    };
+    let gravity = Vec3::new(0.0, 0.0, -9.81);
+    let mut sim = machine_sim(
+        &spheres,
+        &it,
+        vec![part("drum", &drum(rd, l, 32), drive)],
+        gravity,
+        1e-5,
+    );
+    sim.step_forces_only();
+    let (mut compared, mut with_pairs, mut rolling) = (0, 0, 0.0_f64);
+    for step in 0..3000 {
+        sim.step();
+        if step % 10 != 0 {
+            continue;
+        }
+        let p = &sim.particles;
+        let (mut expected, mut scale) = (0.0, 0.0);
+        for i in 0..p.len() {
+            let f = p.force[i] - gravity * p.mass[i];
+            expected -= (p.position[i].cross(&f) + p.torque[i]).y;
+            scale += p.position[i].norm() * f.norm() + p.torque[i].norm();
+            // The part of the sphere's torque that is not a lever of its forces: rolling.
+            rolling = rolling.max(p.torque[i].norm() - r * f.norm());
+        }
+        if scale == 0.0 {
+            continue;
+        }
+        let sample = sim
+            .machine
+            .as_ref()
+            .unwrap()
+            .samples(&sim.bodies, sim.body_loads())[0];
+        assert!(
+            (sample.axis_torque - expected).abs() <= 1e-9 * scale,
+            "step {step}: reported {} N·m about the axis, angular momentum balance {expected}",
+            sample.axis_torque
+        );
+        compared += 1;
+        if sim.pair_contacts() > 0 {
+            with_pairs += 1;
+        }
+    }
+    assert!(compared >= 150, "only {compared} steps compared");
+    assert!(
+        with_pairs >= 20,
+        "the spheres touched each other at {with_pairs} steps only"
+    );
+    assert!(rolling > 0.0, "no rolling couple acted");
+}
