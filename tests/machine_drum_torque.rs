@@ -106,6 +106,18 @@ fn reported_drum_torque_is_the_sum_of_r_cross_f_over_its_contacts() {
 
 #[test]
 fn drum_torque_about_its_axis_matches_the_angular_momentum_the_spheres_receive() {
+    let with = axis_torque_balance(0.2);
+    let without = axis_torque_balance(0.0);
+    // The rolling couples matter to the drum's torque here.
+    assert!(
+        (with / without - 1.0).abs() > 0.01,
+        "mean axis torque {with} N·m with rolling friction, {without} without"
+    );
+}
+
+/// Runs the check below with rolling friction `mu_r`; returns the mean torque about the axis
+/// over the checked steps, N·m.
+fn axis_torque_balance(mu_r: f64) -> f64 {
     // Independent of the code's reference point and contact points: the torque of the drum's
     // contacts about its known axis (y through the origin) is minus the rate at which the
     // spheres gain angular momentum about that axis from the drum, ŷ·Σ(x × F + T), with F and
@@ -117,7 +129,7 @@ fn drum_torque_about_its_axis_matches_the_angular_momentum_the_spheres_receive()
     let (rd, l) = (0.05, 0.04);
     let r = 1.5e-3;
     let mut it = interaction(0.5, 0.5);
-    it.rolling_friction = 0.2;
+    it.rolling_friction = mu_r;
     let mut spheres = Vec::new();
     // Twenty stacks of two along the bottom: one on the drum, one resting on it.
     for k in 0..20 {
@@ -147,7 +159,7 @@ fn drum_torque_about_its_axis_matches_the_angular_momentum_the_spheres_receive()
         1e-5,
     );
     sim.step_forces_only();
-    let (mut compared, mut with_pairs, mut rolling) = (0, 0, 0.0_f64);
+    let (mut compared, mut with_pairs, mut sum) = (0, 0, 0.0);
     for step in 0..3000 {
         sim.step();
         if step % 10 != 0 {
@@ -159,8 +171,6 @@ fn drum_torque_about_its_axis_matches_the_angular_momentum_the_spheres_receive()
             let f = p.force[i] - gravity * p.mass[i];
             expected -= (p.position[i].cross(&f) + p.torque[i]).y;
             scale += p.position[i].norm() * f.norm() + p.torque[i].norm();
-            // The part of the sphere's torque that is not a lever of its forces: rolling.
-            rolling = rolling.max(p.torque[i].norm() - r * f.norm());
         }
         if scale == 0.0 {
             continue;
@@ -176,6 +186,7 @@ fn drum_torque_about_its_axis_matches_the_angular_momentum_the_spheres_receive()
             sample.axis_torque
         );
         compared += 1;
+        sum += expected;
         if sim.pair_contacts() > 0 {
             with_pairs += 1;
         }
@@ -185,5 +196,5 @@ fn drum_torque_about_its_axis_matches_the_angular_momentum_the_spheres_receive()
         with_pairs >= 20,
         "the spheres touched each other at {with_pairs} steps only"
     );
-    assert!(rolling > 0.0, "no rolling couple acted");
+    sum / compared as f64
 }
