@@ -324,7 +324,9 @@ def liggghts_drum(case, anchor, work):
     every = int(round(SNAPSHOT_EVERY / dt))
     deck += f"fix rot all move/mesh mesh cad rotate origin 0 0 0 axis 0 1 0 period {60.0 / rpm}\n"
     deck += f"run {n_spin}\n"
-    deck += f"fix tq all ave/time 1 {n_avg} {n_avg} f_cad[5] file torque_mean.txt\n"
+    # Every step's torque about the axis; averaged here (ave/time's own windows must end on
+    # multiples of their length).
+    deck += "fix tq all ave/time 1 1 1 f_cad[5] file torque_steps.txt\n"
     deck += f"dump d all custom {every} dump.*.txt id x y z\n"
     deck += f"run {n_avg}\n"
     with open(os.path.join(d, "in.drum"), "w") as f:
@@ -335,8 +337,8 @@ def liggghts_drum(case, anchor, work):
 
 
 def liggghts_drum_result(d):
-    torque = [float(l.split()[1]) for l in open(os.path.join(d, "torque_mean.txt"))
-              if l[0] != "#"][-1]
+    torque = mean([float(l.split()[1]) for l in open(os.path.join(d, "torque_steps.txt"))
+                   if l.strip() and not l.startswith("#")])
     angles = []
     for f in os.listdir(d):
         if f.startswith("dump."):

@@ -16,6 +16,11 @@ pub enum RollingModel {
     /// step.
     #[default]
     ConstantTorque,
+    /// Type A exactly as EDEM defines it, without the cap: the full torque μr |Fn| R whenever
+    /// the relative spin is not zero. For comparisons with EDEM and for bonded clusters, whose
+    /// spheres' spin is held by their bonds; it chatters at rest (docs/physics.md, "Rolling
+    /// resistance").
+    ConstantTorqueUncapped,
     /// Type C (elastic–plastic spring–dashpot): spring kr = 2.25 Sn μr² R*², limited to
     /// μr R* |Fn|, with viscous damping of ratio `damping` (Ai et al. recommend 0.3) while the
     /// spring is below its limit.
@@ -88,7 +93,8 @@ pub fn rolling_torque(
         return (Vec3::zeros(), Vec3::zeros());
     }
     match model {
-        RollingModel::ConstantTorque => {
+        RollingModel::ConstantTorque | RollingModel::ConstantTorqueUncapped => {
+            let capped = model == RollingModel::ConstantTorque;
             let w = s.omega_rel.norm();
             if w == 0.0 {
                 return (Vec3::zeros(), Vec3::zeros());
@@ -98,7 +104,11 @@ pub fn rolling_torque(
             // sharing the spin; cap so that together they undo at most |ω_rel|.
             let spin_down =
                 m * (s.lever_i / s.inertia_i + s.lever_j / s.inertia_j) * dt * s.sharing;
-            let cap = if spin_down > w { w / spin_down } else { 1.0 };
+            let cap = if spin_down > w && capped {
+                w / spin_down
+            } else {
+                1.0
+            };
             let dir = s.omega_rel / w;
             (dir * (-m * s.lever_i * cap), dir * (m * s.lever_j * cap))
         }
