@@ -156,7 +156,8 @@ run {steps}
 
 
 def pct(a, b):
-    return f"{100 * (a - b) / abs(b):+.1f} %" if b != 0 else "-"
+    """Difference of magnitudes, a against b, in per cent."""
+    return f"{100 * (abs(a) - abs(b)) / abs(b):+.1f} %" if b != 0 else "-"
 
 
 def single_contacts(work):

@@ -91,6 +91,23 @@ fn plate_speed_does_not_change_the_critical_load_of_the_sheller_pod() {
 }
 
 #[test]
+fn the_sheller_pod_fails_at_the_load_it_was_calibrated_to() {
+    // The shipped calibration (materials/peanut_calibrated_0.8mm.ron) was fitted so that the
+    // sheller's pod, lattice along its axes, fails at the paper's physical 41.85 N. Any change
+    // to the contact or bond laws that moves this load needs a recalibration. Tolerance: 3 %.
+    let (load, _) = critical_load_of(
+        "materials/peanut_calibrated_0.8mm.ron",
+        "(shell: (sphere_radius: 0.0008, min_thickness_radii: 4.0), kernels: (sphere_radius: 0.0005))",
+        &["coarse_graining.match_kernel_mass=false"],
+    );
+    eprintln!("sheller pod critical load {load} N");
+    assert!(
+        (load / 41.85 - 1.0).abs() < 0.03,
+        "critical load {load} N, calibrated to 41.85 N"
+    );
+}
+
+#[test]
 fn critical_load_rises_with_the_shell_bond_strength() {
     let loads: Vec<f64> = ["1.085e5", "2.17e5", "4.34e5"]
         .iter()
