@@ -354,14 +354,16 @@ def wait(proc, what):
         sys.exit(f"{what} failed:\n{err[-2000:]}")
 
 
-def drums(anchor, work):
+def drums(anchor, work, only):
     print("### Drum bed (the anchor drum: 7 227 spheres of 3 mm, R 50 mm; mean torque about "
           "the axis over whole revolutions after 0.5 s of turning; dynamic angle of the free "
           "surface over the same window; one thread or process each, both codes at once)\n")
     print("| e | mu | mu_r sphere-sphere | mu_r sphere-wall | rpm | torque, N m: Arachis / "
           "LIGGGHTS | difference | dynamic angle, deg: Arachis / LIGGGHTS |")
     print("|---|---|---|---|---|---|---|---|")
-    for case in DRUM_CASES:
+    for k, case in enumerate(DRUM_CASES, 1):
+        if only and k not in only:
+            continue
         lp, ld = liggghts_drum(case, anchor, work)
         ap, ao = arachis_drum(case, work)
         wait(ap, "Arachis drum")
@@ -379,12 +381,15 @@ def main():
     ap.add_argument("--anchor", default=os.path.join(ROOT, "..", "shared", "anchors", "liggghts"))
     ap.add_argument("--drum", action="store_true", help="also run the drum grid (about an hour)")
     ap.add_argument("--only-drum", action="store_true", help="run the drum grid only")
+    ap.add_argument("--drum-cases", default="",
+                    help="comma-separated 1-based rows of the drum grid to run (default: all)")
     args = ap.parse_args()
+    only = {int(k) for k in args.drum_cases.split(",") if k}
     with tempfile.TemporaryDirectory() as work:
         if not args.only_drum:
             single_contacts(work)
         if args.drum or args.only_drum:
-            drums(os.path.abspath(args.anchor), work)
+            drums(os.path.abspath(args.anchor), work, only)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,7 @@
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// Which layer of a pod a sphere belongs to (PHYSICS.md §1).
+/// Which layer of a pod a sphere belongs to (docs/physics.md §1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[repr(u8)]
 pub enum Layer {

@@ -1,5 +1,5 @@
 //! The bond law against beam theory: axial chains, cantilevers and torsion, with breakage at
-//! the critical stresses (PHYSICS.md §3).
+//! the critical stresses (docs/physics.md §3).
 
 mod common;
 use arachis::bonds::BondCreation;

@@ -309,15 +309,18 @@ fn plane(point: Vec3, normal: Vec3) -> Body {
 /// Spins a sphere held in place (free to turn) among `neighbours` (held fixed) and `walls`,
 /// with type A rolling friction only (no sliding friction), and checks it against the closed
 /// form: each contact c resists with the constant moment μr Fc ac, so |ω| falls linearly at
-/// α = Σ μr Fc ac / I and stops at t = ω0 / α — never growing, never reversing. `contacts`
-/// gives each contact's Hertz force Fc = 4/3 E* √R* δ^1.5 (R*, δ) and lever ac.
+/// α = Σ μr Fc ac / I and stops at t = ω0 / α — never growing. With the cap it never
+/// reverses and stops; EDEM's uncapped torque chatters after the stop, within one step's
+/// change of spin α·Δt. `contacts` gives each contact's Hertz force Fc = 4/3 E* √R* δ^1.5
+/// (R*, δ) and lever ac.
 fn spin_down_under_rolling_friction(
+    model: RollingModel,
     neighbours: &[Vec3],
     walls: Vec<Body>,
     contacts: &[(f64, f64, f64)],
 ) {
     let (r, mu_r): (f64, f64) = (1e-3, 0.3);
-    let it = interaction(0.5, 0.0, mu_r, RollingModel::ConstantTorque);
+    let it = interaction(0.5, 0.0, mu_r, model);
     let mat = soft_material("a");
     let e_star = mat.young() / (2.0 * (1.0 - mat.poisson.powi(2)));
     let m = mat.density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
@@ -348,12 +351,13 @@ fn spin_down_under_rolling_friction(
         };
     }
     let mut last = w0;
+    let chatter = alpha * dt;
     for step in 1..=(1.1 * stop_steps) as u64 {
         s.step();
         let w = s.particles.omega[0].norm();
-        // Tolerance: rounding only.
+        // Tolerance: rounding only; past the stop, the uncapped torque's one-step chatter.
         assert!(
-            w <= last * (1.0 + 1e-12),
+            w <= last * (1.0 + 1e-12) || w <= chatter * (1.0 + 1e-9),
             "step {step}: |ω| grew from {last} to {w}"
         );
         if step == stop_steps as u64 / 2 {
@@ -366,16 +370,22 @@ fn spin_down_under_rolling_friction(
         }
         last = w;
     }
+    let left = if model == RollingModel::ConstantTorqueCapped {
+        1e-6 * w0
+    } else {
+        chatter * (1.0 + 1e-9)
+    };
     assert!(
-        last < 1e-6 * w0,
-        "still spinning at {last} rad/s after the stop time"
+        last <= left,
+        "still spinning at {last} rad/s after the stop time (allowed {left})"
     );
 }
 
 #[test]
 fn type_a_rolling_friction_stops_a_sphere_squeezed_by_six_neighbours() {
-    // Before the cap was shared among a sphere's contacts, each of the six undid the whole
-    // spin on its own and |ω| tripled every step (1 rad/s to 14 000 rad/s in 10 steps).
+    // EDEM's torque and the capped one. Before the cap was shared among a sphere's contacts,
+    // each of the six undid the whole spin on its own and |ω| tripled every step (1 rad/s to
+    // 14 000 rad/s in 10 steps).
     let r = 1e-3;
     let d = 1.8 * r;
     let axes = [
@@ -388,7 +398,13 @@ fn type_a_rolling_friction_stops_a_sphere_squeezed_by_six_neighbours() {
     ];
     let neighbours: Vec<Vec3> = axes.iter().map(|a| a * d).collect();
     let delta = 2.0 * r - d;
-    spin_down_under_rolling_friction(&neighbours, vec![], &[(0.5 * r, delta, r - 0.5 * delta); 6]);
+    let contacts = [(0.5 * r, delta, r - 0.5 * delta); 6];
+    for model in [
+        RollingModel::ConstantTorque,
+        RollingModel::ConstantTorqueCapped,
+    ] {
+        spin_down_under_rolling_friction(model, &neighbours, vec![], &contacts);
+    }
 }
 
 #[test]
@@ -406,5 +422,16 @@ fn type_a_rolling_friction_stops_a_sphere_pressed_into_a_corner() {
     let (delta_w, delta_p) = (r - dw, 2.0 * r - dp);
     let wall = (r, delta_w, r - delta_w);
     let pair = (0.5 * r, delta_p, r - 0.5 * delta_p);
-    spin_down_under_rolling_friction(&neighbours, walls, &[wall, wall, wall, pair, pair]);
+    for model in [
+        RollingModel::ConstantTorque,
+        RollingModel::ConstantTorqueCapped,
+    ] {
+        let walls = walls.clone();
+        spin_down_under_rolling_friction(
+            model,
+            &neighbours,
+            walls,
+            &[wall, wall, wall, pair, pair],
+        );
+    }
 }

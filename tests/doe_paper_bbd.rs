@@ -2,7 +2,7 @@
 //! independent statsmodels computation (tests/fixtures/doe/make_fixtures.py), 1e-8 relative.
 //!
 //! Not compared with the regression equation or Table 8 printed in the paper: they do not follow
-//! from Table 7 as printed (PHYSICS.md §7).
+//! from Table 7 as printed (docs/physics.md §7).
 
 #[path = "fixtures/doe/compare.rs"]
 mod compare;

@@ -1,5 +1,5 @@
 //! Bond creation: at a chosen time, between every pair of particles of the same cluster whose
-//! contact spheres overlap and whose material pair has bond parameters (PHYSICS.md §3).
+//! contact spheres overlap and whose material pair has bond parameters (docs/physics.md §3).
 
 use super::{Bond, BondState};
 use crate::model::bond_law::{BondLoad, BondSection};

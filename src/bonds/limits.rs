@@ -1,4 +1,4 @@
-//! The bond stability limits on the time step (PHYSICS.md §4): translational
+//! The bond stability limits on the time step (docs/physics.md §4): translational
 //! Δt ≤ 2√(m/(kn A)) and rotational Δt ≤ 2√(Ip/(kn I)), for the lighter particle of each bond.
 
 use super::Bond;

@@ -1,4 +1,4 @@
-//! The bond law: EDEM Bonding V2 / Potyondy & Cundall parallel bond (PHYSICS.md §3).
+//! The bond law: EDEM Bonding V2 / Potyondy & Cundall parallel bond (docs/physics.md §3).
 //!
 //! Forces and moments start at zero when the bond forms and are integrated incrementally:
 //! ΔFn = −kn A vn Δt, ΔFt = −kt A vt Δt, ΔMn = −kt J ωn Δt (twist), ΔMt = −kn I ωt Δt (bending).

@@ -96,7 +96,7 @@ impl PairCoefficients {
         defined: false,
     };
 
-    /// Combines two materials with the pair's interaction (PHYSICS.md §2).
+    /// Combines two materials with the pair's interaction (docs/physics.md §2).
     pub fn new(a: &Material, b: &Material, it: &Interaction) -> Self {
         let (ea, eb) = (a.young(), b.young());
         let (na, nb) = (a.poisson, b.poisson);

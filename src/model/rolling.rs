@@ -7,20 +7,19 @@ use serde::{Deserialize, Serialize};
 /// Which rolling resistance law an interaction uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub enum RollingModel {
-    /// Type A: τ = −μr |Fn| R ω̂ (ω̂ the unit relative angular velocity). Cannot hold a
-    /// static pile still; the torque is capped so that it never reverses the relative spin
-    /// within one step, which removes the chatter at rest. A sphere with z such contacts
-    /// shares that cap z ways (each contact may undo only 1/z of the spin, as in the
-    /// constraint averaging of position-based dynamics). Capped one by one, three walls or five
-    /// equal neighbours together reverse the spin more than once over, and it grows every
-    /// step.
+    /// Type A as EDEM defines it: τ = −μr max(Fn, 0) R ω̂ (ω̂ the unit relative angular
+    /// velocity), the full torque whenever the relative spin is not zero. It cannot hold a
+    /// static pile still and chatters at rest, within one step's change of spin.
     #[default]
     ConstantTorque,
-    /// Type A exactly as EDEM defines it, without the cap: the full torque μr |Fn| R whenever
-    /// the relative spin is not zero. For comparisons with EDEM and for bonded clusters, whose
-    /// spheres' spin is held by their bonds; it chatters at rest (docs/physics.md, "Rolling
-    /// resistance").
-    ConstantTorqueUncapped,
+    /// Type A capped so that it does not reverse the relative spin within one step: a sphere
+    /// with z contacts shares the cap z ways (each contact may undo only 1/z of the spin, as in
+    /// the constraint averaging of position-based dynamics; capped one by one, three walls or
+    /// five equal neighbours together reverse the spin more than once over, and it grows every
+    /// step). It stops a lone sphere's spin cleanly, but below the speed at which it acts the
+    /// torque is viscous, and in a dense turning bed that makes rolling friction lower the
+    /// drum's torque instead of raising it (docs/physics.md, "Rolling resistance").
+    ConstantTorqueCapped,
     /// Type C (elastic–plastic spring–dashpot): spring kr = 2.25 Sn μr² R*², limited to
     /// μr R* |Fn|, with viscous damping of ratio `damping` (Ai et al. recommend 0.3) while the
     /// spring is below its limit.
@@ -93,8 +92,8 @@ pub fn rolling_torque(
         return (Vec3::zeros(), Vec3::zeros());
     }
     match model {
-        RollingModel::ConstantTorque | RollingModel::ConstantTorqueUncapped => {
-            let capped = model == RollingModel::ConstantTorque;
+        RollingModel::ConstantTorque | RollingModel::ConstantTorqueCapped => {
+            let capped = model == RollingModel::ConstantTorqueCapped;
             let w = s.omega_rel.norm();
             if w == 0.0 {
                 return (Vec3::zeros(), Vec3::zeros());

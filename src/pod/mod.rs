@@ -1,7 +1,7 @@
 //! The layered peanut pod: geometry of one pod as spheres and bonds (a template), with no
 //! dependence on the solver.
 //!
-//! Paper sections 2.1 and 2.2.3, Figures 1 and 3; PHYSICS.md §3 and §5. One concept per file:
+//! Paper sections 2.1 and 2.2.3, Figures 1 and 3; docs/physics.md §3 and §5. One concept per file:
 //!
 //! - [`shape`]: the analytic two-lobed outer surface ([`PodShape`]), exact extents L × W × T;
 //! - [`surface`]: the [`PodSurface`] trait the builders use, so a mesh (STL) surface can

@@ -1,6 +1,6 @@
 //! The pod template: spheres and bonds in the pod frame, built once, instantiated many times.
 //!
-//! # Bonds (layered bonding, PHYSICS.md §3)
+//! # Bonds (layered bonding, docs/physics.md §3)
 //! - **Shell–shell**: every pair of shell spheres with |xᵢ − xⱼ| ≤ (rᵢ + rⱼ)(1 + tol),
 //!   tol = `shell.contact_tolerance` — the touching lattice neighbours.
 //! - **Suture**: the shell–shell bonds whose two spheres lie on opposite sides of the suture
@@ -18,7 +18,7 @@
 //! then translate**. Only positions are scaled; radii stay, so a scale ≠ 1 opens gaps
 //! (scale > 1) or overlaps (scale < 1) of up to |1 − s|·(rᵢ + rⱼ) between bonded spheres.
 //! Bonds are therefore always taken from the template, never recomputed from the scaled
-//! positions; bond forces start from zero at creation (PHYSICS.md §3) so a gap does not matter,
+//! positions; bond forces start from zero at creation (docs/physics.md §3) so a gap does not matter,
 //! but overlaps do add contact forces at creation. With the default size distribution the
 //! per-axis scales reach ±15 % (2.5σ of the width), i.e. bonded neighbours overlapping by up to
 //! 15 % of their distance — far more than a Hertz contact should start with. Building a

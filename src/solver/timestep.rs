@@ -1,4 +1,4 @@
-//! Time-step limits (PHYSICS.md §4): the Rayleigh step of the smallest sphere of each
+//! Time-step limits (docs/physics.md §4): the Rayleigh step of the smallest sphere of each
 //! material, and (with bonds) the bond stability limits of the lightest bonded particle.
 
 use crate::model::Material;
