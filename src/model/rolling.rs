@@ -21,8 +21,8 @@ pub enum RollingModel {
     /// drum's torque instead of raising it (docs/physics.md, "Rolling resistance").
     ConstantTorqueCapped,
     /// Type C (elastic–plastic spring–dashpot): spring kr = 2.25 Sn μr² R*², limited to
-    /// μr R* |Fn|, with viscous damping of ratio `damping` (Ai et al. recommend 0.3) while the
-    /// spring is below its limit.
+    /// μr R* max(Fn, 0), with viscous damping of ratio `damping` (Ai et al. recommend 0.3)
+    /// while the spring is below its limit.
     ElasticPlastic {
         /// Rolling damping ratio ηr, in [0, 1].
         damping: f64,
