@@ -6,6 +6,32 @@ use arachis::particles::Sphere;
 use arachis::Vec3;
 use machine_common::*;
 
+const GRAVITY: Vec3 = Vec3::new(0.0, 0.0, -9.81);
+
+/// `spheres` in a drum of radius `rd` and length `l` (32 segments) turning at 60 rpm about y
+/// through the origin, under gravity, 10 µs steps.
+fn turning_drum(
+    spheres: &[Sphere],
+    it: &arachis::model::Interaction,
+    rd: f64,
+    l: f64,
+) -> arachis::solver::Simulation {
+    let drive = Drive::Rotation {
+        rpm: 60.0,
+        axis: Vec3::y(),
+        centre: Vec3::zeros(),
+        ramp: 0.0,
+        start: 0.0,
+    };
+    machine_sim(
+        spheres,
+        it,
+        vec![part("drum", &drum(rd, l, 32), drive)],
+        GRAVITY,
+        1e-5,
+    )
+}
+
 #[test]
 fn reported_drum_torque_is_the_sum_of_r_cross_f_over_its_contacts() {
     // Twelve spheres spread along the bottom of a 60 rpm drum (R = 50 mm, 32 segments), far
@@ -29,21 +55,7 @@ fn reported_drum_torque_is_the_sum_of_r_cross_f_over_its_contacts() {
             0,
         ));
     }
-    let drive = Drive::Rotation {
-        rpm: 60.0,
-        axis: Vec3::y(),
-        centre: Vec3::zeros(),
-        ramp: 0.0,
-        start: 0.0,
-    };
-    let gravity = Vec3::new(0.0, 0.0, -9.81);
-    let mut sim = machine_sim(
-        &spheres,
-        &it,
-        vec![part("drum", &drum(rd, l, 32), drive)],
-        gravity,
-        1e-5,
-    );
+    let mut sim = turning_drum(&spheres, &it, rd, l);
     sim.step_forces_only();
     let mut compared = 0;
     for step in 0..3000 {
@@ -70,7 +82,7 @@ fn reported_drum_torque_is_the_sum_of_r_cross_f_over_its_contacts() {
                     break;
                 }
             }
-            let f = sim.particles.force[i] - gravity * sim.particles.mass[i];
+            let f = sim.particles.force[i] - GRAVITY * sim.particles.mass[i];
             sum += (points[0] - c).cross(&(-f));
             scale += (points[0] - c).norm() * f.norm();
         }
@@ -143,21 +155,7 @@ fn axis_torque_balance(mu_r: f64) -> f64 {
             ));
         }
     }
-    let drive = Drive::Rotation {
-        rpm: 60.0,
-        axis: Vec3::y(),
-        centre: Vec3::zeros(),
-        ramp: 0.0,
-        start: 0.0,
-    };
-    let gravity = Vec3::new(0.0, 0.0, -9.81);
-    let mut sim = machine_sim(
-        &spheres,
-        &it,
-        vec![part("drum", &drum(rd, l, 32), drive)],
-        gravity,
-        1e-5,
-    );
+    let mut sim = turning_drum(&spheres, &it, rd, l);
     sim.step_forces_only();
     let (mut compared, mut with_pairs, mut sum) = (0, 0, 0.0);
     for step in 0..3000 {
@@ -168,7 +166,7 @@ fn axis_torque_balance(mu_r: f64) -> f64 {
         let p = &sim.particles;
         let (mut expected, mut scale) = (0.0, 0.0);
         for i in 0..p.len() {
-            let f = p.force[i] - gravity * p.mass[i];
+            let f = p.force[i] - GRAVITY * p.mass[i];
             expected -= (p.position[i].cross(&f) + p.torque[i]).y;
             scale += p.position[i].norm() * f.norm() + p.torque[i].norm();
         }
