@@ -9,7 +9,7 @@
 //! ```sh
 //! cargo run --release --example rolling_cluster                  # the paper's 0.2 mm spheres
 //! cargo run --release --example rolling_cluster -- --radius 8e-4 --ring 1.2e-2 --angle 8
-//! cargo run --release --example rolling_cluster -- --capped      # type A with the cap
+//! cargo run --release --example rolling_cluster -- --uncapped    # EDEM's type A, no cap
 //! ```
 
 use arachis::bonds::BondCreation;
@@ -40,9 +40,10 @@ struct Cli {
     /// Radius of the ring of sphere centres, m (about a pod's half width).
     #[arg(long, default_value_t = 6e-3)]
     ring: f64,
-    /// Type A with the anti-chatter cap (`ConstantTorqueCapped`) instead of EDEM's.
+    /// EDEM's type A without the cap (`ConstantTorqueUncapped`) instead of the default, which
+    /// caps it at pods.
     #[arg(long)]
-    capped: bool,
+    uncapped: bool,
     /// Time rolled, s (the acceleration is fitted over its second half).
     #[arg(long, default_value_t = 0.2)]
     time: f64,
@@ -70,8 +71,8 @@ fn roll(c: &Cli, mu_r: f64) -> Rolled {
         shear_modulus: 7.1e10,
         poisson: 0.3,
     };
-    let model = if c.capped {
-        RollingModel::ConstantTorqueCapped
+    let model = if c.uncapped {
+        RollingModel::ConstantTorqueUncapped
     } else {
         RollingModel::ConstantTorque
     };

@@ -10,7 +10,7 @@ use super::{Body, BodyLoad, ClearanceView, Surface, SurfaceContact};
 use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
-use crate::particles::Particles;
+use crate::particles::{Particles, NO_CLUSTER};
 use crate::solver::kick::{faster, BodyForces, MassProperties};
 use crate::Vec3;
 use rayon::prelude::*;
@@ -113,6 +113,8 @@ struct Sphere {
     /// Rolling contacts that may act on it: its particle pairs and its boundary contacts at
     /// the last step (at least 1).
     sharing: f64,
+    /// Whether it belongs to a pod (type A rolling friction is then capped).
+    in_pod: bool,
 }
 
 impl BoundaryContacts {
@@ -170,8 +172,14 @@ impl BoundaryContacts {
         next.resize_with(n_chunks, ChunkContacts::default);
         let old = &self.chunks;
         let screen = Screen::new(pass.bodies);
-        let (radius, mass, inertia, material, fixity) =
-            (&p.radius, &p.mass, &p.inertia, &p.material, &p.fixity);
+        let (radius, mass, inertia, material, fixity, cluster) = (
+            &p.radius,
+            &p.mass,
+            &p.inertia,
+            &p.material,
+            &p.fixity,
+            &p.cluster,
+        );
         let (moved, speed2) = next
             .par_iter_mut()
             .zip(p.force.par_chunks_mut(CHUNK))
@@ -229,6 +237,7 @@ impl BoundaryContacts {
                         inertia: inertia[i],
                         material: material[i],
                         sharing: (pairs + history.len()).max(1) as f64,
+                        in_pod: cluster[i] != NO_CLUSTER,
                     };
                     let mut used = 0u64;
                     for (b, body) in pass.bodies.iter().enumerate() {
@@ -346,6 +355,7 @@ fn contact_force(
         mass_i: p.m,
         mass_j: f64::INFINITY,
         sharing: p.sharing,
+        in_pod: p.in_pod,
     };
     let (t_roll, _) = rolling_torque(
         coeffs.rolling,

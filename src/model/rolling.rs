@@ -7,11 +7,18 @@ use serde::{Deserialize, Serialize};
 /// Which rolling resistance law an interaction uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub enum RollingModel {
-    /// Type A as EDEM defines it: τ = −μr max(Fn, 0) R ω̂ (ω̂ the unit relative angular
-    /// velocity), the full torque whenever the relative spin is not zero. It cannot hold a
-    /// static pile still and chatters at rest, within one step's change of spin.
+    /// Type A: τ = −μr max(Fn, 0) R ω̂ (ω̂ the unit relative angular velocity). Between loose
+    /// spheres and walls, the full torque whenever the relative spin is not zero, as EDEM
+    /// defines it; where a sphere of a pod takes part, with the cap of
+    /// [`Self::ConstantTorqueCapped`]: uncapped, such a sphere chatters by μr Fn R Δt / I per
+    /// step against its bonds (10⁵ rad/s for a kernel sphere pressed by deep overlaps at the
+    /// sheller's step), which made the 0.2 mm compression rate-dependent and a crushed kernel
+    /// run away (docs/physics.md, "Rolling resistance").
     #[default]
     ConstantTorque,
+    /// Type A exactly as EDEM defines it, between every pair (for comparisons with EDEM). It
+    /// cannot hold a static pile still and chatters at rest, within one step's change of spin.
+    ConstantTorqueUncapped,
     /// Type A capped so that it does not reverse the relative spin within one step: a sphere
     /// with z contacts shares the cap z ways (each contact may undo only 1/z of the spin, as in
     /// the constraint averaging of position-based dynamics; capped one by one, three walls or
@@ -77,6 +84,8 @@ pub struct RollingState {
     /// Rolling contacts that may act on the busier of i and j this step (≥ 1; an upper
     /// bound is safe): the type A cap is shared between them.
     pub sharing: f64,
+    /// Whether i or j belongs to a pod (bonded or once bonded).
+    pub in_pod: bool,
 }
 
 /// Rolling torques on i and on j, N·m. `spring` is the type C rolling spring (history).
@@ -92,8 +101,14 @@ pub fn rolling_torque(
         return (Vec3::zeros(), Vec3::zeros());
     }
     match model {
-        RollingModel::ConstantTorque | RollingModel::ConstantTorqueCapped => {
-            let capped = model == RollingModel::ConstantTorqueCapped;
+        RollingModel::ConstantTorque
+        | RollingModel::ConstantTorqueCapped
+        | RollingModel::ConstantTorqueUncapped => {
+            let capped = match model {
+                RollingModel::ConstantTorqueCapped => true,
+                RollingModel::ConstantTorque => s.in_pod,
+                _ => false,
+            };
             let w = s.omega_rel.norm();
             if w == 0.0 {
                 return (Vec3::zeros(), Vec3::zeros());

@@ -7,7 +7,7 @@ use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::neighbors::strips::SharedMut;
 use crate::neighbors::PairList;
-use crate::particles::Particles;
+use crate::particles::{Particles, NO_CLUSTER};
 use crate::Vec3;
 
 /// Read-only particle state the contact law needs.
@@ -26,6 +26,8 @@ pub struct Kinematics<'a> {
     pub inertia: &'a [f64],
     /// Material indices.
     pub material: &'a [u16],
+    /// Pod (cluster) indices.
+    pub cluster: &'a [u32],
     /// Number of pairs each particle is in.
     pub pair_degree: &'a [u32],
     /// This step's boundary contacts.
@@ -152,6 +154,7 @@ fn scatter<const TRACK: bool>(
         mass: &p.mass,
         inertia: &p.inertia,
         material: &p.material,
+        cluster: &p.cluster,
         pair_degree: &pairs.degree,
         walls,
     };
@@ -272,6 +275,7 @@ fn pair_load<const TRACK: bool>(
             mass_i: mi,
             mass_j: mj,
             sharing: p.rolling_contacts(i).max(p.rolling_contacts(j)).max(1) as f64,
+            in_pod: p.cluster[i] != NO_CLUSTER || p.cluster[j] != NO_CLUSTER,
         };
         let (tri, trj) = rolling_torque(
             coeffs.rolling,
