@@ -378,7 +378,7 @@ def drums(anchor, work, only):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--anchor", default=os.path.join(ROOT, "..", "shared", "anchors", "liggghts"))
+    ap.add_argument("--anchor", default=os.path.join(ROOT, "bench", "liggghts"))
     ap.add_argument("--drum", action="store_true", help="also run the drum grid (about an hour)")
     ap.add_argument("--only-drum", action="store_true", help="run the drum grid only")
     ap.add_argument("--drum-cases", default="",

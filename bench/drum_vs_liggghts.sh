@@ -6,7 +6,7 @@
 #   bench/drum_vs_liggghts.sh [ANCHOR_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-anchor=$(realpath "${1:-../shared/anchors/liggghts}")
+anchor=$(realpath "${1:-bench/liggghts}")
 work=$(mktemp -d)
 cargo build --release --quiet
 (cd "$work" && python3 "$anchor/mkdrum.py" > /dev/null)

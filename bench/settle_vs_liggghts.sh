@@ -6,7 +6,7 @@
 #   bench/settle_vs_liggghts.sh [ANCHOR_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-anchor=${1:-../shared/anchors/liggghts}
+anchor=${1:-bench/liggghts}
 work=$(mktemp -d)
 cargo build --release --quiet
 cp "$anchor/settle.in" "$work/"
