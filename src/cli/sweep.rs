@@ -1,9 +1,10 @@
-//! `arachis sweep SWEEP.ron --out DIR [--point K | --collect]`: rotor-speed sweeps of the
-//! sheller.
+//! `arachis sweep SWEEP.ron --out DIR [--point K | --collect | --list | --slurm]`: rotor-speed
+//! sweeps of the sheller, on this machine or as a Slurm job array.
 
 use super::run::overrides;
 use arachis::error::Error;
 use arachis::io::progress::ProgressMode;
+use arachis::sheller::slurm::{self, SlurmOptions, SweepCommand};
 use arachis::sheller::sweep::Sweep;
 use clap::Args;
 use std::path::PathBuf;
@@ -26,6 +27,19 @@ pub struct SweepArgs {
     /// List the points and whether each is done, then stop.
     #[arg(long, conflicts_with_all = ["collect", "point"])]
     pub list: bool,
+    /// Write a Slurm job array (one task per point not yet done) and a collect job that
+    /// depends on it into `OUT/slurm/`, print the command that submits them, and stop.
+    #[arg(long, conflicts_with_all = ["collect", "point", "list"])]
+    pub slurm: bool,
+    /// Slurm partition of the jobs (with `--slurm`; the cluster's default otherwise).
+    #[arg(long, requires = "slurm")]
+    pub partition: Option<String>,
+    /// Slurm wall-time limit of each point (with `--slurm`).
+    #[arg(long, requires = "slurm", default_value = "02:00:00")]
+    pub time: String,
+    /// Cores per point (with `--slurm`); each point's thread pool uses them.
+    #[arg(long, requires = "slurm", default_value_t = 2)]
+    pub cpus_per_task: usize,
     /// Override a value of the sweep file: `--set 'rpm=[300, 400]'`.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
@@ -47,6 +61,9 @@ pub fn run(a: SweepArgs) -> Result<(), Error> {
             println!("{:3}  {:7} rpm  seed {:3}  {done}", p.index, p.rpm, p.seed);
         }
         return Ok(());
+    }
+    if a.slurm {
+        return submit_slurm(&sweep, &a);
     }
     if let Some(k) = a.point {
         let mode = if a.quiet {
@@ -88,4 +105,40 @@ pub fn run(a: SweepArgs) -> Result<(), Error> {
             sweep.points.len()
         )))
     }
+}
+
+/// Writes the Slurm scripts and prints how to submit them.
+fn submit_slurm(sweep: &Sweep, a: &SweepArgs) -> Result<(), Error> {
+    let absolute = |p: &std::path::Path| -> Result<PathBuf, Error> {
+        std::path::absolute(p).map_err(|e| Error::io(p, e))
+    };
+    let arachis = std::env::current_exe().map_err(|e| Error::io(std::path::Path::new("arachis"), e))?;
+    let (sweep_file, out) = (absolute(&a.sweep)?, absolute(&a.out)?);
+    let cmd = SweepCommand {
+        arachis: &arachis,
+        sweep_file: &sweep_file,
+        out: &out,
+        set: &a.set,
+    };
+    let opts = SlurmOptions {
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        cpus_per_task: a.cpus_per_task,
+    };
+    let job = slurm::write_job(sweep, &cmd, &opts)?;
+    match &job.array_script {
+        Some(p) => println!(
+            "wrote {} (array {} of the {} points: those not done yet)",
+            p.display(),
+            slurm::array_spec(&job.points),
+            sweep.points.len()
+        ),
+        None => println!("every point is done; only the collect job is left"),
+    }
+    println!("wrote {}", job.collect_script.display());
+    println!("submit with:\n  {}", job.command);
+    println!(
+        "after a failed task, run this command again: the new array holds only the missing points"
+    );
+    Ok(())
 }

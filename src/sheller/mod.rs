@@ -5,5 +5,6 @@ pub mod config;
 pub mod mesh_builder;
 pub mod outcome;
 pub mod run;
+pub mod slurm;
 pub mod sweep;
 pub mod timeline;

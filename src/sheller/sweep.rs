@@ -220,7 +220,8 @@ impl Sweep {
         (r.signature == self.signature(k)).then_some(r)
     }
 
-    /// Runs point `k` alone (its inner loops use the current thread pool) and stores it.
+    /// Runs point `k` alone (its inner loops use the current thread pool) and stores it; a
+    /// point already stored and current is returned as it is, not run again.
     pub fn run_point(&self, out: &Path, k: usize, mode: ProgressMode) -> Result<SweepResult> {
         if k >= self.points.len() {
             return Err(Error::Input(InputError::file(
@@ -233,6 +234,12 @@ impl Sweep {
             )));
         }
         let dir = self.point_dir(out, k);
+        // One process per point: a second one given the same point (a scheduler's retry, a
+        // user's second terminal) is refused instead of writing into the same directory.
+        let _lock = PointLock::acquire(&dir, k)?;
+        if let Some(r) = self.stored(out, k) {
+            return Ok(r);
+        }
         let start = std::time::Instant::now();
         let result = run_sheller(&self.sheller, &self.point_overrides(k), &dir, mode, None);
         let (_, report) = match result {
@@ -429,6 +436,35 @@ impl Sweep {
             files.push(png);
         }
         Ok((md, files))
+    }
+}
+
+/// The advisory lock a point's run holds on `<point dir>.lock` (released when the process
+/// ends, however it ends).
+struct PointLock {
+    _file: std::fs::File,
+}
+
+impl PointLock {
+    fn acquire(dir: &Path, k: usize) -> Result<Self> {
+        let parent = dir.parent().unwrap_or(Path::new("."));
+        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+        let name = dir.file_name().map(|n| n.to_string_lossy().into_owned());
+        let path = parent.join(format!("{}.lock", name.unwrap_or_default()));
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .map_err(|e| Error::io(&path, e))?;
+        match file.try_lock() {
+            Ok(()) => Ok(PointLock { _file: file }),
+            Err(std::fs::TryLockError::WouldBlock) => Err(Error::Run(format!(
+                "point {k} is being run by another process (lock {}); not starting it twice",
+                path.display()
+            ))),
+            Err(std::fs::TryLockError::Error(e)) => Err(Error::io(&path, e)),
+        }
     }
 }
 
