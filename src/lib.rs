@@ -26,6 +26,7 @@ pub mod pod;
 pub mod run;
 pub mod scenario;
 pub mod sheller;
+pub mod sizing;
 pub mod solver;
 pub mod walls;
 

@@ -12,6 +12,10 @@ mod cli;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Refuse any run that would hold more particles than this, before allocating
+    /// (default: whatever fits this machine's memory; also ARACHIS_MAX_PARTICLES).
+    #[arg(long, global = true, value_name = "N")]
+    max_particles: Option<u64>,
 }
 
 #[derive(Subcommand)]
@@ -46,6 +50,9 @@ fn dispatch(command: Command) -> Result<(), Error> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Some(n) = cli.max_particles {
+        arachis::sizing::set_max_particles(n);
+    }
     // Run the command on a worker of the pool (RAYON_NUM_THREADS threads), so that parallel
     // loops start without waking a thread from outside: with one thread they run inline.
     let result = match rayon::ThreadPoolBuilder::new().build() {

@@ -316,3 +316,98 @@ fn a_stopped_sheller_run_resumes_to_the_same_report() {
     let _ = std::fs::remove_dir_all(&whole);
     let _ = std::fs::remove_dir_all(&broken);
 }
+
+/// A sweep of four one-pod points of 2 ms (seconds each).
+fn tiny_sweep(dir: &Path) -> PathBuf {
+    let set = "set: [\"feed.count=1\", \"feed.per_insertion=1\", \"duration=0.002\", \
+               \"output.snapshot_every=0.0\", \"output.section_times=[]\", \
+               \"checkpoint.every_minutes=None\"]";
+    sweep_file(dir, &format!("rpm: [300.0, 400.0], seeds: [1, 2], {set}"))
+}
+
+#[test]
+fn a_point_another_process_is_running_is_not_started_twice() {
+    let dir = tmp("sweep_lock");
+    let sweep = Sweep::load(&tiny_sweep(&dir), &[]).unwrap();
+    let out = dir.join("out");
+    let point = sweep.point_dir(&out, 1);
+    std::fs::create_dir_all(point.parent().unwrap()).unwrap();
+    // Another process holds point 1 (an flock on its own open file, as a second process has).
+    let lock = std::fs::File::create(point.with_file_name(format!(
+        "{}.lock",
+        point.file_name().unwrap().to_string_lossy()
+    )))
+    .unwrap();
+    lock.lock().unwrap();
+    let e = sweep
+        .run_point(&out, 1, ProgressMode::Lines)
+        .expect_err("the point is locked");
+    assert!(
+        e.to_string().contains("being run by another process"),
+        "{e}"
+    );
+    assert!(!point.exists(), "nothing was written into the point");
+    drop(lock);
+    let r = sweep.run_point(&out, 1, ProgressMode::Lines).unwrap();
+    assert_eq!((r.rpm, r.seed), (300.0, 2));
+    // Asked again, the stored point is returned, not run again.
+    let stamp = || {
+        std::fs::metadata(point.join("result.ron"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let before = stamp();
+    assert_eq!(sweep.run_point(&out, 1, ProgressMode::Lines).unwrap(), r);
+    assert_eq!(stamp(), before);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_slurm_job_holds_only_the_points_not_done_and_collects_after_them() {
+    use arachis::sheller::slurm::{array_spec, write_job, SlurmOptions, SweepCommand};
+    assert_eq!(array_spec(&[0, 1, 2, 3, 5, 7, 8]), "0-3,5,7-8");
+    assert_eq!(array_spec(&[4]), "4");
+    let dir = tmp("sweep_slurm");
+    let file = tiny_sweep(&dir);
+    let sweep = Sweep::load(&file, &[]).unwrap();
+    let out = dir.join("out");
+    sweep.run_point(&out, 2, ProgressMode::Lines).unwrap();
+    let set = vec!["set=[\"feed.count=1\"]".to_string()];
+    let cmd = SweepCommand {
+        arachis: Path::new("/opt/arachis/bin/arachis"),
+        sweep_file: &file,
+        out: &out,
+        set: &set,
+    };
+    let opts = SlurmOptions {
+        partition: Some("short".into()),
+        time: "00:30:00".into(),
+        cpus_per_task: 4,
+    };
+    let job = write_job(&sweep, &cmd, &opts).unwrap();
+    assert_eq!(job.points, vec![0, 1, 3]);
+    let array = std::fs::read_to_string(job.array_script.as_ref().unwrap()).unwrap();
+    for line in [
+        "#SBATCH --array=0-1,3",
+        "#SBATCH --cpus-per-task=4",
+        "#SBATCH --time=00:30:00",
+        "#SBATCH --partition=short",
+        "--point \"$SLURM_ARRAY_TASK_ID\"",
+        "--set 'set=[\"feed.count=1\"]'",
+        "RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"",
+    ] {
+        assert!(array.contains(line), "{line} in\n{array}");
+    }
+    let submit = std::fs::read_to_string(&job.submit_script).unwrap();
+    assert!(submit.contains("--dependency=afterok:\"$jid\""), "{submit}");
+    let collect = std::fs::read_to_string(&job.collect_script).unwrap();
+    assert!(collect.contains("--collect"), "{collect}");
+    // Every point done: no array, the collect job alone.
+    for k in [0, 1, 3] {
+        sweep.run_point(&out, k, ProgressMode::Lines).unwrap();
+    }
+    let job = write_job(&sweep, &cmd, &opts).unwrap();
+    assert!(job.points.is_empty() && job.array_script.is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -112,7 +112,8 @@ fn submit_slurm(sweep: &Sweep, a: &SweepArgs) -> Result<(), Error> {
     let absolute = |p: &std::path::Path| -> Result<PathBuf, Error> {
         std::path::absolute(p).map_err(|e| Error::io(p, e))
     };
-    let arachis = std::env::current_exe().map_err(|e| Error::io(std::path::Path::new("arachis"), e))?;
+    let arachis =
+        std::env::current_exe().map_err(|e| Error::io(std::path::Path::new("arachis"), e))?;
     let (sweep_file, out) = (absolute(&a.sweep)?, absolute(&a.out)?);
     let cmd = SweepCommand {
         arachis: &arachis,

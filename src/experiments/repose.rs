@@ -160,12 +160,22 @@ pub fn run_repose(
     let mut reference = c.pod;
     reference.shell.sphere_radius = c.coarse_graining.reference_shell_radius;
     reference.kernels.sphere_radius = c.coarse_graining.reference_kernel_radius;
+    let fits = |spheres: f64, field: &str| {
+        crate::sizing::check(spheres, "use fewer pods or larger spheres")
+            .map_err(|m| Error::Input(doc.error(field, m)))
+    };
+    let mean_dims = c.sizes.means();
+    fits(reference.sphere_estimate(&mean_dims), "coarse_graining")?;
     let mean_mass = PodTemplate::build(&reference, c.seed)
         .map_err(|e| Error::Input(doc.error("pod", e.to_string())))?
         .summary()
         .mass;
     let sample_pods = (c.sample_mass / mean_mass).round().max(1.0) as usize;
     let pods = c.pods.unwrap_or(sample_pods);
+    fits(
+        pods as f64 * c.pod.sphere_estimate(&mean_dims),
+        "sample_mass",
+    )?;
     // Pods poured into the tube: a box inscribed in it, from 5 mm above the plate up.
     let half = 0.5 * c.inner_diameter / std::f64::consts::SQRT_2 - 1e-3;
     let feed = FeedSpec {

@@ -78,4 +78,23 @@ impl PodParams {
         }
         Ok(())
     }
+
+    /// How many spheres a pod of outer size `dims` will hold, from the sizes alone (nothing
+    /// is built): the pod's bounding box less the cavity's box, filled with shell spheres, and
+    /// the cavity's box filled with kernel spheres, each at the FCC density √2/(2r)³; an upper
+    /// bound of the template's count.
+    pub fn sphere_estimate(&self, dims: &PodDims) -> f64 {
+        let t = self
+            .shell
+            .thickness
+            .max(self.shell.min_thickness_radii * self.shell.sphere_radius);
+        let outer = dims.length * dims.width * dims.thickness;
+        let cavity = [dims.length, dims.width, dims.thickness]
+            .iter()
+            .map(|d| (d - 2.0 * t).max(0.0))
+            .product::<f64>();
+        let per_volume = |r: f64| std::f64::consts::SQRT_2 / (2.0 * r).powi(3);
+        (outer - cavity) * per_volume(self.shell.sphere_radius)
+            + cavity * per_volume(self.kernels.sphere_radius)
+    }
 }

@@ -176,6 +176,16 @@ impl Scenario {
             set.validate()
                 .map_err(|(f, msg)| doc.error(&format!("particles.{k}.{f}"), msg))?;
         }
+        // Before anything is placed: the count must fit the machine (or --max-particles).
+        let counts: Vec<f64> = self.particles.iter().map(|s| s.count_estimate()).collect();
+        if let Err(m) = crate::sizing::check(
+            counts.iter().sum(),
+            "make the region smaller or the lattice coarser",
+        ) {
+            let largest = (0..counts.len()).max_by(|&a, &b| counts[a].total_cmp(&counts[b]));
+            let field = largest.map_or("particles".into(), |k| format!("particles.{k}"));
+            return Err(doc.error(&field, m));
+        }
         let mut wall_materials = Vec::new();
         for (k, w) in self.walls.iter().enumerate() {
             let m = self.material_index(w.material()).ok_or_else(|| {

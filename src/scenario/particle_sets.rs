@@ -261,6 +261,27 @@ impl ParticleSet {
         Ok(())
     }
 
+    /// How many spheres the set will hold, from its fields alone (nothing is placed): exact
+    /// for lists, chains, blocks and random fills, the lattice points of the region's bounding
+    /// box for lattices (an upper bound). A float, so that no input overflows it.
+    pub fn count_estimate(&self) -> f64 {
+        match self {
+            ParticleSet::List { spheres, .. } => spheres.len() as f64,
+            ParticleSet::Chain { count, .. } | ParticleSet::Random { count, .. } => *count as f64,
+            ParticleSet::Block { counts, .. } => {
+                counts.0 as f64 * counts.1 as f64 * counts.2 as f64
+            }
+            ParticleSet::Lattice {
+                region, spacing, ..
+            } => {
+                let (lo, hi) = region.bounds();
+                (0..3)
+                    .map(|a| ((hi[a] - lo[a]) / spacing).floor() + 1.0)
+                    .product()
+            }
+        }
+    }
+
     /// Places the set's spheres. `seed` is the scenario seed, used where the set has none.
     pub fn place(&self, seed: u64) -> Result<Vec<Placed>, (String, String)> {
         match self {

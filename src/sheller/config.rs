@@ -5,7 +5,9 @@ use super::at60::At60Dimensions;
 use crate::checkpoint::CheckpointSpec;
 use crate::error::{Error, Result};
 use crate::io::document::{self, Document, Override};
-use crate::pod::{pod_step, CoarseGraining, FeedSpec, PodFactory, PodParams, ScaleFactors};
+use crate::pod::{
+    pod_step, CoarseGraining, FeedSpec, PodDims, PodFactory, PodParams, ScaleFactors,
+};
 use crate::run::GuardSpec;
 use crate::scenario::MaterialSet;
 use serde::{Deserialize, Serialize};
@@ -215,30 +217,14 @@ impl ShellerConfig {
         Ok((c, doc))
     }
 
-    /// Builds the pods, applies coarse-graining, picks the step and writes the scenario.
-    pub fn prepare(
-        self,
-        doc: &Document,
-        overrides: &[Override],
-        out: &Path,
-    ) -> Result<PreparedSheller> {
-        let mpath = doc.dir().join(&self.materials);
-        let (mut materials, mdoc) =
-            MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
-        let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "a sheller")?;
-        let (shell, kernel) = (ids[0], ids[1]);
-        // Feed positions are written in mm, like the machine's meshes.
-        let mut feed = self.feed.clone();
-        feed.min *= 1e-3;
-        feed.max *= 1e-3;
-        let factory = PodFactory::new(feed, &self.pod, shell, kernel)
-            .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
-        // Pods that cannot pass the inlet are refused here, not discovered mid-run.
+    /// Refuses pods that cannot pass the inlet, or that do not fit the insertion box in every
+    /// orientation, from their drawn sizes (before any template is built).
+    fn check_pods_fit(&self, doc: &Document, sizes: &[PodDims]) -> Result<()> {
         let inlet = self.dimensions.inlet_width * 1e-3;
         let box_span = (self.feed.max - self.feed.min) * 1e-3;
-        for (k, t) in factory.templates().iter().enumerate() {
-            let smallest = t.dims.length.min(t.dims.width).min(t.dims.thickness);
-            let largest = t.dims.length.max(t.dims.width).max(t.dims.thickness);
+        for (k, d) in sizes.iter().enumerate() {
+            let smallest = d.length.min(d.width).min(d.thickness);
+            let largest = d.length.max(d.width).max(d.thickness);
             if smallest >= inlet {
                 return Err(doc
                     .error(
@@ -263,6 +249,37 @@ impl ShellerConfig {
                     .into());
             }
         }
+        Ok(())
+    }
+
+    /// Builds the pods, applies coarse-graining, picks the step and writes the scenario.
+    pub fn prepare(
+        self,
+        doc: &Document,
+        overrides: &[Override],
+        out: &Path,
+    ) -> Result<PreparedSheller> {
+        let mpath = doc.dir().join(&self.materials);
+        let (mut materials, mdoc) =
+            MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
+        let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "a sheller")?;
+        let (shell, kernel) = (ids[0], ids[1]);
+        // Feed positions are written in mm, like the machine's meshes.
+        let mut feed = self.feed.clone();
+        feed.min *= 1e-3;
+        feed.max *= 1e-3;
+        // Checks that need no template come first: building the templates takes minutes at
+        // fine resolutions. The sizes are the ones the factory draws (same seed).
+        let sizes = feed
+            .sizes
+            .sample_n(feed.seed, feed.count)
+            .map_err(|e| Error::Input(doc.error("feed.sizes", e.to_string())))?;
+        self.check_pods_fit(doc, &sizes)?;
+        let spheres: f64 = sizes.iter().map(|d| self.pod.sphere_estimate(d)).sum();
+        crate::sizing::check(spheres, "feed fewer pods or use larger spheres")
+            .map_err(|m| Error::Input(doc.error("feed.count", m)))?;
+        let factory = PodFactory::new(feed, &self.pod, shell, kernel)
+            .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
         let t0 = &factory.templates()[0];
         let factors = self
             .coarse_graining

@@ -147,6 +147,12 @@ pub fn write_job(sweep: &Sweep, cmd: &SweepCommand, opts: &SlurmOptions) -> Resu
     write_script(&collect_script, &collect)?;
     let submit_script = dir.join("submit.sh");
     let (array_script, submit) = if points.is_empty() {
+        match std::fs::remove_file(dir.join("points.sbatch")) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(Error::io(&dir.join("points.sbatch"), e))
+            }
+            _ => {}
+        }
         (
             None,
             format!("sbatch {}\n", quote(&collect_script.to_string_lossy())),
