@@ -65,12 +65,19 @@ pub fn write<T: Serialize>(out: &Path, step: u64, state: &T, keep: usize) -> Res
     bytes.extend_from_slice(&payload);
     let path = dir.join(file_name(step));
     let tmp = dir.join(format!("{}.tmp", file_name(step)));
-    std::fs::write(&tmp, &bytes).map_err(|e| Error::io(&tmp, e))?;
-    // Make the data durable before the rename makes it visible.
-    if let Ok(f) = std::fs::File::open(&tmp) {
-        let _ = f.sync_all();
+    // A failed write (a full disk) leaves no partial file; the older checkpoints stay.
+    // The data is made durable before the rename makes it visible (where the file system
+    // syncs at all).
+    let written = std::fs::write(&tmp, &bytes).and_then(|()| {
+        if let Ok(f) = std::fs::File::open(&tmp) {
+            let _ = f.sync_all();
+        }
+        std::fs::rename(&tmp, &path)
+    });
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(Error::io(&path, e));
     }
-    std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
     for old in list(out)?.iter().rev().skip(keep.max(1)) {
         let _ = std::fs::remove_file(old);
     }

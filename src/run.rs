@@ -250,6 +250,17 @@ impl Runner {
     }
 
     fn record(&mut self) -> Result<()> {
+        // The series file stays open, so a removed output directory would otherwise go
+        // unnoticed until the next new file.
+        if !self.out.is_dir() {
+            return Err(Error::io(
+                &self.out,
+                std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    "the output directory was removed",
+                ),
+            ));
+        }
         self.state.sim.complete_kick();
         let s = &self.state.sim;
         let mut row = vec![
@@ -325,7 +336,42 @@ impl Runner {
     /// Steps between outputs leave their closing half kick to the next step
     /// ([`Simulation::step_deferred`]); `after_step` sees the positions and loads of the step,
     /// and must call [`Simulation::complete_kick`] before it reads velocities.
+    ///
+    /// An output or checkpoint that cannot be written (a full disk, a removed directory) stops
+    /// the run with an error naming the file, the step and the last good checkpoint, from
+    /// which `arachis resume` continues once the cause is fixed.
     pub fn run_with(
+        &mut self,
+        mode: ProgressMode,
+        after_step: &mut dyn FnMut(&mut Simulation) -> Result<()>,
+    ) -> Result<RunSummary> {
+        match self.run_steps(mode, after_step) {
+            Err(Error::Io { path, source }) => Err(self.write_failure(&path, &source)),
+            other => other,
+        }
+    }
+
+    /// The error of a failed write: what failed, where the run stopped, how to continue.
+    fn write_failure(&self, path: &Path, source: &std::io::Error) -> Error {
+        let s = &self.state.sim;
+        let resume = match &self.last_checkpoint {
+            Some(c) => format!(
+                "the last good checkpoint is {}; continue with `arachis resume {}` once the \
+                 output can be written",
+                c.display(),
+                self.out.display()
+            ),
+            None => "no checkpoint had been written yet".into(),
+        };
+        Error::Run(format!(
+            "cannot write {}: {source}; the run stopped at step {} (t = {:.6e} s); {resume}",
+            path.display(),
+            s.steps,
+            s.time
+        ))
+    }
+
+    fn run_steps(
         &mut self,
         mode: ProgressMode,
         after_step: &mut dyn FnMut(&mut Simulation) -> Result<()>,
