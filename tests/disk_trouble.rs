@@ -83,7 +83,10 @@ fn assert_stopped(code: i32, stderr: &str, file: &str, cause: &str) -> String {
     assert_eq!(errors.len(), 1, "{stderr}");
     let e = errors[0];
     assert!(e.contains(file) && e.contains(cause), "{e}");
-    assert!(e.contains("the last good checkpoint is") && e.contains("arachis resume"), "{e}");
+    assert!(
+        e.contains("the last good checkpoint is") && e.contains("arachis resume"),
+        "{e}"
+    );
     e.to_string()
 }
 
@@ -126,7 +129,12 @@ fn a_full_disk_at_a_snapshot_stops_the_run_and_it_resumes_from_the_last_checkpoi
     // Snapshot 12 (t = 2.4 ms) lands on a full disk.
     std::os::unix::fs::symlink("/dev/full", out.join("particles_000012.vtu")).unwrap();
     let (code, stderr) = run(&path, &out);
-    assert_stopped(code, &stderr, "particles_000012.vtu", "No space left on device");
+    assert_stopped(
+        code,
+        &stderr,
+        "particles_000012.vtu",
+        "No space left on device",
+    );
     std::fs::remove_file(out.join("particles_000012.vtu")).unwrap();
     assert_resumes_to(&out, &want);
 }
@@ -140,7 +148,12 @@ fn a_full_disk_at_a_checkpoint_keeps_the_one_before_and_leaves_no_partial_file()
     // The second checkpoint (step 600) is written to a full disk.
     std::os::unix::fs::symlink("/dev/full", ckpts.join("ckpt_000000000600.bin.tmp")).unwrap();
     let (code, stderr) = run(&path, &out);
-    let e = assert_stopped(code, &stderr, "ckpt_000000000600.bin", "No space left on device");
+    let e = assert_stopped(
+        code,
+        &stderr,
+        "ckpt_000000000600.bin",
+        "No space left on device",
+    );
     assert!(e.contains("ckpt_000000000300.bin"), "{e}");
     assert_resumes_to(&out, &want);
 }

@@ -34,6 +34,12 @@ struct Scanner<'a> {
     nodes: BTreeMap<String, Node>,
 }
 
+/// RON's whitespace among single bytes: ASCII whitespace and the vertical tab, which
+/// `u8::is_ascii_whitespace` leaves out.
+fn is_space(b: u8) -> bool {
+    b.is_ascii_whitespace() || b == 0x0b
+}
+
 fn join(path: &str, seg: &str) -> String {
     if path.is_empty() {
         seg.to_string()
@@ -57,7 +63,7 @@ impl<'a> Scanner<'a> {
     fn skip_ws(&mut self) {
         loop {
             match self.peek() {
-                Some(b) if b.is_ascii_whitespace() => self.pos += 1,
+                Some(b) if is_space(b) => self.pos += 1,
                 Some(b'/') if self.s.get(self.pos + 1) == Some(&b'/') => {
                     while let Some(b) = self.peek() {
                         self.pos += 1;
@@ -146,13 +152,18 @@ impl<'a> Scanner<'a> {
             }
             Some(_) => {
                 while let Some(b) = self.peek() {
-                    if b == b',' || b == b')' || b == b']' || b == b'}' || b.is_ascii_whitespace() {
+                    if b == b',' || b == b')' || b == b']' || b == b'}' || is_space(b) {
                         break;
                     }
                     self.pos += 1;
                 }
             }
             None => {}
+        }
+        // Text the scanner does not know (the parser reports it, if it is an error) is
+        // stepped over, so that every loop over elements ends.
+        if self.pos == start && self.pos < self.s.len() {
+            self.pos += 1;
         }
         // A `Some(x)` wrapper or a one-field variant keeps the inner value's struct body.
         if struct_end.is_none() {
@@ -374,6 +385,17 @@ mod tests {
         assert_eq!(ix.line("particles.0.radius"), Some(6));
         assert_eq!(ix.line("duration"), Some(9));
         assert_eq!(ix.line("particles.0.nothing"), Some(6));
+    }
+
+    #[test]
+    fn a_vertical_tab_or_stray_bytes_end_the_scan() {
+        // RON reads a vertical tab as whitespace; the index must too, and must finish on
+        // anything (found by the fuzz run: it once looped here for ever).
+        let ix = RonIndex::new(&DOC.replace("    particles", "\u{b}   particles"));
+        assert_eq!(ix.line("particles.0.radius"), Some(6));
+        for junk in ["[ ) ) ]", "( a: ] )", "{ ) : }", "Scenario(x: [\u{1}\u{1}"] {
+            let _ = RonIndex::new(junk);
+        }
     }
 
     #[test]
