@@ -5,13 +5,13 @@
 //!
 //! `cargo run --release --example calibrate` (outputs and reports in `out/calibrate`).
 //!
-//! The coarse-graining rule does not keep a pod's critical load across resolutions (README,
+//! The coarse-graining rule does not keep a pod's critical load across resolutions (docs/calibration.md,
 //! validation), so a machine run should use bonds calibrated at its own resolution:
 //! `cargo run --release --example calibrate -- --shell-radius 0.0008 --kernel-radius 0.0005
 //! --kernel-density-kept --out out/calibrate_0.8mm` calibrates the sheller's pod.
 //!
 //! With the paper's bond parameters this model's pod is far weaker and more compliant than a
-//! real pod (it fails at ≈0.15 N, README's validation section says why), so the chain starts
+//! real pod (it fails at ≈0.15 N, docs/calibration.md's validation section says why), so the chain starts
 //! where the paper says it started — "the range of bonding parameter values that best matched
 //! the actual compression tests" — with a range-finding stage: the shell bonds' stiffness is
 //! scaled (secant steps, to 1 %) so an unbreakable pod carries 41.85 N at 1.2 mm, then their

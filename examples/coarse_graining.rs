@@ -7,7 +7,7 @@
 //!
 //! `cargo run --release --example coarse_graining` (0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8 mm × 8
 //! orientations, to 1 mm displacement: with the paper's bonds the 0.2 mm pods fail by
-//! 0.4 mm; about 17 min); `-- --orientations 16` extends it to README's figures.
+//! 0.4 mm; about 17 min); `-- --orientations 16` extends it to the figures of docs/calibration.md.
 //! A stopped study continues where it stopped when run again with the same arguments (its
 //! points are known by their settings, not by the build that ran them: after a change to
 //! the pod model, give a fresh `--out`).

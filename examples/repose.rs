@@ -5,7 +5,7 @@
 //! `cargo run --release --example repose [-- --set pods=Some(30) --seeds 1,4,5 --no-speed-check]`
 //!
 //! The default seeds are 1, 4 and 5: at the default coarse resolution the pods of seeds 2 and 3
-//! are refused at construction (a kernel's bonds form separate pieces; README).
+//! are refused at construction (a kernel's bonds form separate pieces; docs/validation.md).
 
 use arachis::experiments::repose::run_repose;
 use arachis::io::document::Override;

@@ -26,7 +26,8 @@ struct Options {
     /// Simulated time, s.
     #[arg(long)]
     duration: Option<f64>,
-    /// Full resolution: the paper's 0.2 mm shell spheres (hours; see README). The default
+    /// Full resolution: the paper's 0.2 mm shell spheres (10 439 spheres per mean pod, 28 ×
+    /// the default; hours, not measured to the end). The default
     /// materials are calibrated at 0.8 mm and do not carry over: calibrate at 0.2 mm first
     /// (`--example calibrate -- --shell-radius 0.0002`) and pass that file with
     /// `--set materials=...`.

@@ -32,7 +32,7 @@ enum Command {
     Sweep(cli::sweep::SweepArgs),
     /// Designed experiments: analyse a table of runs.
     Doe(cli::doe::DoeArgs),
-    /// Benchmarks (throughput figures for README's performance section).
+    /// Benchmarks (the throughput figures of docs/performance.md).
     Bench(cli::bench::BenchArgs),
 }
 

@@ -52,7 +52,7 @@ fn critical_load(set: &[&str]) -> (f64, Vec<bool>) {
 // the sheller's (0.8 mm, its calibrated bonds). The weak coarse pod of the tests below is not
 // rate-independent to 3 %: with the paper's bonds at 0.6 mm (shell modelled 4 radii thick,
 // the earlier rule) its failure was the crushing of a few spheres under the plate, 0.162 N at
-// 0.05 m/s against 0.145 N at 0.1 m/s (README); not remeasured with κ = 5.
+// 0.05 m/s against 0.145 N at 0.1 m/s (docs/calibration.md); not remeasured with κ = 5.
 
 /// Asserts that the critical loads at plate speeds `slow` and `fast` (m/s) agree within 3 %.
 fn assert_rate_independent(materials: &str, pod: &str, set: &[&str], slow: &str, fast: &str) {

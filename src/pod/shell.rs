@@ -18,7 +18,7 @@
 //! reference's cross-section in radii (a band of centres 3r wide, about three lattice planes
 //! along the cube axes) instead of thinning to two planes. Over sixteen lattice orientations
 //! that keeps the coarse pods' mean critical load within 1–8 % of the 0.2 mm pod's at 0.25 to
-//! 0.8 mm, where κ = 4 left them 8–21 % below (README, pods). (A κ above t / r₀ thickens the
+//! 0.8 mm, where κ = 4 left them 8–21 % below (docs/calibration.md, pods). (A κ above t / r₀ thickens the
 //! reference shell too.) A shell thinner than κ r is
 //! therefore modelled thicker than it is, inwards (the cavity shrinks accordingly);
 //! [`ShellLayer::model_thickness`] reports the value. With the defaults (t = 1 mm,

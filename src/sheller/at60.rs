@@ -51,13 +51,13 @@ pub struct At60Dimensions {
     /// (the drum turns from the top towards +x), so a bar that strikes a falling pod drives it
     /// down the cover towards the concave. At 100°, just past the top where the bars still
     /// rise, the bars threw pods back up through the inlet and out of the open hopper
-    /// (README, the sheller).
+    /// (docs/validation.md, the sheller).
     pub inlet_angle: f64,
     /// Height of the feed hopper above the cover: 120 mm.
     pub hopper_height: f64,
     /// Whether the hopper is closed at its top: yes. The lid stands for the column of pods
     /// that fills a working hopper: a pod the bars fling up through the inlet falls back
-    /// instead of leaving the machine (without it, pods left through the open top, README).
+    /// instead of leaving the machine (without it, pods left through the open top, docs/validation.md).
     /// The feed inserts pods below it.
     pub hopper_lid: bool,
     /// Vertical distance from the drum axis down to the vibrating screen's centre: 220 mm.
