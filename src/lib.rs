@@ -28,6 +28,7 @@ pub mod scenario;
 pub mod sheller;
 pub mod sizing;
 pub mod solver;
+pub mod union_find;
 pub mod walls;
 
 /// Three-vector of f64 used throughout (m, m/s, N, …).

@@ -17,26 +17,15 @@ fn slab_pieces(sites: &[Vec3], n: &Vec3, off: f64, width: f64) -> usize {
         })
         .copied()
         .collect();
-    let mut parent: Vec<usize> = (0..kept.len()).collect();
-    fn find(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
+    let mut sets = arachis::union_find::UnionFind::new(kept.len());
     for i in 0..kept.len() {
         for j in i + 1..kept.len() {
             if (kept[i] - kept[j]).norm() <= 2.0 * (1.0 + 1e-9) {
-                let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-                parent[a] = b;
+                sets.union(i, j);
             }
         }
     }
-    let mut roots: Vec<usize> = (0..kept.len()).map(|i| find(&mut parent, i)).collect();
-    roots.sort_unstable();
-    roots.dedup();
-    roots.len()
+    sets.groups().len()
 }
 
 #[test]

@@ -46,19 +46,11 @@ fn pairs_within(
 
 /// Number of connected pieces of the graph on `nodes` with `edges`.
 fn pieces(n: usize, nodes: &[usize], edges: impl Iterator<Item = (usize, usize)>) -> usize {
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
+    let mut sets = arachis::union_find::UnionFind::new(n);
     for (a, b) in edges {
-        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-        parent[ra] = rb;
+        sets.union(a, b);
     }
-    let mut roots: Vec<usize> = nodes.iter().map(|&i| find(&mut parent, i)).collect();
+    let mut roots: Vec<usize> = nodes.iter().map(|&i| sets.find(i)).collect();
     roots.sort_unstable();
     roots.dedup();
     roots.len()

@@ -11,27 +11,16 @@ use arachis::Vec3;
 /// overlaps (brute force), bonds only within parts.
 fn check(t: &PodTemplate, surface: &dyn PodSurface, p: &PodParams) {
     let s = &t.spheres;
-    // One piece per part (own union–find).
-    let mut parent: Vec<usize> = (0..s.len()).collect();
-    fn find(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
+    // One piece per part.
+    let mut sets = arachis::union_find::UnionFind::new(s.len());
     for b in &t.bonds {
         assert_eq!(s[b.i as usize].part, s[b.j as usize].part);
-        let (ra, rb) = (
-            find(&mut parent, b.i as usize),
-            find(&mut parent, b.j as usize),
-        );
-        parent[ra] = rb;
+        sets.union(b.i as usize, b.j as usize);
     }
     for part in 0..t.parts() as u8 {
         let mut roots: Vec<usize> = (0..s.len())
             .filter(|&i| s[i].part == part)
-            .map(|i| find(&mut parent, i))
+            .map(|i| sets.find(i))
             .collect();
         roots.sort_unstable();
         roots.dedup();

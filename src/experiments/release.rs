@@ -11,6 +11,7 @@
 
 use crate::particles::{Layer, Particles};
 use crate::solver::Simulation;
+use crate::union_find::UnionFind;
 use crate::Vec3;
 
 /// Fraction of directions a fragment must cover to hold a kernel.
@@ -42,14 +43,6 @@ fn directions() -> Vec<Vec3> {
         .collect()
 }
 
-fn find(parent: &mut [usize], mut x: usize) -> usize {
-    while parent[x] != x {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    x
-}
-
 /// Shell fragments of pod `pod`: lists of particle indices joined by intact shell–shell bonds.
 pub fn shell_fragments(sim: &Simulation, pod: u32) -> Vec<Vec<usize>> {
     let p = &sim.particles;
@@ -60,21 +53,16 @@ pub fn shell_fragments(sim: &Simulation, pod: u32) -> Vec<Vec<usize>> {
     for (k, &i) in shell.iter().enumerate() {
         slot.insert(i, k);
     }
-    let mut parent: Vec<usize> = (0..shell.len()).collect();
+    let mut sets = UnionFind::new(shell.len());
     for b in sim.bonds.list.iter().filter(|b| b.is_intact()) {
         if let (Some(&a), Some(&c)) = (slot.get(&(b.i as usize)), slot.get(&(b.j as usize))) {
-            let (ra, rc) = (find(&mut parent, a), find(&mut parent, c));
-            if ra != rc {
-                parent[ra.max(rc)] = ra.min(rc);
-            }
+            sets.union(a, c);
         }
     }
-    let mut groups: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
-    for (k, &i) in shell.iter().enumerate() {
-        let r = find(&mut parent, k);
-        groups.entry(r).or_default().push(i);
-    }
-    groups.into_values().collect()
+    sets.groups()
+        .into_iter()
+        .map(|g| g.into_iter().map(|k| shell[k]).collect())
+        .collect()
 }
 
 /// Fraction of `dirs` along which a ray from `c` meets one of `spheres`.

@@ -26,6 +26,7 @@
 //! size (set `shape.length/width/thickness` to the draw) and keep scaling to changes of a
 //! percent or so.
 
+use crate::union_find::UnionFind;
 use nalgebra::UnitQuaternion;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -460,32 +461,4 @@ fn build_bonds(
     }
     bonds.sort_by_key(|b| (b.i, b.j));
     bonds
-}
-
-/// Disjoint sets with path halving.
-struct UnionFind {
-    parent: Vec<usize>,
-}
-
-impl UnionFind {
-    fn new(n: usize) -> Self {
-        UnionFind {
-            parent: (0..n).collect(),
-        }
-    }
-
-    fn find(&mut self, mut i: usize) -> usize {
-        while self.parent[i] != i {
-            self.parent[i] = self.parent[self.parent[i]];
-            i = self.parent[i];
-        }
-        i
-    }
-
-    fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            self.parent[ra.max(rb)] = ra.min(rb);
-        }
-    }
 }

@@ -11,6 +11,7 @@
 use crate::experiments::release::{kernel_release, pod_outcome, PodOutcome};
 use crate::particles::Layer;
 use crate::solver::Simulation;
+use crate::union_find::UnionFind;
 use serde::{Deserialize, Serialize};
 
 /// Fraction of a kernel's spheres its second-largest fragment must hold for the kernel to
@@ -43,14 +44,6 @@ pub struct PodResult {
     pub shell_regions: Vec<(Region, usize)>,
 }
 
-fn find(parent: &mut [usize], mut x: usize) -> usize {
-    while parent[x] != x {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    x
-}
-
 /// The pods with spheres in the simulation now, in id order.
 pub fn pods_present(sim: &Simulation) -> std::collections::BTreeSet<u32> {
     sim.particles
@@ -69,20 +62,13 @@ pub fn kernel_fragments(sim: &Simulation, pod: u32, kernel: u8) -> Vec<usize> {
         .collect();
     let slot: std::collections::HashMap<usize, usize> =
         members.iter().enumerate().map(|(k, &i)| (i, k)).collect();
-    let mut parent: Vec<usize> = (0..members.len()).collect();
+    let mut sets = UnionFind::new(members.len());
     for b in sim.bonds.list.iter().filter(|b| b.is_intact()) {
         if let (Some(&a), Some(&c)) = (slot.get(&(b.i as usize)), slot.get(&(b.j as usize))) {
-            let (ra, rc) = (find(&mut parent, a), find(&mut parent, c));
-            if ra != rc {
-                parent[ra.max(rc)] = ra.min(rc);
-            }
+            sets.union(a, c);
         }
     }
-    let mut sizes: std::collections::HashMap<usize, usize> = Default::default();
-    for k in 0..members.len() {
-        *sizes.entry(find(&mut parent, k)).or_default() += 1;
-    }
-    let mut v: Vec<usize> = sizes.into_values().collect();
+    let mut v: Vec<usize> = sets.groups().iter().map(|g| g.len()).collect();
     v.sort_unstable_by(|a, b| b.cmp(a));
     v
 }
