@@ -103,7 +103,8 @@ fn scenario(path: &std::path::Path, overrides: &[Override]) -> bool {
         return false;
     }
     let spheres: f64 = sc.particles.iter().map(|s| s.count_estimate()).sum();
-    if sc.machine.is_some() || !(spheres <= SMALL_SCENARIO) {
+    // NaN counts as too large.
+    if sc.machine.is_some() || spheres.is_nan() || spheres > SMALL_SCENARIO {
         return true;
     }
     match sc.prepare(&doc) {

@@ -7,30 +7,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 fn scenario(steps_per_checkpoint: u64, duration: f64) -> String {
-    format!(
-        r#"Scenario(
-    materials: [
-        (name: "shell", density: 1400.0, shear_modulus: 1.589e7, poisson: 0.35),
-        (name: "steel", density: 7800.0, shear_modulus: 7.1e10, poisson: 0.3),
-    ],
-    interactions: [
-        (materials: ("shell", "shell"), restitution: 0.38, friction: 0.42, rolling_friction: 0.1,
-         bond: (normal_stiffness: 7.81e10, shear_stiffness: 9.0e8, normal_strength: 2.17e5,
-                shear_strength: 2.25e5, scatter: (stiffness: 0.1, strength: 0.3))),
-        (materials: ("shell", "steel"), restitution: 0.57, friction: 0.378),
-    ],
-    particles: [
-        Block(material: "shell", corner: (0.002, 0.002, 0.003), counts: (6, 6, 6), radius: 0.0002,
-              velocity: (0.3, 0, -6)),
-        Random(material: "shell", region: Box(min: (0, 0, 0), max: (0.006, 0.006, 0.002)),
-               count: 300, radius: Uniform(min: 0.00015, max: 0.00025), seed: 5),
-    ],
-    walls: [Box(name: "box", min: (0, 0, 0), max: (0.006, 0.006, 0.01), material: "steel")],
-    duration: {duration},
-    output: (series_every: 2e-5, snapshot_every: 2e-4),
-    checkpoint: (every_steps: {steps_per_checkpoint}, every_minutes: None, keep: 2),
-)"#
-    )
+    common::bonded_block_scenario(steps_per_checkpoint, duration)
 }
 
 fn write_scenario(dir: &Path, text: &str) -> PathBuf {
@@ -48,22 +25,7 @@ fn arachis(args: &[&str], threads: usize) -> Command {
     c
 }
 
-/// Every output file of a run (series, bond records, snapshots, index), by name.
-fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .filter(|e| e.path().is_file())
-        .map(|e| {
-            (
-                e.file_name().to_string_lossy().into_owned(),
-                std::fs::read(e.path()).unwrap(),
-            )
-        })
-        .collect();
-    v.sort();
-    v
-}
+use common::outputs;
 
 fn reference(text: &str, threads: usize) -> (tempfile::TempDir, Vec<(String, Vec<u8>)>) {
     let dir = tempfile::tempdir().unwrap();
@@ -87,12 +49,7 @@ fn reference(text: &str, threads: usize) -> (tempfile::TempDir, Vec<(String, Vec
 }
 
 fn assert_same(a: &[(String, Vec<u8>)], b: &[(String, Vec<u8>)]) {
-    let names_a: Vec<&String> = a.iter().map(|x| &x.0).collect();
-    let names_b: Vec<&String> = b.iter().map(|x| &x.0).collect();
-    assert_eq!(names_a, names_b, "different output files");
-    for ((n, x), (_, y)) in a.iter().zip(b) {
-        assert!(x == y, "{n} differs after restart");
-    }
+    common::assert_same_outputs(a, b)
 }
 
 #[test]

@@ -6,30 +6,13 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// A bonded block dropped into a box with loose spheres: checkpoints every 300 steps,
-/// snapshots every 2e-4 s over 3 ms.
-const SCENARIO: &str = r#"Scenario(
-    materials: [
-        (name: "shell", density: 1400.0, shear_modulus: 1.589e7, poisson: 0.35),
-        (name: "steel", density: 7800.0, shear_modulus: 7.1e10, poisson: 0.3),
-    ],
-    interactions: [
-        (materials: ("shell", "shell"), restitution: 0.38, friction: 0.42, rolling_friction: 0.1,
-         bond: (normal_stiffness: 7.81e10, shear_stiffness: 9.0e8, normal_strength: 2.17e5,
-                shear_strength: 2.25e5)),
-        (materials: ("shell", "steel"), restitution: 0.57, friction: 0.378),
-    ],
-    particles: [
-        Block(material: "shell", corner: (0.002, 0.002, 0.003), counts: (4, 4, 4), radius: 0.0002,
-              velocity: (0.3, 0, -6)),
-        Random(material: "shell", region: Box(min: (0, 0, 0), max: (0.006, 0.006, 0.002)),
-               count: 100, radius: Uniform(min: 0.00015, max: 0.00025), seed: 5),
-    ],
-    walls: [Box(name: "box", min: (0, 0, 0), max: (0.006, 0.006, 0.01), material: "steel")],
-    duration: 3e-3,
-    output: (series_every: 2e-5, snapshot_every: 2e-4),
-    checkpoint: (every_steps: 300, every_minutes: None, keep: 2),
-)"#;
+mod common;
+use common::outputs;
+
+/// Checkpoints every 300 steps, snapshots every 2e-4 s over 3 ms.
+fn scenario() -> String {
+    common::bonded_block_scenario(300, 3e-3)
+}
 
 fn arachis(args: &[&str]) -> (i32, String) {
     let o = Command::new(env!("CARGO_BIN_EXE_arachis"))
@@ -45,7 +28,7 @@ fn arachis(args: &[&str]) -> (i32, String) {
 fn setup() -> (tempfile::TempDir, PathBuf, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.ron");
-    std::fs::write(&path, SCENARIO).unwrap();
+    std::fs::write(&path, scenario()).unwrap();
     let out = dir.path().join("out");
     (dir, path, out)
 }
@@ -58,21 +41,6 @@ fn run(path: &Path, out: &Path) -> (i32, String) {
         out.to_str().unwrap(),
         "--quiet",
     ])
-}
-
-/// Every output file of a run, by name.
-fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .filter(|e| e.path().is_file())
-        .map(|e| {
-            let name = e.file_name().to_string_lossy().into_owned();
-            (name, std::fs::read(e.path()).unwrap())
-        })
-        .collect();
-    v.sort();
-    v
 }
 
 /// The one error line: it names `file` and the disk's complaint, and the last checkpoint.
@@ -103,14 +71,7 @@ fn assert_resumes_to(out: &Path, want: &[(String, Vec<u8>)]) {
     assert!(leftovers.is_empty(), "a partial checkpoint was left");
     let (code, stderr) = arachis(&["resume", out.to_str().unwrap(), "--quiet"]);
     assert_eq!(code, 0, "{stderr}");
-    let got = outputs(out);
-    assert_eq!(
-        got.iter().map(|x| &x.0).collect::<Vec<_>>(),
-        want.iter().map(|x| &x.0).collect::<Vec<_>>()
-    );
-    for ((n, a), (_, b)) in got.iter().zip(want) {
-        assert!(a == b, "{n} differs from the unbroken run");
-    }
+    common::assert_same_outputs(&outputs(out), want);
 }
 
 fn unbroken() -> (tempfile::TempDir, Vec<(String, Vec<u8>)>) {

@@ -90,3 +90,57 @@ pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T 
         .unwrap()
         .install(f)
 }
+
+/// A bonded block of shell spheres thrown into a steel box over 300 loose spheres: series every
+/// 2e-5 s, snapshots every 2e-4 s, a checkpoint every `steps_per_checkpoint` steps.
+pub fn bonded_block_scenario(steps_per_checkpoint: u64, duration: f64) -> String {
+    format!(
+        r#"Scenario(
+    materials: [
+        (name: "shell", density: 1400.0, shear_modulus: 1.589e7, poisson: 0.35),
+        (name: "steel", density: 7800.0, shear_modulus: 7.1e10, poisson: 0.3),
+    ],
+    interactions: [
+        (materials: ("shell", "shell"), restitution: 0.38, friction: 0.42, rolling_friction: 0.1,
+         bond: (normal_stiffness: 7.81e10, shear_stiffness: 9.0e8, normal_strength: 2.17e5,
+                shear_strength: 2.25e5, scatter: (stiffness: 0.1, strength: 0.3))),
+        (materials: ("shell", "steel"), restitution: 0.57, friction: 0.378),
+    ],
+    particles: [
+        Block(material: "shell", corner: (0.002, 0.002, 0.003), counts: (6, 6, 6), radius: 0.0002,
+              velocity: (0.3, 0, -6)),
+        Random(material: "shell", region: Box(min: (0, 0, 0), max: (0.006, 0.006, 0.002)),
+               count: 300, radius: Uniform(min: 0.00015, max: 0.00025), seed: 5),
+    ],
+    walls: [Box(name: "box", min: (0, 0, 0), max: (0.006, 0.006, 0.01), material: "steel")],
+    duration: {duration},
+    output: (series_every: 2e-5, snapshot_every: 2e-4),
+    checkpoint: (every_steps: {steps_per_checkpoint}, every_minutes: None, keep: 2),
+)"#
+    )
+}
+
+/// Every output file of a run directory (series, bond records, snapshots, indices), by name.
+pub fn outputs(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().is_file())
+        .map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            (name, std::fs::read(e.path()).unwrap())
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// The two runs wrote the same files with the same bytes.
+pub fn assert_same_outputs(a: &[(String, Vec<u8>)], b: &[(String, Vec<u8>)]) {
+    let names_a: Vec<&String> = a.iter().map(|x| &x.0).collect();
+    let names_b: Vec<&String> = b.iter().map(|x| &x.0).collect();
+    assert_eq!(names_a, names_b, "different output files");
+    for ((n, x), (_, y)) in a.iter().zip(b) {
+        assert!(x == y, "{n} differs from the unbroken run");
+    }
+}
