@@ -411,3 +411,38 @@ fn the_slurm_job_holds_only_the_points_not_done_and_collects_after_them() {
     assert!(job.points.is_empty() && job.array_script.is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn drum_rpm_keeps_the_drums_own_axis_and_refuses_a_drum_that_cannot_turn() {
+    use arachis::sheller::config::ShellerConfig;
+    let prepare = |extra: &[&str]| {
+        let mut o = vec!["feed.count=1", "feed.per_insertion=1"];
+        o.extend_from_slice(extra);
+        let ov = ov(&o);
+        let (c, doc) = ShellerConfig::load(&sheller_file(), &ov).unwrap();
+        let out = tmp("drum_axis");
+        let r = c.prepare(&doc, &ov, &out);
+        let _ = std::fs::remove_dir_all(&out);
+        r
+    };
+    // A drum along x through (0, 50 mm, 0): the motor built for drum_rpm turns about it.
+    let prep = prepare(&[
+        "machine.parts.0.drive.axis=(1, 0, 0)",
+        "machine.parts.0.drive.centre=(0, 0.05, 0)",
+    ])
+    .unwrap();
+    let drive = &prep.machine_overrides.last().unwrap().value;
+    assert!(drive.starts_with("Motor("), "{drive}");
+    assert!(drive.contains("axis: (1e0, 0e0, 0e0)"), "{drive}");
+    assert!(drive.contains("centre: (0e0, 5e-2, 0e0)"), "{drive}");
+    // A fixed drum has no axis to keep.
+    let e = prepare(&["machine.parts.0.drive=Fixed"])
+        .err()
+        .expect("refused");
+    let e = input_error(e);
+    assert!(e.file.ends_with("at60.ron"), "{e}");
+    assert!(
+        e.to_string().contains("needs a Rotation or Motor drive"),
+        "{e}"
+    );
+}

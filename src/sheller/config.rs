@@ -5,11 +5,14 @@ use super::at60::At60Dimensions;
 use crate::checkpoint::CheckpointSpec;
 use crate::error::{Error, Result};
 use crate::io::document::{self, Document, Override};
+use crate::machine::drive::Drive;
+use crate::machine::spec::MachineSpec;
 use crate::pod::{
     pod_step, CoarseGraining, FeedSpec, PodDims, PodFactory, PodParams, ScaleFactors,
 };
 use crate::run::GuardSpec;
 use crate::scenario::MaterialSet;
+use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -51,18 +54,25 @@ impl Default for MotorSpec {
 }
 
 impl MotorSpec {
-    /// The drum's `Motor` drive (RON text) for a rated drum speed `drum_rpm`: the belt ratio
-    /// is rated_rpm / drum_rpm; speeds divide by it and torques multiply by it.
-    pub fn drum_drive(&self, drum_rpm: f64) -> String {
+    /// The drum's `Motor` drive (RON text) for a rated drum speed `drum_rpm` about `axis`
+    /// through `centre` (the machine's own drum axis): the belt ratio is rated_rpm / drum_rpm;
+    /// speeds divide by it and torques multiply by it.
+    pub fn drum_drive(&self, drum_rpm: f64, axis: &Vec3, centre: &Vec3) -> String {
         let ratio = self.rated_rpm / drum_rpm;
         let rated_torque = self.rated_power / (self.rated_rpm * std::f64::consts::TAU / 60.0);
         let at = |rpm: f64, factor: f64| {
             format!("({:e}, {:e})", rpm / ratio, factor * rated_torque * ratio)
         };
         format!(
-            "Motor(rpm: {:e}, axis: (0, 1, 0), centre: (0, 0, 0), inertia: {:e}, mass: {:e}, \
-             curve: [{}, {}, {}, {}], initial_rpm: {:e})",
+            "Motor(rpm: {:e}, axis: ({:e}, {:e}, {:e}), centre: ({:e}, {:e}, {:e}), inertia: {:e}, \
+             mass: {:e}, curve: [{}, {}, {}, {}], initial_rpm: {:e})",
             self.synchronous_rpm / ratio,
+            axis.x,
+            axis.y,
+            axis.z,
+            centre.x,
+            centre.y,
+            centre.z,
             self.inertia,
             self.mass,
             at(0.0, self.start_factor),
@@ -252,6 +262,46 @@ impl ShellerConfig {
         Ok(())
     }
 
+    /// The axis and centre of the drum's own drive in the machine file (a `Rotation` or a
+    /// `Motor`), which the motor drive built for `drum_rpm` keeps.
+    fn drum_axis(
+        &self,
+        doc: &Document,
+        machine: &Path,
+        overrides: &[Override],
+    ) -> Result<(Vec3, Vec3)> {
+        let (spec, mdoc) = MachineSpec::load(machine, overrides)?;
+        let Some(part) = spec.parts.get(self.drum_part) else {
+            return Err(doc
+                .error(
+                    "drum_part",
+                    format!(
+                        "the machine {} has {} parts (0 to {})",
+                        machine.display(),
+                        spec.parts.len(),
+                        spec.parts.len().saturating_sub(1)
+                    ),
+                )
+                .into());
+        };
+        match &part.drive {
+            Drive::Motor { axis, centre, .. } | Drive::Rotation { axis, centre, .. } => {
+                Ok((*axis, *centre))
+            }
+            other => Err(mdoc
+                .error(
+                    &format!("parts.{}.drive", self.drum_part),
+                    format!(
+                        "part '{}' is the sheller's drum (drum_part) and `drum_rpm` is set, so it \
+                         needs a Rotation or Motor drive to take its axis from, not {}",
+                        part.name,
+                        other.kind()
+                    ),
+                )
+                .into()),
+        }
+    }
+
     /// Builds the pods, applies coarse-graining, picks the step and writes the scenario.
     pub fn prepare(
         self,
@@ -312,9 +362,10 @@ impl ShellerConfig {
         std::fs::write(&spath, scenario).map_err(|e| Error::io(&spath, e))?;
         let mut machine_overrides = Override::under(overrides, "machine");
         if let Some(rpm) = self.drum_rpm {
+            let (axis, centre) = self.drum_axis(doc, &machine, &machine_overrides)?;
             machine_overrides.push(Override {
                 path: format!("parts.{}.drive", self.drum_part),
-                value: self.motor.drum_drive(rpm),
+                value: self.motor.drum_drive(rpm, &axis, &centre),
             });
         }
         Ok(PreparedSheller {
