@@ -1,9 +1,21 @@
 //! Arachis: a discrete element simulator for peanut processing machinery.
 //!
-//! Layers, bottom up: [`model`] (materials and contact/bond laws), [`particles`] (the store),
-//! [`neighbors`] (broad phase), [`boundary`] and [`walls`] (what particles touch besides each
-//! other), [`solver`] (the time step), [`scenario`] (scenario files), [`run`] (running one with
-//! its outputs), [`io`] (documents, CSV, VTK, progress), [`doe`] (designed experiments).
+//! Layers, bottom up:
+//!
+//! - physics of one contact or bond: [`model`] (materials, the interaction table, Hertz–Mindlin,
+//!   rolling resistance, the bond law);
+//! - state: [`particles`] (the store), [`bonds`] (bond store, creation, step limits),
+//!   [`union_find`] (the pieces a bond network falls into);
+//! - what particles meet: [`neighbors`] (broad phase), [`walls`] (planes, boxes), [`geometry`]
+//!   (mesh import, sphere–mesh contact), [`boundary`] (walls and meshes as contact bodies);
+//! - the time step: [`solver`]; the machine's parts on rapier bodies: [`machine`];
+//! - running: [`scenario`] (scenario files), [`sizing`] (size checks before allocation),
+//!   [`guards`] (runaway guards), [`checkpoint`] (whole-state checkpoints), [`run`] (a run with
+//!   its outputs), [`error`] (located errors);
+//! - the product: [`pod`] (the layered pod and its factory), [`experiments`] (compression,
+//!   release, repose, studies), [`sheller`] (the AT60 sheller, its outcome, sweeps, Slurm),
+//!   [`doe`] (designed experiments);
+//! - output: [`io`] (documents and overrides, CSV, VTK, progress), [`plot`] (PNG charts).
 
 // Validation writes `!(x > 0.0)` on purpose: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
