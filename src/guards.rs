@@ -2,10 +2,39 @@
 //! limits stop the run with a diagnostic beside the last good checkpoint.
 
 use crate::error::{Error, Result};
-use crate::run::GuardSpec;
 use crate::solver::Simulation;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+/// Limits that stop a run that has gone wrong, checked after every step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuardSpec {
+    /// Largest particle speed, m/s.
+    #[serde(default = "default_max_speed")]
+    pub max_speed: f64,
+    /// Largest pair overlap, as a fraction of the smaller radius.
+    #[serde(default = "default_max_overlap")]
+    pub max_overlap: f64,
+}
+
+fn default_max_speed() -> f64 {
+    100.0
+}
+
+fn default_max_overlap() -> f64 {
+    0.5
+}
+
+impl Default for GuardSpec {
+    fn default() -> Self {
+        GuardSpec {
+            max_speed: default_max_speed(),
+            max_overlap: default_max_overlap(),
+        }
+    }
+}
 
 /// Particles named in a diagnostic at most.
 const NAMED: usize = 10;

@@ -4,7 +4,7 @@ use crate::bonds::BondTally;
 use crate::boundary::Surface;
 use crate::checkpoint::{self, CheckpointSpec};
 use crate::error::{Error, Result};
-use crate::guards;
+use crate::guards::{self, GuardSpec};
 use crate::io::progress::{Progress, ProgressMode};
 use crate::io::series::SeriesWriter;
 use crate::io::vtk::{Array, PvdIndex, Snapshot, TriangleSnapshot};
@@ -37,35 +37,6 @@ pub struct RunSummary {
     pub wall_seconds: f64,
     /// Particle-steps per second.
     pub particle_steps_per_second: f64,
-}
-
-/// Limits that stop a run that has gone wrong, checked after every step.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GuardSpec {
-    /// Largest particle speed, m/s.
-    #[serde(default = "default_max_speed")]
-    pub max_speed: f64,
-    /// Largest pair overlap, as a fraction of the smaller radius.
-    #[serde(default = "default_max_overlap")]
-    pub max_overlap: f64,
-}
-
-fn default_max_speed() -> f64 {
-    100.0
-}
-
-fn default_max_overlap() -> f64 {
-    0.5
-}
-
-impl Default for GuardSpec {
-    fn default() -> Self {
-        GuardSpec {
-            max_speed: default_max_speed(),
-            max_overlap: default_max_overlap(),
-        }
-    }
 }
 
 /// Everything a run is, apart from its open files: what a checkpoint holds.

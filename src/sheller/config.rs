@@ -4,13 +4,13 @@
 use super::at60::At60Dimensions;
 use crate::checkpoint::CheckpointSpec;
 use crate::error::{Error, Result};
+use crate::guards::GuardSpec;
 use crate::io::document::{self, Document, Override};
 use crate::machine::drive::Drive;
 use crate::machine::spec::MachineSpec;
 use crate::pod::{
     pod_step, CoarseGraining, FeedSpec, PodDims, PodFactory, PodParams, ScaleFactors,
 };
-use crate::run::GuardSpec;
 use crate::scenario::MaterialSet;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
