@@ -12,6 +12,7 @@ use crate::doe::{
 };
 use crate::error::{Error, InputError, Result};
 use crate::io::document::{self, Document, Override};
+use crate::io::point_store::{self, StoredPoint};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -276,9 +277,13 @@ fn point_dir(out: &Path, k: usize) -> PathBuf {
 }
 
 fn read_point(out: &Path, k: usize, signature: &str) -> Option<PointResult> {
-    let text = std::fs::read_to_string(point_dir(out, k).join("result.ron")).ok()?;
-    let r: PointResult = ron::from_str(&text).ok()?;
-    (r.signature == signature).then_some(r)
+    point_store::read(&point_dir(out, k), signature)
+}
+
+impl StoredPoint for PointResult {
+    fn signature(&self) -> &str {
+        &self.signature
+    }
 }
 
 /// Runs (or continues) a study and writes its report into `out`.
@@ -370,18 +375,13 @@ pub fn run_study(
                             wall_seconds: start.elapsed().as_secs_f64(),
                             signature: signatures[k].clone(),
                         };
-                        let text = ron::ser::to_string_pretty(&res, Default::default()).unwrap();
-                        let tmp = dir.join("result.ron.tmp");
-                        let ok = std::fs::write(&tmp, text)
-                            .and_then(|_| std::fs::rename(&tmp, dir.join("result.ron")));
-                        let _ = std::fs::remove_file(dir.join("error.txt"));
-                        ok.err()
+                        point_store::write(&dir, &res)
+                            .err()
                             .map(|e| (k, format!("cannot write the result: {e}")))
                     }
                     Err(e) => {
                         let msg = e.to_string();
-                        let _ = std::fs::create_dir_all(&dir);
-                        let _ = std::fs::write(dir.join("error.txt"), &msg);
+                        point_store::write_error(&dir, &msg);
                         Some((k, msg))
                     }
                 }

@@ -1,6 +1,8 @@
-//! Input and output: RON documents with overrides, CSV series, VTK snapshots, progress.
+//! Input and output: RON documents with overrides, CSV series, VTK snapshots, progress, the
+//! resumable point store of studies and sweeps.
 
 pub mod document;
+pub mod point_store;
 pub mod progress;
 pub mod ron_paths;
 pub mod series;

@@ -8,6 +8,7 @@ use super::run::run_sheller;
 use crate::error::{Error, InputError, Result};
 use crate::experiments::study::point_signature;
 use crate::io::document::{self, Document, Override};
+use crate::io::point_store::{self, PointLock, StoredPoint};
 use crate::io::progress::ProgressMode;
 use crate::plot::{chart, Series};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -95,6 +96,12 @@ pub struct SweepResult {
     pub wall_seconds: f64,
     /// Fingerprint of the inputs (a result with another fingerprint is stale).
     pub signature: String,
+}
+
+impl StoredPoint for SweepResult {
+    fn signature(&self) -> &str {
+        &self.signature
+    }
 }
 
 /// A loaded sweep: its spec, points and the place of its files.
@@ -212,12 +219,12 @@ impl Sweep {
 
     /// The stored result of point `k`, if it is current.
     pub fn stored(&self, out: &Path, k: usize) -> Option<SweepResult> {
-        let text = std::fs::read_to_string(self.point_dir(out, k).join("result.ron")).ok()?;
-        let mut r: SweepResult = ron::from_str(&text).ok()?;
+        let dir = self.point_dir(out, k);
+        let mut r: SweepResult = point_store::read(&dir, &self.signature(k))?;
         if r.shell_bonds_broken_per_pod.is_none() {
-            r.shell_bonds_broken_per_pod = shell_damage(&self.point_dir(out, k).join("pods.csv"));
+            r.shell_bonds_broken_per_pod = shell_damage(&dir.join("pods.csv"));
         }
-        (r.signature == self.signature(k)).then_some(r)
+        Some(r)
     }
 
     /// Runs point `k` alone (its inner loops use the current thread pool) and stores it; a
@@ -236,7 +243,7 @@ impl Sweep {
         let dir = self.point_dir(out, k);
         // One process per point: a second one given the same point (a scheduler's retry, a
         // user's second terminal) is refused instead of writing into the same directory.
-        let _lock = PointLock::acquire(&dir, k)?;
+        let _lock = PointLock::acquire(&dir, &format!("point {k}"))?;
         if let Some(r) = self.stored(out, k) {
             return Ok(r);
         }
@@ -245,8 +252,7 @@ impl Sweep {
         let (_, report) = match result {
             Ok(r) => r,
             Err(e) => {
-                let _ = std::fs::create_dir_all(&dir);
-                let _ = std::fs::write(dir.join("error.txt"), e.to_string());
+                point_store::write_error(&dir, &e.to_string());
                 return Err(e);
             }
         };
@@ -270,11 +276,7 @@ impl Sweep {
             wall_seconds: start.elapsed().as_secs_f64(),
             signature: self.signature(k),
         };
-        let text = ron::ser::to_string_pretty(&r, Default::default()).expect("serialisable");
-        let tmp = dir.join("result.ron.tmp");
-        std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
-        std::fs::rename(&tmp, dir.join("result.ron")).map_err(|e| Error::io(&tmp, e))?;
-        let _ = std::fs::remove_file(dir.join("error.txt"));
+        point_store::write(&dir, &r)?;
         Ok(r)
     }
 
@@ -436,35 +438,6 @@ impl Sweep {
             files.push(png);
         }
         Ok((md, files))
-    }
-}
-
-/// The advisory lock a point's run holds on `<point dir>.lock` (released when the process
-/// ends, however it ends).
-struct PointLock {
-    _file: std::fs::File,
-}
-
-impl PointLock {
-    fn acquire(dir: &Path, k: usize) -> Result<Self> {
-        let parent = dir.parent().unwrap_or(Path::new("."));
-        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-        let name = dir.file_name().map(|n| n.to_string_lossy().into_owned());
-        let path = parent.join(format!("{}.lock", name.unwrap_or_default()));
-        let file = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&path)
-            .map_err(|e| Error::io(&path, e))?;
-        match file.try_lock() {
-            Ok(()) => Ok(PointLock { _file: file }),
-            Err(std::fs::TryLockError::WouldBlock) => Err(Error::Run(format!(
-                "point {k} is being run by another process (lock {}); not starting it twice",
-                path.display()
-            ))),
-            Err(std::fs::TryLockError::Error(e)) => Err(Error::io(&path, e)),
-        }
     }
 }
 
