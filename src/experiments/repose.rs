@@ -14,6 +14,7 @@
 //! the quadrants with at least three such rings.
 
 use crate::error::{Error, Result};
+use crate::geometry::mesh_builder::MeshBuilder;
 use crate::io::document::{self, Document, Override};
 use crate::io::progress::ProgressMode;
 use crate::model::RollingModel;
@@ -22,7 +23,6 @@ use crate::pod::{
 };
 use crate::run::Runner;
 use crate::scenario::{MaterialSet, Scenario};
-use crate::sheller::mesh_builder::MeshBuilder;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;

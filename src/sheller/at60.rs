@@ -4,8 +4,8 @@
 //! Frame: the drum axis is the y axis (horizontal) through the origin, from y = 0 to y = L;
 //! gravity along −z; angles around the axis are measured from +x towards +z.
 
-use super::mesh_builder::MeshBuilder;
 use crate::error::Result;
+use crate::geometry::mesh_builder::MeshBuilder;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};

@@ -1,8 +1,7 @@
-//! The shelling machine: the AT60-type sheller's geometry and its generated meshes.
+//! The shelling machine: the AT60-type sheller's geometry, its runs, outcome, sweeps and Slurm jobs.
 
 pub mod at60;
 pub mod config;
-pub mod mesh_builder;
 pub mod outcome;
 pub mod run;
 pub mod slurm;

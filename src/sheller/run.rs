@@ -3,11 +3,11 @@
 //! and power, where pods and fragments went, section-view PNGs and the tables.
 
 use super::config::{PreparedSheller, ShellerConfig};
-use super::mesh_builder::MeshBuilder;
 use super::outcome::{pod_result, pods_present, rates, PodResult};
 use super::timeline::Timeline;
 use crate::error::{Error, Result};
 use crate::experiments::release::{kernel_release, pod_outcome, PodOutcome};
+use crate::geometry::mesh_builder::MeshBuilder;
 use crate::io::document::Override;
 use crate::io::progress::ProgressMode;
 use crate::particles::Layer;

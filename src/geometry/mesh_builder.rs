@@ -1,5 +1,5 @@
 //! Building triangle meshes from simple solids (boxes, cylinder shells, annuli, frusta) and
-//! writing them as binary STL, for the generated machine parts.
+//! writing them as binary STL: the generated machine parts (the AT60, the repose tube).
 
 use crate::error::{Error, Result};
 use crate::plot::Segment;
