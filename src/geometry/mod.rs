@@ -1,6 +1,6 @@
 //! Geometry of machine parts: mesh building from simple solids, mesh import (STL, OBJ; units;
-//! welding) and sphere–mesh contact
-//! through parry's `TriMesh` and its BVH, with face/edge/vertex de-duplication.
+//! welding) and sphere–mesh contact through parry's `TriMesh` and its BVH, with
+//! face/edge/vertex de-duplication.
 
 pub mod mesh_builder;
 pub mod mesh_contact;
