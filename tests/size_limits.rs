@@ -173,3 +173,31 @@ fn the_pod_estimate_bounds_the_built_template_from_above() {
         );
     }
 }
+
+#[test]
+fn under_an_address_space_limit_the_run_is_refused_instead_of_aborting() {
+    // 2 GB of address space (`ulimit -v`), a 0.4 m box of 3 mm spheres (2e6 of them): without
+    // the check the allocation would abort the process.
+    let out = tempfile::tempdir().unwrap().keep().join("out");
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 2000000 && exec '{}' run --quiet examples/scenarios/settle.ron --out '{}' \
+             --set 'particles.0.region=Box(min: (0, 0, 0), max: (0.4, 0.4, 0.4))'",
+            env!("CARGO_BIN_EXE_arachis"),
+            out.display()
+        ))
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("address-space limit") && stderr.contains("2.000e6 spheres"),
+        "{stderr}"
+    );
+    assert!(
+        !stderr.contains("memory allocation") && !out.exists(),
+        "{stderr}"
+    );
+}

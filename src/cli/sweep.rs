@@ -138,6 +138,12 @@ fn submit_slurm(sweep: &Sweep, a: &SweepArgs) -> Result<(), Error> {
     }
     println!("wrote {}", job.collect_script.display());
     println!("submit with:\n  {}", job.command);
+    let submit = std::fs::read_to_string(&job.submit_script)
+        .map_err(|e| Error::io(&job.submit_script, e))?;
+    println!("which runs:");
+    for line in submit.lines().filter(|l| l.contains("sbatch")) {
+        println!("  {line}");
+    }
     println!(
         "after a failed task, run this command again: the new array holds only the missing points"
     );
