@@ -22,7 +22,7 @@ fn liggghts_torque() -> f64 {
 }
 
 #[test]
-#[ignore = "slow tier: the full anchor drum, 300 000 steps (about 10 min on 2 cores)"]
+#[ignore = "slow tier: the full anchor drum, 300 000 steps (about 7 min on 2 cores)"]
 fn the_anchor_drum_torque_matches_liggghts() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios/drum.ron");
     let (sc, doc) = Scenario::load(&path, &[]).unwrap();
@@ -36,6 +36,10 @@ fn the_anchor_drum_torque_matches_liggghts() {
     let ours = meter.window.mean()[6];
     let theirs = liggghts_torque();
     let diff = ours / theirs - 1.0;
+    eprintln!(
+        "drum torque: Arachis {ours:.5e} N·m, LIGGGHTS {theirs:.5e} N·m ({:+.1} %)",
+        100.0 * diff
+    );
     assert!(
         diff.abs() <= 0.06,
         "Arachis {ours:.5e} N·m, LIGGGHTS {theirs:.5e} N·m ({:+.1} %)",
