@@ -446,3 +446,54 @@ fn drum_rpm_keeps_the_drums_own_axis_and_refuses_a_drum_that_cannot_turn() {
         "{e}"
     );
 }
+
+#[test]
+fn a_machine_that_is_not_the_at60_reports_its_own_zones_and_section() {
+    // The anchor drum (a closed 92 mm drum about y) as the sheller's machine, with one
+    // declared zone; one pod dropped inside it, 5 ms.
+    let out = tmp("own_machine");
+    let set = ov(&[
+        "machine=\"../machines/liggghts_drum.ron\"",
+        "machine.parts.0.material=\"steel\"",
+        "machine.parts.0.drive.centre=(0, 0.02, 0)",
+        "machine.window=None",
+        "machine.zones=[(name: \"chamber\", region: Cylinder(base: (0, 0, 0), axis: (0, 1, 0), \
+         radius: 0.046, length: 0.04))]",
+        "drum_rpm=Some(60.0)",
+        "feed.count=1",
+        "feed.per_insertion=1",
+        "feed.min=(-15.0, 8.0, -15.0)",
+        "feed.max=(15.0, 32.0, 15.0)",
+        "feed.velocity=(0.0, 0.0, 0.0)",
+        "duration=0.005",
+        "output.snapshot_every=0.0",
+        "output.section_times=[0.005]",
+        "output.outcome_every=0.005",
+        "checkpoint.every_minutes=None",
+    ]);
+    let (prep, report) =
+        run_sheller(&sheller_file(), &set, &out, ProgressMode::Lines, None).unwrap();
+    // The drive: a motor about the drum's own axis and centre.
+    let drive = &prep.machine_overrides.last().unwrap().value;
+    assert!(drive.contains("centre: (0e0, 2e-2, 0e0)"), "{drive}");
+    // The regions: the declared zone (or "elsewhere"), none of the AT60's.
+    assert_eq!(report.fed, 1);
+    for p in &report.pods {
+        for (name, _) in p.kernel_regions.iter().chain(&p.shell_regions) {
+            assert!(name == "chamber" || name == "elsewhere", "{name}");
+        }
+        assert!(
+            p.shell_regions.iter().any(|(n, _)| n == "chamber"),
+            "{:?}",
+            p.shell_regions
+        );
+    }
+    // The section view, drawn from the machine's own parts.
+    let png = std::fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .find(|e| e.file_name().to_string_lossy().starts_with("section_"))
+        .expect("a section view");
+    assert!(png.metadata().unwrap().len() > 1000);
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -24,6 +24,7 @@ use crate::geometry::{load_mesh, ImportedMesh, Side};
 use crate::io::document::{self, Document, Override};
 use crate::io::ron_paths::RonIndex;
 use crate::model::{Interaction, Material};
+use crate::scenario::region::Region;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -45,6 +46,21 @@ pub struct MachineSpec {
     /// loads at the times t with start ≤ t < end count; the whole run by default.
     #[serde(default)]
     pub window: Option<(f64, f64)>,
+    /// Named zones of the machine, m (for the sheller's outcome: where each pod's pieces are,
+    /// e.g. "hopper", "drum", "under_concave"); a point belongs to the first zone holding it,
+    /// or to "elsewhere". Empty: the sheller uses its `dimensions` (the AT60's layout).
+    #[serde(default)]
+    pub zones: Vec<Zone>,
+}
+
+/// A named region of a machine.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Zone {
+    /// Name used in the outputs.
+    pub name: String,
+    /// The region, m.
+    pub region: Region,
 }
 
 /// One part: a mesh, its material and its drive.
@@ -130,6 +146,17 @@ impl MachineSpec {
             p.drive
                 .validate()
                 .map_err(|(f, msg)| part(&format!("drive.{f}"), msg))?;
+        }
+        for (k, z) in self.zones.iter().enumerate() {
+            z.region
+                .validate()
+                .map_err(|(f, msg)| doc.error(&format!("zones.{k}.region.{f}"), msg))?;
+            if self.zones[..k].iter().any(|o| o.name == z.name) {
+                return Err(doc.error(
+                    &format!("zones.{k}.name"),
+                    format!("zone '{}' is defined twice", z.name),
+                ));
+            }
         }
         if let Some((a, b)) = self.window {
             if !(a.is_finite() && b.is_finite() && b > a) {

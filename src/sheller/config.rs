@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::guards::GuardSpec;
 use crate::io::document::{self, Document, Override};
 use crate::machine::drive::Drive;
-use crate::machine::spec::MachineSpec;
+use crate::machine::spec::{MachineSpec, Zone};
 use crate::pod::{
     pod_step, CoarseGraining, FeedSpec, PodDims, PodFactory, PodParams, ScaleFactors,
 };
@@ -157,6 +157,10 @@ pub struct ShellerConfig {
     /// Guards.
     #[serde(default)]
     pub guards: GuardSpec,
+    /// The machine file's zones (read at `prepare`): where they are declared, the outcome
+    /// regions and section views come from them and the machine's parts, not `dimensions`.
+    #[serde(skip)]
+    pub zones: Vec<Zone>,
 }
 
 fn bond_fraction() -> f64 {
@@ -268,9 +272,8 @@ impl ShellerConfig {
         &self,
         doc: &Document,
         machine: &Path,
-        overrides: &[Override],
+        (spec, mdoc): &(MachineSpec, Document),
     ) -> Result<(Vec3, Vec3)> {
-        let (spec, mdoc) = MachineSpec::load(machine, overrides)?;
         let Some(part) = spec.parts.get(self.drum_part) else {
             return Err(doc
                 .error(
@@ -361,15 +364,19 @@ impl ShellerConfig {
         let spath = out.join("scenario.ron");
         std::fs::write(&spath, scenario).map_err(|e| Error::io(&spath, e))?;
         let mut machine_overrides = Override::under(overrides, "machine");
-        if let Some(rpm) = self.drum_rpm {
-            let (axis, centre) = self.drum_axis(doc, &machine, &machine_overrides)?;
+        let loaded = MachineSpec::load(&machine, &machine_overrides)?;
+        loaded.0.validate(&loaded.1)?;
+        let mut config = self;
+        config.zones = loaded.0.zones.clone();
+        if let Some(rpm) = config.drum_rpm {
+            let (axis, centre) = config.drum_axis(doc, &machine, &loaded)?;
             machine_overrides.push(Override {
-                path: format!("parts.{}.drive", self.drum_part),
-                value: self.motor.drum_drive(rpm, &axis, &centre),
+                path: format!("parts.{}.drive", config.drum_part),
+                value: config.motor.drum_drive(rpm, &axis, &centre),
             });
         }
         Ok(PreparedSheller {
-            config: self,
+            config,
             scenario: spath,
             factory,
             factors,

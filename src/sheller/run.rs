@@ -48,8 +48,16 @@ pub struct ShellerReport {
     pub files: Vec<PathBuf>,
 }
 
-/// Which region of the machine holds a point (m).
+/// Which region of the machine holds a point (m): the first of the machine file's zones that
+/// holds it (else "elsewhere"), or, without zones, the AT60 regions of `dimensions`.
 pub fn region(c: &ShellerConfig, x: &Vec3) -> String {
+    if !c.zones.is_empty() {
+        return c
+            .zones
+            .iter()
+            .find(|z| z.region.contains(x, 0.0))
+            .map_or_else(|| "elsewhere".into(), |z| z.name.clone());
+    }
     let d = &c.dimensions;
     let mm = 1e-3;
     let r = (x.x * x.x + x.z * x.z).sqrt();
@@ -74,6 +82,40 @@ pub fn region(c: &ShellerConfig, x: &Vec3) -> String {
     } else {
         "floor".into()
     }
+}
+
+/// A view's extent ((x0, x1), (z0, z1)), mm.
+type ViewBounds = ((f64, f64), (f64, f64));
+
+/// The section plane y (mm) and the view's bounds ((x0, x1), (z0, z1)) in mm of a machine
+/// described by its parts: the middle of the drum's extent along y, and the parts' extent in
+/// x and z with a margin.
+fn parts_view(c: &ShellerConfig, sim: &Simulation) -> (f64, ViewBounds) {
+    let snap = crate::run::parts_snapshot(sim);
+    let range = |pick: &dyn Fn(&[f64; 3]) -> f64, only: Option<i32>| {
+        let mut r = (f64::INFINITY, f64::NEG_INFINITY);
+        for (t, &part) in snap.triangles.iter().zip(&snap.part) {
+            if only.is_some_and(|p| p != part) {
+                continue;
+            }
+            for &v in t {
+                let x = pick(&snap.points[v as usize]) * 1e3;
+                r = (r.0.min(x), r.1.max(x));
+            }
+        }
+        r
+    };
+    let (y0, y1) = range(&|p| p[1], Some(c.drum_part as i32));
+    let ((x0, x1), (z0, z1)) = (range(&|p| p[0], None), range(&|p| p[2], None));
+    let m = 0.05 * (x1 - x0).max(z1 - z0);
+    (0.5 * (y0 + y1), ((x0 - m, x1 + m), (z0 - m, z1 + m)))
+}
+
+/// The machine's parts cut by the plane y = `y` (mm), at their poses.
+fn parts_section(sim: &Simulation, y: f64) -> Vec<crate::plot::Segment> {
+    let snap = crate::run::parts_snapshot(sim);
+    let mm = |i: u32| Vec3::from(snap.points[i as usize]) * 1e3;
+    crate::geometry::mesh_builder::section_y(snap.triangles.iter().map(|t| t.map(mm)), y)
 }
 
 /// Static section of the machine at y = L/2 (mm), and the drum's section at its pose.
@@ -106,7 +148,18 @@ const KERNEL_FREE: (u8, u8, u8) = (240, 200, 0);
 pub fn write_section(c: &ShellerConfig, sim: &Simulation, path: &Path) -> Result<()> {
     let p = &sim.particles;
     let d = &c.dimensions;
-    let y0 = d.drum_length / 2.0 * 1e-3;
+    // A machine with zones is drawn from its own parts; the AT60 from its dimensions.
+    let (y_mm, segments, bounds) = if c.zones.is_empty() {
+        let y = d.drum_length / 2.0;
+        let x = d.screen_length / 2.0 + 70.0;
+        let top = d.concave_radius() + d.hopper_height + 70.0;
+        let bounds = ((-x, x), (d.floor_height() - 10.0, top));
+        (y, machine_section(c, sim), bounds)
+    } else {
+        let (y, bounds) = parts_view(c, sim);
+        (y, parts_section(sim, y), bounds)
+    };
+    let y0 = y_mm * 1e-3;
     let mut state = std::collections::HashMap::new();
     for pod in pods_present(sim) {
         let k = kernel_release(sim, pod);
@@ -141,15 +194,17 @@ pub fn write_section(c: &ShellerConfig, sim: &Simulation, path: &Path) -> Result
         ("kernel held by its shell".to_string(), KERNEL_HELD),
         ("kernel released".to_string(), KERNEL_FREE),
     ];
-    let x = d.screen_length / 2.0 + 70.0;
-    let top = d.concave_radius() + d.hopper_height + 70.0;
     section_view(
         path,
-        &format!("AT60 section at y = L/2, t = {:.3} s (mm)", sim.time),
-        &machine_section(c, sim),
+        &if c.zones.is_empty() {
+            format!("AT60 section at y = L/2, t = {:.3} s (mm)", sim.time)
+        } else {
+            format!("Section at y = {y_mm:.1} mm, t = {:.3} s (mm)", sim.time)
+        },
+        &segments,
         &disks,
         &legend,
-        ((-x, x), (d.floor_height() - 10.0, top)),
+        bounds,
     )?;
     Ok(())
 }
