@@ -1,7 +1,7 @@
 //! Loading RON documents (scenarios, machines, studies) with command-line overrides and
 //! errors that name the file, the line and the field.
 
-use super::ron_paths::{splice, RonIndex};
+use super::ron_paths::{resolve_names, splice, RonIndex};
 use crate::error::InputError;
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
@@ -118,7 +118,8 @@ pub fn load<T: DeserializeOwned>(
     let mut text = text;
     for o in &mine {
         let label = PathBuf::from(format!("--set {o}"));
-        text = splice(&text, &o.path, &o.value).map_err(|m| InputError::file(&label, m))?;
+        let at = resolve_names(&text, &o.path).map_err(|m| InputError::file(&label, m))?;
+        text = splice(&text, &at, &o.value).map_err(|m| InputError::file(&label, m))?;
         // Parse after each override so a bad one is named.
         parse::<T>(&text, path).map_err(|e| InputError {
             file: label.clone(),

@@ -321,6 +321,62 @@ impl RonIndex {
     }
 }
 
+/// The string value at `path` (its quotes removed), if it is one.
+fn string_at<'t>(index: &RonIndex, text: &'t str, path: &str) -> Option<&'t str> {
+    let n = index.get(path)?;
+    let v = text[n.span.clone()].trim();
+    (v.len() >= 2 && v.starts_with('"') && v.ends_with('"')).then(|| &v[1..v.len() - 1])
+}
+
+/// `path` with its name-addressed segments turned into indices: `parts[drum]` is the element
+/// of `parts` whose `name` is "drum", `interactions[shell,steel]` the element whose
+/// `materials` are that pair (in either order). Other segments are kept.
+pub fn resolve_names(text: &str, path: &str) -> Result<String, String> {
+    if !path.contains('[') {
+        return Ok(path.to_string());
+    }
+    let index = RonIndex::new(text);
+    let mut out = String::new();
+    for seg in path.split('.') {
+        let Some((list, rest)) = seg.split_once('[') else {
+            out = join(&out, seg);
+            continue;
+        };
+        let key = rest
+            .strip_suffix(']')
+            .ok_or_else(|| format!("'{seg}': a name in brackets must close with ']'"))?;
+        let list_path = join(&out, list);
+        let names: Vec<&str> = key.split(',').map(str::trim).collect();
+        let matches = |k: usize| -> bool {
+            let at = |f: &str| string_at(&index, text, &join(&list_path, &format!("{k}.{f}")));
+            match names.as_slice() {
+                [name] => at("name") == Some(name),
+                [a, b] => {
+                    let (x, y) = (at("materials.0"), at("materials.1"));
+                    (x == Some(a) && y == Some(b)) || (x == Some(b) && y == Some(a))
+                }
+                _ => false,
+            }
+        };
+        let count = (0..).take_while(|k| index.get(&join(&list_path, &k.to_string())).is_some());
+        match count.clone().find(|&k| matches(k)) {
+            Some(k) => out = join(&list_path, &k.to_string()),
+            None => {
+                let what = if names.len() == 2 {
+                    "has materials"
+                } else {
+                    "is named"
+                };
+                return Err(format!(
+                    "no element of '{list_path}' {what} '{key}' ({} elements)",
+                    count.count()
+                ));
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// Replaces (or inserts) the value at `path` in `text` by `value`. Returns the new text, or a
 /// message when the path does not lead to a value or a struct that could take the field.
 pub fn splice(text: &str, path: &str, value: &str) -> Result<String, String> {
@@ -396,6 +452,25 @@ mod tests {
         for junk in ["[ ) ) ]", "( a: ] )", "{ ) : }", "Scenario(x: [\u{1}\u{1}"] {
             let _ = RonIndex::new(junk);
         }
+    }
+
+    #[test]
+    fn names_in_brackets_resolve_to_indices() {
+        assert_eq!(
+            resolve_names(DOC, "interactions[glass,glass].restitution").unwrap(),
+            "interactions.0.restitution"
+        );
+        assert_eq!(
+            resolve_names(DOC, "materials[glass].density").unwrap(),
+            "materials.0.density"
+        );
+        assert_eq!(resolve_names(DOC, "step").unwrap(), "step");
+        let e = resolve_names(DOC, "materials[steel].density").unwrap_err();
+        assert!(
+            e.contains("no element of 'materials' is named 'steel' (1 elements)"),
+            "{e}"
+        );
+        assert!(resolve_names(DOC, "materials[glass.density").is_err());
     }
 
     #[test]
