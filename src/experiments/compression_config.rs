@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::io::document::{self, Document, Override};
 use crate::io::vtk::PvdIndex;
 use crate::plot::{line_chart, Series};
-use crate::pod::{CoarseGraining, PodDims, PodParams, PodTemplate, ScaleFactors};
+use crate::pod::{CoarseGraining, PodParams, PodTemplate, ScaleFactors};
 use crate::run::particle_snapshot;
 use crate::scenario::MaterialSet;
 use crate::Vec3;
@@ -122,13 +122,11 @@ impl CompressionConfig {
         let (mut materials, mdoc) =
             MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
         let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "a pod test")?;
-        let dims = PodDims {
-            length: self.pod.shape.length,
-            width: self.pod.shape.width,
-            thickness: self.pod.shape.thickness,
-        };
-        crate::sizing::check(self.pod.sphere_estimate(&dims), "use larger spheres")
-            .map_err(|m| Error::Input(doc.error("pod", m)))?;
+        crate::sizing::check(
+            self.pod.sphere_estimate(&self.pod.shape.dims()),
+            "use larger spheres",
+        )
+        .map_err(|m| Error::Input(doc.error("pod", m)))?;
         let template = PodTemplate::build(&self.pod, self.seed)
             .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
         let factors = self

@@ -331,6 +331,20 @@ impl ShellerConfig {
         let spheres: f64 = sizes.iter().map(|d| self.pod.sphere_estimate(d)).sum();
         crate::sizing::check(spheres, "feed fewer pods or use larger spheres")
             .map_err(|m| Error::Input(doc.error("feed.count", m)))?;
+        // The machine file (its meshes are read when the run starts): its zones, and the
+        // drum's own axis for the motor built for `drum_rpm`.
+        let machine = doc.dir().join(&self.machine);
+        let machine = machine.canonicalize().unwrap_or(machine);
+        let mut machine_overrides = Override::under(overrides, "machine");
+        let loaded = MachineSpec::load(&machine, &machine_overrides)?;
+        loaded.0.validate(&loaded.1)?;
+        if let Some(rpm) = self.drum_rpm {
+            let (axis, centre) = self.drum_axis(doc, &machine, &loaded)?;
+            machine_overrides.push(Override {
+                path: format!("parts.{}.drive", self.drum_part),
+                value: self.motor.drum_drive(rpm, &axis, &centre),
+            });
+        }
         let factory = PodFactory::new(feed, &self.pod, shell, kernel)
             .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
         let t0 = &factory.templates()[0];
@@ -343,8 +357,6 @@ impl ShellerConfig {
         let dt = pod_step(t0, &materials, shell, kernel, self.bond_step_fraction);
         // The scenario: materials (coarse-grained), the machine, step and outputs.
         std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-        let machine = doc.dir().join(&self.machine);
-        let machine = machine.canonicalize().unwrap_or(machine);
         let scenario = format!(
             "// Written by the sheller from {}; the pods enter through the pod factory.\n\
              Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"{}\",\n    \
@@ -363,18 +375,8 @@ impl ShellerConfig {
         );
         let spath = out.join("scenario.ron");
         std::fs::write(&spath, scenario).map_err(|e| Error::io(&spath, e))?;
-        let mut machine_overrides = Override::under(overrides, "machine");
-        let loaded = MachineSpec::load(&machine, &machine_overrides)?;
-        loaded.0.validate(&loaded.1)?;
         let mut config = self;
-        config.zones = loaded.0.zones.clone();
-        if let Some(rpm) = config.drum_rpm {
-            let (axis, centre) = config.drum_axis(doc, &machine, &loaded)?;
-            machine_overrides.push(Override {
-                path: format!("parts.{}.drive", config.drum_part),
-                value: config.motor.drum_drive(rpm, &axis, &centre),
-            });
-        }
+        config.zones = loaded.0.zones;
         Ok(PreparedSheller {
             config,
             scenario: spath,

@@ -87,10 +87,13 @@ pub fn region(c: &ShellerConfig, x: &Vec3) -> String {
 /// A view's extent ((x0, x1), (z0, z1)), mm.
 type ViewBounds = ((f64, f64), (f64, f64));
 
-/// The section plane y (mm) and the view's bounds ((x0, x1), (z0, z1)) in mm of a machine
-/// described by its parts: the middle of the drum's extent along y, and the parts' extent in
-/// x and z with a margin.
-fn parts_view(c: &ShellerConfig, sim: &Simulation) -> (f64, ViewBounds) {
+/// The section of a machine described by its parts, at their poses: the plane y (mm) through
+/// the middle of the drum's extent along y, the parts' cuts by it, and the view's bounds (the
+/// parts' extent in x and z, mm, with a margin).
+fn parts_section(
+    c: &ShellerConfig,
+    sim: &Simulation,
+) -> (f64, Vec<crate::plot::Segment>, ViewBounds) {
     let snap = crate::run::parts_snapshot(sim);
     let range = |pick: &dyn Fn(&[f64; 3]) -> f64, only: Option<i32>| {
         let mut r = (f64::INFINITY, f64::NEG_INFINITY);
@@ -108,14 +111,11 @@ fn parts_view(c: &ShellerConfig, sim: &Simulation) -> (f64, ViewBounds) {
     let (y0, y1) = range(&|p| p[1], Some(c.drum_part as i32));
     let ((x0, x1), (z0, z1)) = (range(&|p| p[0], None), range(&|p| p[2], None));
     let m = 0.05 * (x1 - x0).max(z1 - z0);
-    (0.5 * (y0 + y1), ((x0 - m, x1 + m), (z0 - m, z1 + m)))
-}
-
-/// The machine's parts cut by the plane y = `y` (mm), at their poses.
-fn parts_section(sim: &Simulation, y: f64) -> Vec<crate::plot::Segment> {
-    let snap = crate::run::parts_snapshot(sim);
+    let y = 0.5 * (y0 + y1);
     let mm = |i: u32| Vec3::from(snap.points[i as usize]) * 1e3;
-    crate::geometry::mesh_builder::section_y(snap.triangles.iter().map(|t| t.map(mm)), y)
+    let segments =
+        crate::geometry::mesh_builder::section_y(snap.triangles.iter().map(|t| t.map(mm)), y);
+    (y, segments, ((x0 - m, x1 + m), (z0 - m, z1 + m)))
 }
 
 /// Static section of the machine at y = L/2 (mm), and the drum's section at its pose.
@@ -156,8 +156,7 @@ pub fn write_section(c: &ShellerConfig, sim: &Simulation, path: &Path) -> Result
         let bounds = ((-x, x), (d.floor_height() - 10.0, top));
         (y, machine_section(c, sim), bounds)
     } else {
-        let (y, bounds) = parts_view(c, sim);
-        (y, parts_section(sim, y), bounds)
+        parts_section(c, sim)
     };
     let y0 = y_mm * 1e-3;
     let mut state = std::collections::HashMap::new();
