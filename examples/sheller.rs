@@ -2,11 +2,12 @@
 //! speed, from `examples/sheller.ron`; prints the shelling rate, kernel breakage rate and drum
 //! power beside the paper's figures. Outputs (CSV, PNG, VTK for ParaView) in `out/sheller`.
 //!
-//! `cargo run --release --example sheller [-- --rpm 400 --pods 20 --duration 0.4 --full
-//!  --set path=value]`
+//! `cargo run --release --example sheller [-- --preview --rpm 400 --pods 20 --duration 2
+//!  --full --set path=value]`
 
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
+use arachis::sheller::config::preview_overrides;
 use arachis::sheller::run::{run_sheller, summary_text};
 use clap::Parser;
 use std::path::{Path, PathBuf};
@@ -23,9 +24,12 @@ struct Options {
     /// Number of pods (default: the file's 50).
     #[arg(long)]
     pods: Option<usize>,
-    /// Simulated time, s.
+    /// Longest machine time, s (the backstop of the end-of-process rule).
     #[arg(long)]
     duration: Option<f64>,
+    /// A short preview: 0.2 s of machine time, no end-of-process rule.
+    #[arg(long)]
+    preview: bool,
     /// Full resolution: the paper's 0.2 mm shell spheres (10 439 spheres per mean pod, 28 ×
     /// the default; hours, not measured to the end). The default
     /// materials are calibrated at 0.8 mm and do not carry over: calibrate at 0.2 mm first
@@ -69,6 +73,9 @@ fn main() -> ExitCode {
                 return ExitCode::from(2);
             }
         }
+    }
+    if o.preview {
+        overrides.extend(preview_overrides());
     }
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {

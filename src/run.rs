@@ -24,6 +24,15 @@ const DEFAULT_SERIES_RECORDS: f64 = 1000.0;
 /// Snapshots over a run by default.
 const DEFAULT_SNAPSHOTS: f64 = 20.0;
 
+/// What a step's extra outputs tell the run loop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Go on.
+    Continue,
+    /// The process is over: write the end records now and stop.
+    End,
+}
+
 /// What a finished run reports.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunSummary {
@@ -37,6 +46,8 @@ pub struct RunSummary {
     pub wall_seconds: f64,
     /// Particle-steps per second.
     pub particle_steps_per_second: f64,
+    /// Whether the run ended before its last step (its end rule was met).
+    pub ended_early: bool,
 }
 
 /// Everything a run is, apart from its open files: what a checkpoint holds.
@@ -299,10 +310,11 @@ impl Runner {
 
     /// Runs to the end (or until a guard trips or a stop is requested).
     pub fn run(&mut self, mode: ProgressMode) -> Result<RunSummary> {
-        self.run_with(mode, &mut |_| Ok(()))
+        self.run_with(mode, &mut |_| Ok(Flow::Continue))
     }
 
-    /// Runs like [`Runner::run`], calling `after_step` after every step (extra outputs).
+    /// Runs like [`Runner::run`], calling `after_step` after every step (extra outputs); a
+    /// [`Flow::End`] from it makes that step the last.
     ///
     /// Steps between outputs leave their closing half kick to the next step
     /// ([`Simulation::step_deferred`]); `after_step` sees the positions and loads of the step,
@@ -314,7 +326,7 @@ impl Runner {
     pub fn run_with(
         &mut self,
         mode: ProgressMode,
-        after_step: &mut dyn FnMut(&mut Simulation) -> Result<()>,
+        after_step: &mut dyn FnMut(&mut Simulation) -> Result<Flow>,
     ) -> Result<RunSummary> {
         match self.run_steps(mode, after_step) {
             Err(Error::Io { path, source }) => Err(self.write_failure(&path, &source)),
@@ -345,7 +357,7 @@ impl Runner {
     fn run_steps(
         &mut self,
         mode: ProgressMode,
-        after_step: &mut dyn FnMut(&mut Simulation) -> Result<()>,
+        after_step: &mut dyn FnMut(&mut Simulation) -> Result<Flow>,
     ) -> Result<RunSummary> {
         let mut progress = Progress::new(
             mode,
@@ -361,6 +373,7 @@ impl Runner {
             }
         }
         let start_step = self.state.sim.steps;
+        let mut ended_early = false;
         while self.state.sim.steps < self.state.total_steps {
             if let Some(f) = &mut self.state.feeder {
                 f.feed(&mut self.state.sim);
@@ -390,9 +403,10 @@ impl Runner {
                     report.display()
                 )));
             }
-            after_step(&mut self.state.sim)?;
+            let flow = after_step(&mut self.state.sim)?;
             let k = self.state.sim.steps;
-            let last = k == self.state.total_steps;
+            ended_early = flow == Flow::End && k < self.state.total_steps;
+            let last = k == self.state.total_steps || ended_early;
             if k.is_multiple_of(self.state.series_every) || last {
                 self.record()?;
             }
@@ -421,6 +435,9 @@ impl Runner {
             if k.is_multiple_of(64) || last {
                 progress.update(k, self.state.sim.particles.len());
             }
+            if ended_early {
+                break;
+            }
         }
         self.series.flush()?;
         write_bond_records(&self.state.sim, &self.out)?;
@@ -438,6 +455,7 @@ impl Runner {
             wall_seconds: wall,
             particle_steps_per_second: steps as f64 * self.state.sim.particles.len() as f64
                 / wall.max(1e-9),
+            ended_early,
         })
     }
 }

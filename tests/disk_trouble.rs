@@ -130,7 +130,7 @@ fn a_removed_output_directory_stops_the_run_with_a_clear_error() {
             if sim.steps == 700 {
                 std::fs::remove_dir_all(&gone).unwrap();
             }
-            Ok(())
+            Ok(arachis::run::Flow::Continue)
         })
         .expect_err("the run cannot go on without its directory");
     let m = e.to_string();

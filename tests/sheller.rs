@@ -497,3 +497,89 @@ fn a_machine_that_is_not_the_at60_reports_its_own_zones_and_section() {
     assert!(png.metadata().unwrap().len() > 1000);
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The anchor drum as the sheller's machine with one zone, `chamber`, the upper part of its
+/// inside (z > −10 mm); one pod thrown down from inside the zone. `extra` overrides last.
+fn falling_pod_run(name: &str, extra: &[&str]) -> (PathBuf, arachis::sheller::run::ShellerReport) {
+    let out = tmp(name);
+    let mut items = vec![
+        "machine=\"../machines/liggghts_drum.ron\"",
+        "machine.parts.0.material=\"steel\"",
+        "machine.parts.0.drive.centre=(0, 0.02, 0)",
+        "machine.window=None",
+        "machine.zones=[(name: \"chamber\", region: Box(min: (-0.05, 0.0, -0.01), \
+         max: (0.05, 0.04, 0.05)))]",
+        "drum_rpm=Some(60.0)",
+        "feed.count=1",
+        "feed.per_insertion=1",
+        "feed.min=(-15.0, 8.0, -5.0)",
+        "feed.max=(15.0, 32.0, 25.0)",
+        "feed.velocity=(0.0, 0.0, -3.0)",
+        "duration=0.1",
+        "end=Some((chamber: [\"chamber\"], inlet: [\"chamber\"], remaining: 0.0))",
+        "output.snapshot_every=0.0",
+        "output.section_times=[]",
+        "output.outcome_every=0.002",
+        "checkpoint.every_minutes=None",
+    ];
+    items.extend_from_slice(extra);
+    let (_, report) = run_sheller(
+        &sheller_file(),
+        &ov(&items),
+        &out,
+        ProgressMode::Lines,
+        None,
+    )
+    .unwrap();
+    (out, report)
+}
+
+#[test]
+fn the_end_rule_stops_the_run_when_the_chamber_has_emptied() {
+    // The pod starts within z = −5…25 mm and its highest sphere must cross the zone's floor at
+    // −10 mm: 35 mm at 3 m/s and more, between 5 and 40 ms; the backstop is 100 ms.
+    let (out, report) = falling_pod_run("end_rule", &[]);
+    assert!(
+        report.ended.starts_with("chamber empty"),
+        "{}",
+        report.ended
+    );
+    assert!(
+        report.machine_time > 0.005 && report.machine_time < 0.04,
+        "{}",
+        report.machine_time
+    );
+    assert!(report.run.ended_early);
+    // The last row of outcome.csv is the end state; no sphere is left in the zone then, and
+    // some was at the row before.
+    let csv = std::fs::read_to_string(out.join("outcome.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let last = rows.last().unwrap();
+    assert!((last[0] - report.machine_time).abs() < 1e-9);
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
+    assert!(summary.contains("ended by chamber empty"), "{summary}");
+    let _ = std::fs::remove_dir_all(&out);
+    // The same run with a backstop before the pod leaves the zone says so.
+    let (out, report) = falling_pod_run("end_backstop", &["duration=0.004"]);
+    assert!(
+        report.ended.starts_with("maximum machine time"),
+        "{}",
+        report.ended
+    );
+    assert!(!report.run.ended_early);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn an_end_rule_naming_a_region_the_machine_lacks_is_refused() {
+    let e = refused_before_the_run(
+        "end_region",
+        &["end=Some((chamber: [\"drum\", \"attic\"]))"],
+    );
+    assert!(e.to_string().contains("no region 'attic'"), "{e}");
+    assert!(e.to_string().contains("end.chamber"), "{e}");
+}

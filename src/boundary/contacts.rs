@@ -32,6 +32,9 @@ pub struct BoundaryContact {
     pub shear: Vec3,
     /// Rolling spring (type C), N·m.
     pub roll: Vec3,
+    /// Overlap at the last step, m.
+    #[serde(default)]
+    pub overlap: f64,
 }
 
 /// The contacts of one chunk of particles.
@@ -134,6 +137,14 @@ impl BoundaryContacts {
         self.chunks
             .get(i / CHUNK)
             .map_or(0, |c| c.row(i % CHUNK).len())
+    }
+
+    /// Every contact with the index of its particle.
+    pub fn iter(&self) -> impl Iterator<Item = (usize, &BoundaryContact)> {
+        self.chunks.iter().enumerate().flat_map(|(c, chunk)| {
+            (0..chunk.offsets.len().saturating_sub(1))
+                .flat_map(move |k| chunk.row(k).iter().map(move |x| (c * CHUNK + k, x)))
+        })
     }
 
     /// Bytes held.
@@ -252,6 +263,7 @@ impl BoundaryContacts {
                                 normal: sc.normal,
                                 shear,
                                 roll,
+                                overlap: sc.overlap,
                             };
                             let (fi, ti, load, nc) =
                                 contact_force(pass, &sphere, body, &sc, &mut contact);

@@ -3,6 +3,7 @@
 use super::run::{overrides, stop_flag};
 use arachis::error::Error;
 use arachis::io::progress::ProgressMode;
+use arachis::sheller::config::preview_overrides;
 use arachis::sheller::run::{run_sheller, summary_text};
 use clap::Args;
 use std::path::PathBuf;
@@ -22,11 +23,17 @@ pub struct ShellerArgs {
     /// Plain log lines instead of a progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// A short preview: 0.2 s of machine time, no end-of-process rule.
+    #[arg(long)]
+    pub preview: bool,
 }
 
 /// Runs the command.
 pub fn run(a: ShellerArgs) -> Result<(), Error> {
-    let ov = overrides(&a.set)?;
+    let mut ov = overrides(&a.set)?;
+    if a.preview {
+        ov.extend(preview_overrides());
+    }
     let mode = if a.quiet {
         ProgressMode::Lines
     } else {

@@ -248,7 +248,7 @@ pub fn run_repose(
     let mut runner = Runner::new(s.prepare(&sdoc)?, out)?;
     runner.state.label = "repose".into();
     runner.state.feeder = Some(factory);
-    let run = runner.run_with(mode, &mut |_| Ok(()))?;
+    let run = runner.run_with(mode, &mut |_| Ok(crate::run::Flow::Continue))?;
     let sim = runner.sim();
     let mass: f64 = sim.particles.mass.iter().sum();
     let (angle, quadrants, peak, profile) =

@@ -59,32 +59,34 @@ impl PartSample {
 pub struct WindowStats {
     /// Steps counted.
     pub steps: u64,
-    /// Σ value per column.
+    /// Time counted, s (steps the step control shortened weigh less).
+    #[serde(default)]
+    pub duration: f64,
+    /// Σ value·Δt per column.
     pub sum: [f64; 10],
-    /// Σ value² per column.
+    /// Σ value²·Δt per column.
     pub sum_sq: [f64; 10],
 }
 
 impl WindowStats {
-    /// Adds a sample.
-    pub fn add(&mut self, s: &PartSample) {
+    /// Adds a sample that holds for `dt` (s).
+    pub fn add(&mut self, s: &PartSample, dt: f64) {
         self.steps += 1;
+        self.duration += dt;
         for (k, v) in s.values().iter().enumerate() {
-            self.sum[k] += v;
-            self.sum_sq[k] += v * v;
+            self.sum[k] += v * dt;
+            self.sum_sq[k] += v * v * dt;
         }
     }
 
-    /// Mean of each column (NaN without samples).
+    /// Time mean of each column (NaN without samples).
     pub fn mean(&self) -> [f64; 10] {
-        let n = self.steps as f64;
-        self.sum.map(|s| s / n)
+        self.sum.map(|s| s / self.duration)
     }
 
-    /// Root mean square of each column (NaN without samples).
+    /// Root mean square over time of each column (NaN without samples).
     pub fn rms(&self) -> [f64; 10] {
-        let n = self.steps as f64;
-        self.sum_sq.map(|s| (s / n).sqrt())
+        self.sum_sq.map(|s| (s / self.duration).sqrt())
     }
 }
 

@@ -312,7 +312,7 @@ impl Machine {
             }
             p.meter.work += s.power * dt;
             if in_window {
-                p.meter.window.add(&s);
+                p.meter.window.add(&s, dt);
             }
             p.meter.last = s;
         }

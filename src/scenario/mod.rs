@@ -16,6 +16,8 @@ use crate::guards::GuardSpec;
 use crate::io::document::{self, Document, Override};
 use crate::model::{Interaction, InteractionTable, Material};
 use crate::particles::{Particles, Sphere, NO_CLUSTER};
+use crate::solver::simulation::StepControl;
+use crate::solver::stability::check_step;
 use crate::solver::timestep::{rayleigh_limit, tightest, StepLimit, DEFAULT_RAYLEIGH_FRACTION};
 use crate::solver::Simulation;
 use crate::walls::Wall;
@@ -69,6 +71,10 @@ pub struct Scenario {
     /// When and how the bonded sets are bonded.
     #[serde(default)]
     pub bonds: BondCreation,
+    /// Splits a step into sub-steps while the state's critical step (every stiff mode at the
+    /// overlaps reached) is below it; absent: every step is `step`.
+    #[serde(default)]
+    pub step_control: Option<StepControl>,
     /// Simulated time, s.
     pub duration: f64,
     /// Verlet skin, m (default 0.4 × smallest radius).
@@ -231,6 +237,10 @@ impl Scenario {
                 format!("must be positive, got {}", self.duration),
             ));
         }
+        if let Some(c) = &self.step_control {
+            c.validate()
+                .map_err(|(f, m)| doc.error(&format!("step_control.{f}"), m))?;
+        }
         if let Some(dt) = self.step {
             if !(dt.is_finite() && dt > 0.0) {
                 return Err(doc.error("step", format!("must be positive, got {dt}")));
@@ -372,10 +382,13 @@ impl Scenario {
     /// against the Rayleigh and bond limits and builds the simulation (with its machine, when
     /// the scenario names one).
     pub fn prepare(&self, doc: &Document) -> Result<Prepared, InputError> {
-        match &self.machine {
-            Some(path) => machine::prepare_with_machine(self, doc, path),
-            None => self.prepare_without_machine(doc),
-        }
+        let mut prep = match &self.machine {
+            Some(path) => machine::prepare_with_machine(self, doc, path)?,
+            None => self.prepare_without_machine(doc)?,
+        };
+        check_critical_step(&mut prep.sim, doc)?;
+        prep.sim.step_control = self.step_control;
+        Ok(prep)
     }
 
     fn prepare_without_machine(&self, doc: &Document) -> Result<Prepared, InputError> {
@@ -441,4 +454,9 @@ impl Scenario {
             guards: self.guards.clone(),
         })
     }
+}
+
+/// Refuses a step above the critical step of the initial state.
+fn check_critical_step(sim: &mut Simulation, doc: &Document) -> Result<(), InputError> {
+    check_step(sim).map_err(|m| doc.error("step", m))
 }

@@ -2,6 +2,7 @@
 //! the pods and their feed, the drum speed, the duration and the outputs.
 
 use super::at60::At60Dimensions;
+use super::end_rule::EndRule;
 use crate::checkpoint::CheckpointSpec;
 use crate::error::{Error, Result};
 use crate::guards::GuardSpec;
@@ -12,6 +13,7 @@ use crate::pod::{
     pod_step, CoarseGraining, FeedSpec, PodDims, PodFactory, PodParams, ScaleFactors,
 };
 use crate::scenario::MaterialSet;
+use crate::solver::simulation::StepControl;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -137,11 +139,20 @@ pub struct ShellerConfig {
     /// The motor.
     #[serde(default)]
     pub motor: MotorSpec,
-    /// Simulated time, s.
+    /// Simulated time, s; with an end rule, the longest the run may last (the backstop).
     pub duration: f64,
+    /// When the shelling process is over (judged at every `output.outcome_every`); absent,
+    /// the run lasts `duration`.
+    #[serde(default)]
+    pub end: Option<EndRule>,
     /// Fraction of the bond limit used as the step.
     #[serde(default = "bond_fraction")]
     pub bond_step_fraction: f64,
+    /// The step control (sub-steps while deep overlaps or many contacts put the critical step
+    /// below the step; docs/physics.md, "The step check"). Default: sub-steps of at most 0.8
+    /// of the critical step, checked every 10 steps.
+    #[serde(default = "step_control")]
+    pub step_control: Option<StepControl>,
     /// Verlet skin as a fraction of the smaller of the pods' two sphere radii (default 0.4, the
     /// library's). The pods' fast particles rebuild the neighbour list every few steps; a
     /// wider skin rebuilds less often for a few more pairs to check (1.0: the time loop of the
@@ -167,8 +178,33 @@ fn bond_fraction() -> f64 {
     crate::bonds::limits::DEFAULT_BOND_FRACTION
 }
 
+fn step_control() -> Option<StepControl> {
+    Some(StepControl {
+        fraction: 0.8,
+        every: 10,
+    })
+}
+
 fn skin_fraction() -> f64 {
     crate::solver::simulation::DEFAULT_SKIN_FRACTION
+}
+
+/// Machine time of a preview run, s: the pods are fed, swept into the drum and the first are
+/// shelled.
+pub const PREVIEW_SECONDS: f64 = 0.2;
+
+/// The overrides of `--preview`: no end rule, [`PREVIEW_SECONDS`] of machine time.
+pub fn preview_overrides() -> Vec<Override> {
+    vec![
+        Override {
+            path: "end".into(),
+            value: "None".into(),
+        },
+        Override {
+            path: "duration".into(),
+            value: format!("{PREVIEW_SECONDS:e}"),
+        },
+    ]
 }
 
 /// A sheller ready to run.
@@ -201,6 +237,22 @@ impl ShellerConfig {
                     .error("drum_rpm", format!("must be positive, got {r}"))
                     .into());
             }
+        }
+        if let Some(e) = &c.end {
+            e.validate()
+                .map_err(|(f, m)| doc.error(&format!("end.{f}"), m))?;
+            if !(c.output.outcome_every > 0.0) {
+                return Err(doc
+                    .error(
+                        "output.outcome_every",
+                        "an end rule is judged at the outcome rows: give a positive interval",
+                    )
+                    .into());
+            }
+        }
+        if let Some(sc) = &c.step_control {
+            sc.validate()
+                .map_err(|(f, m)| doc.error(&format!("step_control.{f}"), m))?;
         }
         if !(c.skin_fraction.is_finite() && c.skin_fraction > 0.0) {
             return Err(doc
@@ -338,6 +390,20 @@ impl ShellerConfig {
         let mut machine_overrides = Override::under(overrides, "machine");
         let loaded = MachineSpec::load(&machine, &machine_overrides)?;
         loaded.0.validate(&loaded.1)?;
+        if let Some(e) = &self.end {
+            let known = super::run::region_names(&loaded.0.zones);
+            for (field, names) in [("end.chamber", &e.chamber), ("end.inlet", &e.inlet)] {
+                if let Some(bad) = names.iter().find(|n| !known.contains(n)) {
+                    return Err(Error::Input(doc.error(
+                        field,
+                        format!(
+                            "no region '{bad}' in this machine; its regions: {}",
+                            known.join(", ")
+                        ),
+                    )));
+                }
+            }
+        }
         if let Some(rpm) = self.drum_rpm {
             let (axis, centre) = self.drum_axis(doc, &machine, &loaded)?;
             machine_overrides.push(Override {
@@ -361,7 +427,8 @@ impl ShellerConfig {
             "// Written by the sheller from {}; the pods enter through the pod factory.\n\
              Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"{}\",\n    \
              step: {dt:e},\n    duration: {:e},\n    skin: {:e},\n    \
-             output: (series_every: {:e}, snapshot_every: {:e}),\n    checkpoint: {},\n    guards: {},\n)\n",
+             output: (series_every: {:e}, snapshot_every: {:e}),\n    checkpoint: {},\n    guards: {},\n    \
+             step_control: {},\n)\n",
             doc.path.display(),
             ron::to_string(&materials.materials).expect("serialisable"),
             ron::to_string(&materials.interactions).expect("serialisable"),
@@ -372,6 +439,7 @@ impl ShellerConfig {
             self.output.snapshot_every,
             ron::to_string(&self.checkpoint).expect("serialisable"),
             ron::to_string(&self.guards).expect("serialisable"),
+            ron::to_string(&self.step_control).expect("serialisable"),
         );
         let spath = out.join("scenario.ron");
         std::fs::write(&spath, scenario).map_err(|e| Error::io(&spath, e))?;

@@ -2,6 +2,7 @@
 
 pub mod at60;
 pub mod config;
+pub mod end_rule;
 pub mod outcome;
 pub mod run;
 pub mod slurm;

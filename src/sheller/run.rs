@@ -12,7 +12,7 @@ use crate::io::document::Override;
 use crate::io::progress::ProgressMode;
 use crate::particles::Layer;
 use crate::plot::{line_chart, section_view, Disk, Series};
-use crate::run::{RunSummary, Runner};
+use crate::run::{Flow, RunSummary, Runner};
 use crate::scenario::Scenario;
 use crate::solver::Simulation;
 use crate::Vec3;
@@ -44,8 +44,37 @@ pub struct ShellerReport {
     pub throughput_kg_h: f64,
     /// The run's summary.
     pub run: RunSummary,
+    /// What ended the run: the end rule that held, the backstop, or the fixed duration.
+    pub ended: String,
+    /// Machine time simulated, s.
+    pub machine_time: f64,
+    /// Steps the step control split (deep overlaps, many contacts).
+    pub shortened: crate::solver::simulation::ShortenedSteps,
     /// Files written.
     pub files: Vec<PathBuf>,
+}
+
+/// The regions of the AT60 (a machine file without zones).
+pub const AT60_REGIONS: [&str; 6] = [
+    "drum",
+    "hopper",
+    "screen",
+    "under_concave",
+    "discharged",
+    "floor",
+];
+
+/// The names [`region`] can return for a machine with `zones`.
+pub fn region_names(zones: &[crate::machine::spec::Zone]) -> Vec<String> {
+    if zones.is_empty() {
+        AT60_REGIONS.iter().map(|s| s.to_string()).collect()
+    } else {
+        zones
+            .iter()
+            .map(|z| z.name.clone())
+            .chain(["elsewhere".to_string()])
+            .collect()
+    }
 }
 
 /// Which region of the machine holds a point (m): the first of the machine file's zones that
@@ -318,7 +347,10 @@ fn drive(
     let mut timeline = (every > 0.0)
         .then(|| Timeline::open(out, t0 + 0.5 * dt0, every))
         .transpose()?;
-    let mut hook = |sim: &mut Simulation| -> Result<()> {
+    let rule = config.end.clone();
+    let watch = rule.clone().unwrap_or_default();
+    let mut ended_by: Option<String> = None;
+    let mut hook = |sim: &mut Simulation| -> Result<Flow> {
         while next < times.len() && sim.time + 0.5 * sim.dt >= times[next] {
             sim.complete_kick();
             let png = section(times[next]);
@@ -328,21 +360,33 @@ fn drive(
         }
         if let Some(t) = &mut timeline {
             if t.due(sim) {
-                t.record(&config, sim)?;
+                let now = t.record(&config, sim, &watch)?;
+                if let Some(why) = rule.as_ref().and_then(|r| r.ended(t.history(), &now)) {
+                    ended_by = Some(why);
+                    return Ok(Flow::End);
+                }
             }
         }
-        Ok(())
+        Ok(Flow::Continue)
     };
     let run = runner.run_with(mode, &mut hook)?;
     if let Some(t) = &mut timeline {
         // The last row is the end state, whatever the interval.
         let sim = runner.sim();
         if t.last() < sim.time - 0.5 * sim.dt {
-            t.record(&config, sim)?;
+            t.record(&config, sim, &watch)?;
         }
         files.extend(t.plot()?);
     }
-    finish(prep, &runner, run, out, files)
+    let ended = match ended_by {
+        Some(why) => why,
+        None if rule.is_some() => format!(
+            "maximum machine time {:.3} s reached before the end rule held",
+            runner.sim().time
+        ),
+        None => format!("fixed duration {:.3} s", runner.sim().time),
+    };
+    finish(prep, &runner, run, ended, out, files)
 }
 
 /// Outcomes, tables and plots after the run.
@@ -350,6 +394,7 @@ fn finish(
     prep: &PreparedSheller,
     runner: &Runner,
     run: RunSummary,
+    ended: String,
     out: &Path,
     mut files: Vec<PathBuf>,
 ) -> Result<ShellerReport> {
@@ -391,6 +436,9 @@ fn finish(
         throughput_kg_h: mass / feed_time * 3600.0,
         pods,
         run,
+        ended,
+        machine_time: sim.time,
+        shortened: sim.shortened,
         files: Vec::new(),
     };
     // Tables.
@@ -469,8 +517,8 @@ pub fn summary_text(prep: &PreparedSheller, r: &ShellerReport) -> String {
     let n = |o: PodOutcome| r.pods.iter().filter(|p| p.outcome == o).count();
     let _ = writeln!(
         s,
-        "AT60 sheller: {} pods fed, {:.2} s simulated",
-        r.fed, c.duration
+        "AT60 sheller: {} pods fed, {:.3} s of machine time simulated; ended by {}",
+        r.fed, r.machine_time, r.ended
     );
     let _ = writeln!(
         s,
@@ -483,6 +531,14 @@ pub fn summary_text(prep: &PreparedSheller, r: &ShellerReport) -> String {
         r.run.wall_seconds,
         r.run.particle_steps_per_second / 1e6
     );
+    let sh = &r.shortened;
+    if sh.steps > 0 {
+        let _ = writeln!(
+            s,
+            "step control: {} of {} steps split ({} sub-steps, at most {} in one step); smallest critical step {:.3e} s",
+            sh.steps, r.run.steps, sh.substeps, sh.most, sh.smallest_critical
+        );
+    }
     let _ = writeln!(s, "| quantity | Arachis | paper |");
     let _ = writeln!(s, "|---|---|---|");
     let _ = writeln!(

@@ -7,12 +7,14 @@
 //! run's.
 
 use super::config::ShellerConfig;
+use super::end_rule::{EndRule, ProcessState};
 use super::outcome::{pod_result, pods_present};
 use super::run::region;
 use crate::error::{Error, Result};
 use crate::experiments::release::PodOutcome;
 use crate::plot::{line_chart, Series};
 use crate::solver::Simulation;
+use std::collections::HashMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -29,6 +31,8 @@ pub struct Timeline {
     every: f64,
     /// The multiple of `every` the next row is due at.
     next: f64,
+    /// (time, shelling rate) of every row so far, s and fraction.
+    history: Vec<(f64, f64)>,
 }
 
 impl Timeline {
@@ -39,13 +43,19 @@ impl Timeline {
         let path = out.join("outcome.csv");
         let mut text = String::from(HEADER);
         let mut last = f64::NEG_INFINITY;
+        let mut history = Vec::new();
         if let Ok(old) = std::fs::read_to_string(&path) {
             for line in old.lines().skip(1) {
-                let t = line.split(',').next().and_then(|v| v.parse::<f64>().ok());
-                if let Some(t) = t.filter(|&t| t <= t0) {
+                let cols: Vec<f64> = line
+                    .split(',')
+                    .map(|v| v.parse().unwrap_or(f64::NAN))
+                    .collect();
+                let t = cols.first().copied().unwrap_or(f64::NAN);
+                if t <= t0 {
                     text.push_str(line);
                     text.push('\n');
                     last = t;
+                    history.push((t, cols.get(5).copied().unwrap_or(f64::NAN)));
                 }
             }
         }
@@ -60,6 +70,7 @@ impl Timeline {
             last,
             every,
             next: (t0 / every).floor() + 1.0,
+            history,
         })
     }
 
@@ -73,9 +84,20 @@ impl Timeline {
         sim.time + 0.5 * sim.dt >= self.next * self.every
     }
 
-    /// Appends the outcome of the pods in the machine now; the next row falls due at the
+    /// (time, shelling rate) of the rows so far.
+    pub fn history(&self) -> &[(f64, f64)] {
+        &self.history
+    }
+
+    /// Appends the outcome of the pods in the machine now and returns it as the end rule reads
+    /// it (`rule` names the chamber and inlet regions); the next row falls due at the
     /// following multiple of the interval.
-    pub fn record(&mut self, c: &ShellerConfig, sim: &Simulation) -> Result<()> {
+    pub fn record(
+        &mut self,
+        c: &ShellerConfig,
+        sim: &Simulation,
+        rule: &EndRule,
+    ) -> Result<ProcessState> {
         self.last = sim.time;
         self.next = ((sim.time + 0.5 * sim.dt) / self.every).floor() + 1.0;
         let p = &sim.particles;
@@ -90,14 +112,18 @@ impl Timeline {
         // Kernels of the pods still to come are counted at the mean of those fed so far.
         let kernels: usize = results.iter().map(|r| r.kernels).sum();
         let kernels_fed = kernels as f64 * fed as f64 / results.len().max(1) as f64;
-        let (mut drum, mut hopper, mut below) = (0, 0, 0);
+        let mut by_region: HashMap<String, usize> = HashMap::new();
         for x in &p.position {
-            match region(c, x).as_str() {
-                "drum" => drum += 1,
-                "hopper" => hopper += 1,
-                _ => below += 1,
-            }
+            *by_region.entry(region(c, x)).or_default() += 1;
         }
+        let of = |names: &[String]| -> usize {
+            names
+                .iter()
+                .map(|n| by_region.get(n).copied().unwrap_or(0))
+                .sum()
+        };
+        let (drum, hopper) = (of(&["drum".into()]), of(&["hopper".into()]));
+        let below = p.len() - drum - hopper;
         let row = format!(
             "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             sim.time,
@@ -116,7 +142,18 @@ impl Timeline {
         );
         self.file
             .write_all(row.as_bytes())
-            .map_err(|e| Error::io(&self.path, e))
+            .map_err(|e| Error::io(&self.path, e))?;
+        let rate = shelled as f64 / fed as f64;
+        let spheres = p.len().max(1) as f64;
+        let state = ProcessState {
+            time: sim.time,
+            shelling_rate: rate,
+            all_fed: results.len() >= c.feed.count,
+            in_chamber: of(&rule.chamber) as f64 / spheres,
+            in_inlet: of(&rule.inlet) as f64 / spheres,
+        };
+        self.history.push((sim.time, rate));
+        Ok(state)
     }
 
     /// Draws `outcome_over_time.png` beside the CSV: shelling and breakage rates and the

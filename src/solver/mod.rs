@@ -5,6 +5,7 @@ pub mod energy;
 pub mod kick;
 pub mod pair_forces;
 pub mod simulation;
+pub mod stability;
 pub mod timestep;
 
 pub use simulation::{PointLoad, Simulation};

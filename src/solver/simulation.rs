@@ -29,6 +29,62 @@ pub struct PointLoad {
     pub torque: Vec3,
 }
 
+/// How the step control keeps each step under the critical step of the state.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepControl {
+    /// Largest sub-step as a fraction of the critical step (0 < fraction ≤ 1).
+    pub fraction: f64,
+    /// Steps between checks (≥ 1): the state's stiffness is measured every `every` steps
+    /// and holds its sub-step count until the next check.
+    pub every: u32,
+}
+
+impl Default for StepControl {
+    fn default() -> Self {
+        StepControl {
+            fraction: 0.5,
+            every: 10,
+        }
+    }
+}
+
+impl StepControl {
+    /// Checks the values a user gave; returns the offending field and the reason.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if !(self.fraction.is_finite() && self.fraction > 0.0 && self.fraction <= 1.0) {
+            return Err((
+                "fraction",
+                format!("must lie in (0, 1], got {}", self.fraction),
+            ));
+        }
+        if self.every == 0 {
+            return Err(("every", "must be at least 1".into()));
+        }
+        Ok(())
+    }
+}
+
+/// Most sub-steps one step is split into; a state that needs more is left to the guards.
+pub const MAX_SUBSTEPS: u32 = 256;
+
+/// A tally of the steps the step control has split.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ShortenedSteps {
+    /// Steps split into sub-steps.
+    pub steps: u64,
+    /// Sub-steps taken by them.
+    pub substeps: u64,
+    /// Most sub-steps of one step.
+    pub most: u32,
+    /// Smallest critical step measured, s.
+    pub smallest_critical: f64,
+}
+
+fn one() -> u32 {
+    1
+}
+
 /// What the guards read after each step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Health {
@@ -74,6 +130,16 @@ pub struct Simulation {
     /// [`Simulation::attach_machine`]).
     #[serde(default)]
     pub machine: Option<Machine>,
+    /// Shortens steps whose critical step (see [`super::stability`]) has fallen below the
+    /// step (deep overlaps, many contacts); `None`: every step is `dt`.
+    #[serde(default)]
+    pub step_control: Option<StepControl>,
+    /// What the step control has done so far.
+    #[serde(default)]
+    pub shortened: ShortenedSteps,
+    /// Sub-steps of each step until the next check.
+    #[serde(default = "one")]
+    substeps: u32,
     /// Measure the contacts' dissipation and stored elastic energy at every force evaluation
     /// (off by default; see [`super::energy`]). Bonds are not counted.
     #[serde(default)]
@@ -136,6 +202,9 @@ impl Simulation {
             pending_bonds: None,
             machine: None,
             track_energy: false,
+            step_control: None,
+            shortened: ShortenedSteps::default(),
+            substeps: 1,
             energy: EnergyMeter::default(),
             kick_pending: false,
             pairs: PairList::default(),
@@ -147,6 +216,18 @@ impl Simulation {
             forces_valid: false,
             rebuilds: 0,
         }
+    }
+
+    /// The neighbour pairs (the step check reads their overlaps).
+    pub(crate) fn pair_list(&self) -> &PairList {
+        &self.pairs
+    }
+
+    /// The particle–boundary contacts of the last evaluation, with their particles.
+    pub(crate) fn boundary_contact_list(
+        &self,
+    ) -> impl Iterator<Item = (usize, &crate::boundary::contacts::BoundaryContact)> {
+        self.boundary.iter()
     }
 
     /// Advances one step of `dt`.
@@ -187,6 +268,56 @@ impl Simulation {
     }
 
     fn advance(&mut self, defer: bool) {
+        if let Some(c) = self.step_control {
+            if self.steps.is_multiple_of(u64::from(c.every.max(1))) {
+                self.substeps = self.substeps_needed(&c);
+            }
+        }
+        if self.substeps <= 1 {
+            self.advance_by_dt(defer);
+        } else {
+            // A deferred kick belongs to the full step: close it before the step shrinks.
+            self.complete_kick();
+            let (full, start) = (self.dt, self.time);
+            self.dt = full / f64::from(self.substeps);
+            for _ in 0..self.substeps {
+                self.advance_by_dt(false);
+            }
+            self.dt = full;
+            self.time = start + full;
+            let s = &mut self.shortened;
+            s.steps += 1;
+            s.substeps += u64::from(self.substeps);
+            s.most = s.most.max(self.substeps);
+        }
+        self.steps += 1;
+    }
+
+    /// Sub-steps that keep each under `c.fraction` of the critical step now.
+    fn substeps_needed(&mut self, c: &StepControl) -> u32 {
+        if !self.forces_valid {
+            self.complete_kick();
+            self.update_neighbors(true);
+            self.compute_forces(false, false);
+        }
+        let Some(critical) = super::stability::critical_step(self, None) else {
+            return 1;
+        };
+        let s = &mut self.shortened;
+        if s.smallest_critical == 0.0 || critical.step < s.smallest_critical {
+            s.smallest_critical = critical.step;
+        }
+        let n = (self.dt / (c.fraction * critical.step)).ceil();
+        if n.is_finite() {
+            (n as u32).clamp(1, MAX_SUBSTEPS)
+        } else {
+            MAX_SUBSTEPS
+        }
+    }
+
+    /// One step of `dt` (a whole step, or a sub-step of one); `steps` is counted by the
+    /// caller.
+    fn advance_by_dt(&mut self, defer: bool) {
         if self
             .pending_bonds
             .as_ref()
@@ -209,7 +340,6 @@ impl Simulation {
             m.sync_bodies(&mut self.bodies);
         }
         self.time += self.dt;
-        self.steps += 1;
         // The particles' first half kick and drift happen in the boundary pass.
         self.compute_forces(true, defer);
     }
