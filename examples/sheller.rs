@@ -75,7 +75,7 @@ fn main() -> ExitCode {
         }
     }
     if o.preview {
-        overrides.extend(preview_overrides());
+        overrides.splice(0..0, preview_overrides());
     }
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {

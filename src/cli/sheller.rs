@@ -32,7 +32,7 @@ pub struct ShellerArgs {
 pub fn run(a: ShellerArgs) -> Result<(), Error> {
     let mut ov = overrides(&a.set)?;
     if a.preview {
-        ov.extend(preview_overrides());
+        ov.splice(0..0, preview_overrides());
     }
     let mode = if a.quiet {
         ProgressMode::Lines

@@ -42,7 +42,7 @@ pub use kernel::{KernelBody, KernelParams};
 pub use shape::{PodShape, ShapeParams};
 pub use shell::{ShellLayer, ShellParams};
 pub use size::{NormalDim, PodDims, SizeDistribution};
-pub use step::pod_step;
+pub use step::{pod_critical_step, pod_step};
 pub use surface::{Aabb, PodSurface};
 pub use template::{PodSummary, PodTemplate, TemplateBond, TemplateSphere};
 

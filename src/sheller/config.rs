@@ -10,7 +10,8 @@ use crate::io::document::{self, Document, Override};
 use crate::machine::drive::Drive;
 use crate::machine::spec::{MachineSpec, Zone};
 use crate::pod::{
-    pod_step, CoarseGraining, FeedSpec, PodDims, PodFactory, PodParams, ScaleFactors,
+    pod_critical_step, pod_step, CoarseGraining, FeedSpec, PodDims, PodFactory, PodParams,
+    ScaleFactors,
 };
 use crate::scenario::MaterialSet;
 use crate::solver::simulation::StepControl;
@@ -149,8 +150,8 @@ pub struct ShellerConfig {
     #[serde(default = "bond_fraction")]
     pub bond_step_fraction: f64,
     /// The step control (sub-steps while deep overlaps or many contacts put the critical step
-    /// below the step; docs/physics.md, "The step check"). Default: sub-steps of at most 0.8
-    /// of the critical step, checked every 10 steps.
+    /// below the step; docs/physics.md, "The step check"). Default: sub-steps of at most the
+    /// critical step (a conservative bound), checked every 10 steps.
     #[serde(default = "step_control")]
     pub step_control: Option<StepControl>,
     /// Verlet skin as a fraction of the smaller of the pods' two sphere radii (default 0.4, the
@@ -180,7 +181,7 @@ fn bond_fraction() -> f64 {
 
 fn step_control() -> Option<StepControl> {
     Some(StepControl {
-        fraction: 0.8,
+        fraction: 1.0,
         every: 10,
     })
 }
@@ -219,6 +220,8 @@ pub struct PreparedSheller {
     pub factors: ScaleFactors,
     /// Time step, s.
     pub dt: f64,
+    /// Critical step of the tightest pod at rest, alone, over every stiff mode, s.
+    pub rest_critical: f64,
     /// Overrides for the machine file.
     pub machine_overrides: Vec<Override>,
 }
@@ -421,6 +424,12 @@ impl ShellerConfig {
         factors.apply(&mut materials, "shell", "kernel");
         // The step: Rayleigh limit and bond limit of one pod.
         let dt = pod_step(t0, &materials, shell, kernel, self.bond_step_fraction);
+        // What the step control starts from: the tightest pod at rest.
+        let rest_critical = factory
+            .templates()
+            .iter()
+            .filter_map(|t| pod_critical_step(t, &materials, shell, kernel))
+            .fold(f64::INFINITY, f64::min);
         // The scenario: materials (coarse-grained), the machine, step and outputs.
         std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
         let scenario = format!(
@@ -451,6 +460,7 @@ impl ShellerConfig {
             factory,
             factors,
             dt,
+            rest_critical,
             machine_overrides,
         })
     }

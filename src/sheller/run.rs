@@ -531,6 +531,12 @@ pub fn summary_text(prep: &PreparedSheller, r: &ShellerReport) -> String {
         r.run.wall_seconds,
         r.run.particle_steps_per_second / 1e6
     );
+    let _ = writeln!(
+        s,
+        "step check: the tightest pod at rest has a critical step of {:.3e} s (the step is {:.2} of it; docs/physics.md)",
+        prep.rest_critical,
+        prep.dt / prep.rest_critical
+    );
     let sh = &r.shortened;
     if sh.steps > 0 {
         let _ = writeln!(
