@@ -3,9 +3,9 @@
 //! with no guard trip under the step control, and the energy in the pod never exceeds the work
 //! the plate has done on it.
 //!
-//! Energy: kinetic (translation and rotation) + Hertz normal elastic energy of every contact
-//! + elastic energy of the intact bonds + gravitational potential, against its start; the
-//! plate's work is Σ F·v Δt of the upper plate. Tangential springs and bonds that broke carry
+//! Energy: the kinetic energy (translation and rotation), the Hertz normal elastic energy of
+//! every contact, the elastic energy of the intact bonds and the gravitational potential,
+//! against their start; the plate's work is Σ F·v Δt of the upper plate. Tangential springs and bonds that broke carry
 //! energy the count leaves out, so the bound only tightens. Tolerance: 2 % of the work (the
 //! step's own error on a crush this violent).
 
