@@ -3,7 +3,7 @@
 //!
 //! Each element — a bond, a Hertz–Mindlin pair contact, a sphere–mesh contact — adds its
 //! stiffness to the 6 × 6 block (translation, rotation) of each particle it touches, at the
-//! lever of its contact point, so that shear springs couple translation and rotation as they
+//! lever of its contact point (along the normal), so that shear springs couple translation and rotation as they
 //! do in the solver. The mass-normalised block M^-½ K M^-½ of particle i bounds its highest
 //! frequency from above (its largest absolute row sum, Gershgorin); a partner that moves
 //! doubles the stiffness it sees in the worst case (two equal spheres in antiphase), so pair
@@ -12,8 +12,10 @@
 //! equal spheres the bound is exact; for many it is the usual conservative estimate.
 
 use super::Simulation;
+use crate::neighbors::strips::SharedMut;
 use crate::Vec3;
 use nalgebra::{Matrix3, Matrix6};
+use rayon::prelude::*;
 
 /// The stiff modes of the model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,35 +75,38 @@ pub struct CriticalStep {
     pub particle: usize,
 }
 
-/// Per-particle stiffness blocks being summed.
-struct Blocks {
-    k: Vec<Matrix6<f64>>,
-    only: Option<StiffMode>,
+/// Which modes a pass sums.
+#[derive(Clone, Copy)]
+struct Modes(Option<StiffMode>);
+
+impl Modes {
+    fn wants(&self, mode: StiffMode) -> bool {
+        self.0.is_none_or(|m| m == mode)
+    }
 }
 
-impl Blocks {
-    fn wants(&self, mode: StiffMode) -> bool {
-        self.only.is_none_or(|m| m == mode)
-    }
+/// Adds a normal spring of stiffness `s` (N/m) along the unit normal `n` to the block `k`,
+/// counted `weight` times. Its lever lies along `n`, so it does not turn the particle.
+fn normal_spring(k: &mut Matrix6<f64>, nn: &Matrix3<f64>, s: f64, weight: f64) {
+    add_block(k, 0, 0, &(nn * (s * weight)));
+}
 
-    /// Adds a spring of stiffness tensor `s` (N/m) acting at lever `a` (m, contact point −
-    /// centre) of particle `i`, counted `weight` times: u = dx − [a]× dθ, K += Bᵀ S B.
-    fn spring(&mut self, i: usize, a: &Vec3, s: &Matrix3<f64>, weight: f64) {
-        let ax = a.cross_matrix();
-        let k = &mut self.k[i];
-        let tt = s * weight;
-        let tr = -(tt * ax);
-        let rr = -(ax * tt * ax);
-        add_block(k, 0, 0, &tt);
-        add_block(k, 0, 3, &tr);
-        add_block(k, 3, 0, &tr.transpose());
-        add_block(k, 3, 3, &rr);
-    }
+/// Adds a tangential spring of stiffness `s` (N/m) in the plane normal to `n`, acting at the
+/// lever a = `arm` n (m, contact point − centre), to the block `k`, counted `weight` times.
+/// With u = dx − [a]× dθ, K = BᵀSB for S = s(I − nnᵀ): translation s(I − nnᵀ), coupling
+/// −s·arm·[n]×, rotation s·arm²(I − nnᵀ).
+fn tangential_spring(k: &mut Matrix6<f64>, n: &Vec3, tp: &Matrix3<f64>, arm: f64, s: f64, w: f64) {
+    let sw = s * w;
+    let tr = n.cross_matrix() * (-sw * arm);
+    add_block(k, 0, 0, &(tp * sw));
+    add_block(k, 0, 3, &tr);
+    add_block(k, 3, 0, &tr.transpose());
+    add_block(k, 3, 3, &(tp * (sw * arm * arm)));
+}
 
-    /// Adds a rotational spring `r` (N·m/rad) on particle `i`, counted `weight` times.
-    fn rotational(&mut self, i: usize, r: &Matrix3<f64>, weight: f64) {
-        add_block(&mut self.k[i], 3, 3, &(r * weight));
-    }
+/// Adds a rotational spring `r` (N·m/rad) to the block `k`, counted `weight` times.
+fn rotational(k: &mut Matrix6<f64>, r: &Matrix3<f64>, weight: f64) {
+    add_block(k, 3, 3, &(r * weight));
 }
 
 fn add_block(k: &mut Matrix6<f64>, row: usize, col: usize, b: &Matrix3<f64>) {
@@ -120,21 +125,25 @@ fn projectors(n: &Vec3) -> (Matrix3<f64>, Matrix3<f64>) {
 pub fn critical_step(sim: &Simulation, only: Option<StiffMode>) -> Option<CriticalStep> {
     let p = &sim.particles;
     let n = p.len();
-    let mut b = Blocks {
-        k: vec![Matrix6::zeros(); n],
-        only,
-    };
-    let mut zeta: f64 = 0.0;
-    add_bonds(sim, &mut b);
-    add_pairs(sim, &mut b, &mut zeta);
-    add_boundary(sim, &mut b, &mut zeta);
-    let mut worst: Option<(f64, usize)> = None;
-    for (i, k) in b.k.iter().enumerate() {
-        let lambda = row_sum_bound(k, p.mass[i], p.inertia[i], p.fixity[i]);
-        if lambda > 0.0 && worst.is_none_or(|(l, _)| lambda > l) {
-            worst = Some((lambda, i));
-        }
-    }
+    let modes = Modes(only);
+    let mut blocks = vec![Matrix6::zeros(); n];
+    add_bonds(sim, &mut blocks, modes);
+    let zeta_pairs = add_pairs(sim, &mut blocks, modes);
+    let zeta_walls = add_boundary(sim, &mut blocks, modes);
+    let zeta = zeta_pairs.max(zeta_walls);
+    let worst = blocks
+        .par_iter()
+        .enumerate()
+        .with_min_len(1024)
+        .map(|(i, k)| (row_sum_bound(k, p.mass[i], p.inertia[i], p.fixity[i]), i))
+        .filter(|&(lambda, _)| lambda > 0.0)
+        .reduce_with(|a, b| {
+            if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+                b
+            } else {
+                a
+            }
+        });
     let damping = (1.0 + zeta * zeta).sqrt() - zeta;
     worst.map(|(lambda, i)| CriticalStep {
         step: 2.0 / lambda.sqrt() * damping,
@@ -196,90 +205,132 @@ fn row_sum_bound(k: &Matrix6<f64>, m: f64, inertia: f64, fix: crate::particles::
         .fold(0.0, f64::max)
 }
 
-fn add_bonds(sim: &Simulation, b: &mut Blocks) {
+/// Adds every intact bond's springs, on the bonds' strip schedule (no two concurrent bonds
+/// share a particle, and each particle sums its bonds in a fixed order).
+fn add_bonds(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) {
     let p = &sim.particles;
-    for bond in sim.bonds.list.iter().filter(|x| x.is_intact()) {
+    let list = &sim.bonds.list;
+    let shared = SharedMut::new(blocks);
+    let one = |k: usize| {
+        let bond = &list[k];
+        if !bond.is_intact() {
+            return 0;
+        }
         let (i, j) = (bond.i as usize, bond.j as usize);
         let d = p.position[i] - p.position[j];
         let len = d.norm();
         if len <= 0.0 {
-            continue;
+            return 0;
         }
         let n = d / len;
         let (nn, tp) = projectors(&n);
         let arm_i = len * p.radius[i] / (p.radius[i] + p.radius[j]);
-        let levers = [(i, n * (-arm_i)), (j, n * (len - arm_i))];
         let sec = &bond.section;
-        for (k, a) in levers {
-            if b.wants(StiffMode::BondNormal) {
-                b.spring(k, &a, &(nn * sec.kn_a), 2.0);
+        for (q, arm) in [(i, -arm_i), (j, len - arm_i)] {
+            // SAFETY: the schedule never runs two bonds of one particle at once.
+            let k = unsafe { shared.get(q) };
+            if modes.wants(StiffMode::BondNormal) {
+                normal_spring(k, &nn, sec.kn_a, 2.0);
             }
-            if b.wants(StiffMode::BondShear) {
-                b.spring(k, &a, &(tp * sec.kt_a), 2.0);
+            if modes.wants(StiffMode::BondShear) {
+                tangential_spring(k, &n, &tp, arm, sec.kt_a, 2.0);
             }
-            if b.wants(StiffMode::BondTwist) {
-                b.rotational(k, &(nn * sec.kt_j), 2.0);
+            if modes.wants(StiffMode::BondTwist) {
+                rotational(k, &(nn * sec.kt_j), 2.0);
             }
-            if b.wants(StiffMode::BondBending) {
-                b.rotational(k, &(tp * sec.kn_i), 2.0);
+            if modes.wants(StiffMode::BondBending) {
+                rotational(k, &(tp * sec.kn_i), 2.0);
             }
         }
+        0
+    };
+    if sim.bonds.strips.len() == list.len() {
+        sim.bonds.strips.run(one);
+    } else {
+        (0..list.len()).for_each(|k| {
+            one(k);
+        });
     }
 }
 
-fn add_pairs(sim: &Simulation, b: &mut Blocks, zeta: &mut f64) {
+/// Adds every touching pair's Hertz and Mindlin springs at its overlap, on the pairs' strip
+/// schedule; returns the largest damping ratio met.
+fn add_pairs(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) -> f64 {
     let p = &sim.particles;
     let pairs = sim.pair_list();
-    for (&i, &j) in pairs.owner.iter().zip(&pairs.partner) {
-        let (i, j) = (i as usize, j as usize);
+    let shared = SharedMut::new(blocks);
+    let one = |k: usize| -> Zeta {
+        let (i, j) = (pairs.owner[k] as usize, pairs.partner[k] as usize);
         let d = p.position[i] - p.position[j];
         let dist = d.norm();
         let (ri, rj) = (p.radius[i], p.radius[j]);
         let overlap = ri + rj - dist;
         if overlap <= 0.0 || dist <= 0.0 {
-            continue;
+            return Zeta(0.0);
         }
         let c = sim
             .table
             .pair(p.material[i] as usize, p.material[j] as usize);
-        *zeta = zeta.max(damping_ratio(c.beta));
         let sqrt_rd = (ri * rj / (ri + rj) * overlap).sqrt();
         let n = d / dist;
         let (nn, tp) = projectors(&n);
-        let levers = [
-            (i, n * -(ri - 0.5 * overlap)),
-            (j, n * (rj - 0.5 * overlap)),
-        ];
-        for (k, a) in levers {
-            if b.wants(StiffMode::ContactNormal) {
-                b.spring(k, &a, &(nn * (2.0 * c.e_star * sqrt_rd)), 2.0);
+        for (q, arm) in [(i, -(ri - 0.5 * overlap)), (j, rj - 0.5 * overlap)] {
+            // SAFETY: the schedule never runs two pairs of one particle at once.
+            let k = unsafe { shared.get(q) };
+            if modes.wants(StiffMode::ContactNormal) {
+                normal_spring(k, &nn, 2.0 * c.e_star * sqrt_rd, 2.0);
             }
-            if b.wants(StiffMode::ContactTangential) {
-                b.spring(k, &a, &(tp * (8.0 * c.g_star * sqrt_rd)), 2.0);
+            if modes.wants(StiffMode::ContactTangential) {
+                tangential_spring(k, &n, &tp, arm, 8.0 * c.g_star * sqrt_rd, 2.0);
             }
         }
+        Zeta(damping_ratio(c.beta))
+    };
+    if pairs.strips.len() == pairs.owner.len() {
+        pairs.strips.run_fold(one).0
+    } else {
+        (0..pairs.owner.len())
+            .map(one)
+            .fold(Zeta(0.0), |a, b| a + b)
+            .0
     }
 }
 
-fn add_boundary(sim: &Simulation, b: &mut Blocks, zeta: &mut f64) {
+/// The largest of damping ratios, summed as a fold.
+#[derive(Clone, Copy, Default)]
+struct Zeta(f64);
+
+impl std::ops::Add for Zeta {
+    type Output = Zeta;
+    fn add(self, o: Zeta) -> Zeta {
+        Zeta(self.0.max(o.0))
+    }
+}
+
+/// Adds every sphere–boundary contact's springs at its overlap (one particle at a time);
+/// returns the largest damping ratio met.
+fn add_boundary(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) -> f64 {
     let p = &sim.particles;
+    let mut zeta: f64 = 0.0;
     for (i, contact) in sim.boundary_contact_list() {
         let body = &sim.bodies[contact.body as usize];
         let c = sim
             .table
             .pair(p.material[i] as usize, body.material as usize);
-        *zeta = zeta.max(damping_ratio(c.beta));
+        zeta = zeta.max(damping_ratio(c.beta));
         let r = p.radius[i];
         let sqrt_rd = (r * contact.overlap).sqrt();
-        let (nn, tp) = projectors(&contact.normal);
-        let a = contact.normal * -(r - contact.overlap);
-        if b.wants(StiffMode::BoundaryNormal) {
-            b.spring(i, &a, &(nn * (2.0 * c.e_star * sqrt_rd)), 1.0);
+        let n = &contact.normal;
+        let (nn, tp) = projectors(n);
+        let arm = -(r - contact.overlap);
+        if modes.wants(StiffMode::BoundaryNormal) {
+            normal_spring(&mut blocks[i], &nn, 2.0 * c.e_star * sqrt_rd, 1.0);
         }
-        if b.wants(StiffMode::BoundaryTangential) {
-            b.spring(i, &a, &(tp * (8.0 * c.g_star * sqrt_rd)), 1.0);
+        if modes.wants(StiffMode::BoundaryTangential) {
+            tangential_spring(&mut blocks[i], n, &tp, arm, 8.0 * c.g_star * sqrt_rd, 1.0);
         }
     }
+    zeta
 }
 
 /// Damping ratio of the Hertz–Mindlin normal dashpot, √(5/6)|β| (β = ln e / √(ln²e + π²)).
