@@ -460,6 +460,8 @@ fn a_machine_that_is_not_the_at60_reports_its_own_zones_and_section() {
         "machine.zones=[(name: \"chamber\", region: Cylinder(base: (0, 0, 0), axis: (0, 1, 0), \
          radius: 0.046, length: 0.04))]",
         "drum_rpm=Some(60.0)",
+        // The default file's end rule names the AT60's regions.
+        "end=None",
         "feed.count=1",
         "feed.per_insertion=1",
         "feed.min=(-15.0, 8.0, -15.0)",
@@ -553,6 +555,12 @@ fn the_end_rule_stops_the_run_when_the_chamber_has_emptied() {
     // The last row of outcome.csv is the end state; no sphere is left in the zone then, and
     // some was at the row before.
     let csv = std::fs::read_to_string(out.join("outcome.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let zone = header
+        .iter()
+        .position(|h| *h == "spheres_chamber")
+        .unwrap_or_else(|| panic!("{header:?}"));
+    assert!(header.contains(&"spheres_elsewhere"), "{header:?}");
     let rows: Vec<Vec<f64>> = csv
         .lines()
         .skip(1)
@@ -560,6 +568,8 @@ fn the_end_rule_stops_the_run_when_the_chamber_has_emptied() {
         .collect();
     let last = rows.last().unwrap();
     assert!((last[0] - report.machine_time).abs() < 1e-9);
+    assert_eq!(last[zone], 0.0);
+    assert!(rows[rows.len() - 2][zone] > 0.0);
     let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
     assert!(summary.contains("ended by chamber empty"), "{summary}");
     let _ = std::fs::remove_dir_all(&out);

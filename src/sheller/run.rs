@@ -345,7 +345,7 @@ fn drive(
         .collect();
     let every = config.output.outcome_every;
     let mut timeline = (every > 0.0)
-        .then(|| Timeline::open(out, t0 + 0.5 * dt0, every))
+        .then(|| Timeline::open(out, t0 + 0.5 * dt0, every, region_names(&config.zones)))
         .transpose()?;
     let rule = config.end.clone();
     let watch = rule.clone().unwrap_or_default();

@@ -18,8 +18,11 @@ use std::collections::HashMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-/// The file's columns.
-const HEADER: &str = "time,pods_in_machine,shelled,partly_shelled,unshelled,shelling_rate,kernels_broken,breakage_rate,shell_bonds_broken,kernel_bonds_broken,spheres_drum,spheres_hopper,spheres_below\n";
+/// The file's first columns; one `spheres_<region>` column per region of the machine follows.
+const HEADER: &str = "time,pods_in_machine,shelled,partly_shelled,unshelled,shelling_rate,kernels_broken,breakage_rate,shell_bonds_broken,kernel_bonds_broken";
+
+/// Columns before the regions'.
+const FIRST_REGION_COLUMN: usize = 10;
 
 /// `outcome.csv` of a run, open for appending.
 pub struct Timeline {
@@ -33,15 +36,21 @@ pub struct Timeline {
     next: f64,
     /// (time, shelling rate) of every row so far, s and fraction.
     history: Vec<(f64, f64)>,
+    /// The regions counted, in column order.
+    regions: Vec<String>,
 }
 
 impl Timeline {
-    /// Opens `out/outcome.csv` for rows every `every` s (> 0), keeping the rows up to time
-    /// `t0` (s) of a run being continued from a checkpoint and dropping later ones (they are
-    /// recomputed).
-    pub fn open(out: &Path, t0: f64, every: f64) -> Result<Self> {
+    /// Opens `out/outcome.csv` for rows every `every` s (> 0) counting the spheres in each of
+    /// `regions`, keeping the rows up to time `t0` (s) of a run being continued from a
+    /// checkpoint and dropping later ones (they are recomputed).
+    pub fn open(out: &Path, t0: f64, every: f64, regions: Vec<String>) -> Result<Self> {
         let path = out.join("outcome.csv");
         let mut text = String::from(HEADER);
+        for r in &regions {
+            text.push_str(&format!(",spheres_{r}"));
+        }
+        text.push('\n');
         let mut last = f64::NEG_INFINITY;
         let mut history = Vec::new();
         if let Ok(old) = std::fs::read_to_string(&path) {
@@ -71,6 +80,7 @@ impl Timeline {
             every,
             next: (t0 / every).floor() + 1.0,
             history,
+            regions,
         })
     }
 
@@ -122,10 +132,8 @@ impl Timeline {
                 .map(|n| by_region.get(n).copied().unwrap_or(0))
                 .sum()
         };
-        let (drum, hopper) = (of(&["drum".into()]), of(&["hopper".into()]));
-        let below = p.len() - drum - hopper;
-        let row = format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        let mut row = format!(
+            "{},{},{},{},{},{},{},{},{},{}",
             sim.time,
             results.len(),
             shelled,
@@ -136,10 +144,11 @@ impl Timeline {
             broken as f64 / kernels_fed.max(1.0),
             results.iter().map(|r| r.shell_bonds_broken).sum::<usize>(),
             results.iter().map(|r| r.kernel_bonds_broken).sum::<usize>(),
-            drum,
-            hopper,
-            below,
         );
+        for r in &self.regions {
+            row.push_str(&format!(",{}", of(std::slice::from_ref(r))));
+        }
+        row.push('\n');
         self.file
             .write_all(row.as_bytes())
             .map_err(|e| Error::io(&self.path, e))?;
@@ -172,24 +181,29 @@ impl Timeline {
             .collect();
         let pick =
             |k: usize| -> Vec<(f64, f64)> { rows.iter().map(|r| (r[0], 100.0 * r[k])).collect() };
+        let k0 = FIRST_REGION_COLUMN;
         let share = |k: usize| -> Vec<(f64, f64)> {
             rows.iter()
-                .map(|r| (r[0], 100.0 * r[k] / (r[10] + r[11] + r[12]).max(1.0)))
+                .map(|r| {
+                    let all: f64 = r[k0..].iter().sum();
+                    (r[0], 100.0 * r[k] / all.max(1.0))
+                })
                 .collect()
         };
         let png = self.path.with_file_name("outcome_over_time.png");
+        let mut series = vec![
+            Series::new("shelling rate (of pods fed)", pick(5)),
+            Series::new("kernel breakage rate", pick(7)),
+        ];
+        for (k, r) in self.regions.iter().enumerate() {
+            series.push(Series::new(&format!("spheres in {r}"), share(k0 + k)));
+        }
         line_chart(
             &png,
             "Pods over time: shelling and breakage rates, where the spheres are",
             "time (s)",
             "%",
-            &[
-                Series::new("shelling rate (of pods fed)", pick(5)),
-                Series::new("kernel breakage rate", pick(7)),
-                Series::new("spheres in the drum chamber", share(10)),
-                Series::new("spheres in the hopper", share(11)),
-                Series::new("spheres below the concave", share(12)),
-            ],
+            &series,
         )?;
         Ok(Some(png))
     }
