@@ -196,7 +196,7 @@ impl Timeline {
             Series::new("kernel breakage rate", pick(7)),
         ];
         for (k, r) in self.regions.iter().enumerate() {
-            series.push(Series::new(&format!("spheres in {r}"), share(k0 + k)));
+            series.push(Series::new(format!("spheres in {r}"), share(k0 + k)));
         }
         line_chart(
             &png,
