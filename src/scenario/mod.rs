@@ -386,7 +386,8 @@ impl Scenario {
             Some(path) => machine::prepare_with_machine(self, doc, path)?,
             None => self.prepare_without_machine(doc)?,
         };
-        check_critical_step(&mut prep.sim, doc)?;
+        // A step above the critical step of the initial state is refused.
+        check_step(&mut prep.sim).map_err(|m| doc.error("step", m))?;
         prep.sim.step_control = self.step_control;
         Ok(prep)
     }
@@ -454,9 +455,4 @@ impl Scenario {
             guards: self.guards.clone(),
         })
     }
-}
-
-/// Refuses a step above the critical step of the initial state.
-fn check_critical_step(sim: &mut Simulation, doc: &Document) -> Result<(), InputError> {
-    check_step(sim).map_err(|m| doc.error("step", m))
 }

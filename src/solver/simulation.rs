@@ -40,15 +40,6 @@ pub struct StepControl {
     pub every: u32,
 }
 
-impl Default for StepControl {
-    fn default() -> Self {
-        StepControl {
-            fraction: 0.5,
-            every: 10,
-        }
-    }
-}
-
 impl StepControl {
     /// Checks the values a user gave; returns the offending field and the reason.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
@@ -296,9 +287,7 @@ impl Simulation {
     /// Sub-steps that keep each under `c.fraction` of the critical step now.
     fn substeps_needed(&mut self, c: &StepControl) -> u32 {
         if !self.forces_valid {
-            self.complete_kick();
-            self.update_neighbors(true);
-            self.compute_forces(false, false);
+            self.step_forces_only();
         }
         let Some(critical) = super::stability::critical_step(self, None) else {
             return 1;
@@ -327,9 +316,7 @@ impl Simulation {
             self.create_bonds(&how, seed);
         }
         if !self.forces_valid {
-            self.complete_kick();
-            self.update_neighbors(true);
-            self.compute_forces(false, false);
+            self.step_forces_only();
         }
         for b in &mut self.bodies {
             b.advance(self.dt);
