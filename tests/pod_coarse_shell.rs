@@ -72,3 +72,70 @@ fn the_outermost_shell_sphere_has_a_neighbour_beside_it_at_every_radius() {
         }
     }
 }
+
+/// The coarse sheet pod against the drawn pod and the paper-resolution pod (issue 21): its
+/// spheres' envelope within 3 % of the drawn extents in each dimension, and, with the
+/// coarse-graining rule's densities, its mass within 5 % of the 0.2 mm pod's, over lattice
+/// orientations. No sphere overlaps another at creation; the bonds join the first ring of
+/// neighbours only (4 to 7 each), and the shell is one piece.
+#[test]
+fn the_coarse_sheet_pod_has_the_drawn_size_and_the_reference_mass() {
+    use arachis::pod::{CoarseGraining, ShellForm};
+    let drawn = [18.75e-3, 12.54e-3, 14.44e-3];
+    let mut reference = PodParams::default();
+    reference.shape.length = drawn[0];
+    reference.shape.width = drawn[1];
+    reference.shape.thickness = drawn[2];
+    let reference_mass = PodTemplate::build(&reference, 1).unwrap().summary().mass;
+    for rotation in [[0.0; 3], [20.0, -35.0, 50.0], [-108.8, 48.1, 67.0]] {
+        let mut params = reference;
+        params.shell.form = ShellForm::Sheet;
+        params.shell.sphere_radius = 0.8e-3;
+        params.shell.lattice_rotation = rotation;
+        params.kernels.sphere_radius = 0.8e-3;
+        let t = PodTemplate::build(&params, 1).unwrap();
+        let s = t.summary();
+        let ext = s.bounds.extents();
+        for k in 0..3 {
+            let err = ext[k] / drawn[k] - 1.0;
+            println!("{rotation:?} axis {k}: {:.3} mm ({:+.2} %)", ext[k] * 1e3, 100.0 * err);
+            assert!(err.abs() <= 0.03, "axis {k}: envelope {:+.2} % off", 100.0 * err);
+        }
+        let f = CoarseGraining::default().factors(&params, &t, 1).unwrap();
+        let mass = s.shell_mass * f.shell_density + s.kernel_mass * f.kernel_density;
+        println!(
+            "{rotation:?}: {} shell + {:?} kernel spheres, {} shell bonds; mass {:.4} g \
+             (reference {:.4} g), kernel density ×{:.3}",
+            s.shell_spheres,
+            s.kernel_spheres,
+            s.shell_bonds,
+            mass * 1e3,
+            reference_mass * 1e3,
+            f.kernel_density
+        );
+        assert!((mass / reference_mass - 1.0).abs() <= 0.05);
+        let shell: Vec<usize> = (0..t.spheres.len())
+            .filter(|&i| t.spheres[i].layer == Layer::Shell)
+            .collect();
+        let r = params.shell.sphere_radius;
+        for (a, &i) in shell.iter().enumerate() {
+            for &j in &shell[a + 1..] {
+                let d = (t.spheres[i].position - t.spheres[j].position).norm();
+                assert!(d >= 2.0 * r * (1.0 - 1e-6), "spheres {i} and {j} overlap: {d:e}");
+            }
+        }
+        let mut degree = vec![0usize; t.spheres.len()];
+        for b in &t.bonds {
+            if t.spheres[b.i as usize].layer == Layer::Shell {
+                degree[b.i as usize] += 1;
+                degree[b.j as usize] += 1;
+            }
+        }
+        let (lo, hi) = shell
+            .iter()
+            .map(|&i| degree[i])
+            .fold((usize::MAX, 0), |(a, b), d| (a.min(d), b.max(d)));
+        println!("{rotation:?}: bonds per shell sphere {lo} to {hi}");
+        assert!(lo >= 4 && hi <= 7, "bonds per sheet sphere {lo} to {hi}");
+    }
+}

@@ -21,7 +21,9 @@
 //!   weighs what the reference pod weighs (the kernels' optionally: see
 //!   [`CoarseGraining::match_kernel_mass`]).
 //!
-//! At the reference radii every factor is 1.
+//! At the reference radii every factor is 1. A sheet shell ([`super::ShellForm::Sheet`]) has no
+//! band: its shell bonds are left as given (calibrated at the sheet's own resolution) and only
+//! the densities are set.
 //!
 //! Measured over sixteen lattice orientations with the paper's bonds
 //! (`cargo run --release --example coarse_graining -- --orientations 16`, docs/calibration.md, pods), the
@@ -29,7 +31,7 @@
 //! the 0.2 mm mean. Two earlier forms kept too few layers: κ = 4 (a band of 2r, two lattice
 //! planes) left them 8 to 21 % below, and w = t_m with κ = 4, 35 to 48 %.
 
-use super::shell::ShellLayer;
+use super::shell::{ShellForm, ShellLayer};
 use super::template::PodTemplate;
 use super::{PodError, PodParams};
 use crate::particles::Layer;
@@ -122,6 +124,7 @@ impl CoarseGraining {
         let at_reference = (r - self.reference_shell_radius).abs() < 1e-12
             && (rk - self.reference_kernel_radius).abs() < 1e-12;
         let mut reference = *params;
+        reference.shell.form = ShellForm::Lattice;
         reference.shell.sphere_radius = self.reference_shell_radius;
         reference.kernels.sphere_radius = self.reference_kernel_radius;
         let (ref_shell, ref_kernel) = if at_reference {
@@ -131,10 +134,18 @@ impl CoarseGraining {
         };
         let (shell, kernel) = masses(template);
         let band = |layer: &ShellLayer| layer.centre_depths.1 - layer.centre_depths.0;
-        let thin = (band(&ShellLayer::new(&reference.shell)?) / band(&template.shell)).powi(2);
+        let (shell_stiffness, shell_strength) = match template.shell.form {
+            ShellForm::Lattice => {
+                let thin =
+                    (band(&ShellLayer::new(&reference.shell)?) / band(&template.shell)).powi(2);
+                (self.reference_shell_radius / r * thin, thin)
+            }
+            // A sheet has no band to scale by: its bonds are calibrated at its resolution.
+            ShellForm::Sheet => (1.0, 1.0),
+        };
         Ok(ScaleFactors {
-            shell_stiffness: self.reference_shell_radius / r * thin,
-            shell_strength: thin,
+            shell_stiffness,
+            shell_strength,
             kernel_stiffness: self.reference_kernel_radius / rk,
             shell_density: ref_shell / shell,
             kernel_density: if kernel > 0.0 && self.match_kernel_mass {

@@ -69,6 +69,18 @@ pub enum PodError {
         /// Shell thickness, mm.
         thickness_mm: f64,
     },
+    /// A sheet shell (2r thick) thinner than the shell it models.
+    #[error(
+        "shell.form = Sheet: a sheet of {radius_mm:.3} mm spheres is {:.3} mm thick, thinner \
+         than shell.thickness = {thickness_mm:.3} mm; use larger spheres or the Lattice form",
+        2.0 * radius_mm
+    )]
+    SheetThinnerThanShell {
+        /// Shell sphere radius, mm.
+        radius_mm: f64,
+        /// Shell thickness, mm.
+        thickness_mm: f64,
+    },
     /// A kernel does not fit the cavity left by the shell and the gap.
     #[error("kernels.gap = {gap_mm:.3} mm: kernel {kernel} does not fit the cavity: {reason}")]
     KernelDoesNotFit {
@@ -133,6 +145,7 @@ impl PodError {
             PodError::RidgeTooTall { .. } => "shape.suture_ridge_height".into(),
             PodError::ShellFillsPod { .. } => "shell.thickness".into(),
             PodError::ShellSpheresTooLarge { .. } => "shell.sphere_radius".into(),
+            PodError::SheetThinnerThanShell { .. } => "shell.form".into(),
             PodError::KernelDoesNotFit { .. } => "kernels.gap".into(),
         }
     }

@@ -8,6 +8,7 @@
 //!   replace the analytic one;
 //! - [`size`]: pod dimensions and their distribution over a batch;
 //! - [`shell`]: the shell by particle replacement (a lattice clipped to the shell layer);
+//! - [`sheet`]: the shell as one sheet of spheres on the outer surface (coarse spheres);
 //! - [`kernel`]: the kernels, ellipsoids fitted into the lobes with a gap, filled by a seeded
 //!   packing;
 //! - [`template`]: spheres + layered bonds (shell–shell with a weaker suture, kernel–kernel
@@ -28,6 +29,7 @@ pub mod factory;
 pub mod kernel;
 pub mod lattice;
 pub mod shape;
+pub mod sheet;
 pub mod shell;
 pub mod size;
 pub mod step;
@@ -40,7 +42,7 @@ pub use error::PodError;
 pub use factory::{FedPod, FeedSpec, PodFactory};
 pub use kernel::{KernelBody, KernelParams};
 pub use shape::{PodShape, ShapeParams};
-pub use shell::{ShellLayer, ShellParams};
+pub use shell::{ShellForm, ShellLayer, ShellParams};
 pub use size::{NormalDim, PodDims, SizeDistribution};
 pub use step::{pod_critical_step, pod_step};
 pub use surface::{Aabb, PodSurface};
@@ -84,10 +86,7 @@ impl PodParams {
     /// the cavity's box filled with kernel spheres, each at the FCC density √2/(2r)³; an upper
     /// bound of the template's count.
     pub fn sphere_estimate(&self, dims: &PodDims) -> f64 {
-        let t = self
-            .shell
-            .thickness
-            .max(self.shell.min_thickness_radii * self.shell.sphere_radius);
+        let t = ShellLayer::new(&self.shell).map_or(self.shell.thickness, |l| l.model_thickness);
         let outer = dims.length * dims.width * dims.thickness;
         let cavity = [dims.length, dims.width, dims.thickness]
             .iter()

@@ -106,8 +106,25 @@ pub struct ShellParams {
     /// (axis × angle), degrees (default none: cube axes along length, width, thickness).
     pub lattice_rotation: [f64; 3],
     /// Least modelled thickness in sphere radii, κ: the shell is modelled t_m = max(t, κ r)
-    /// thick, inwards; at least 4 (default [`DEFAULT_MIN_THICKNESS_RADII`]).
+    /// thick, inwards; at least 4 (default [`DEFAULT_MIN_THICKNESS_RADII`]). A lattice shell
+    /// only.
     pub min_thickness_radii: f64,
+    /// How the spheres are laid out (default [`ShellForm::Lattice`]).
+    pub form: ShellForm,
+}
+
+/// How the shell's spheres are laid out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ShellForm {
+    /// A close-packed lattice clipped to the shell layer, at least κ radii thick (this
+    /// module's doc): the paper's particle replacement, for spheres much smaller than the
+    /// shell is thick.
+    #[default]
+    Lattice,
+    /// One sheet of spheres on the surface one radius below the outer surface, 2r thick
+    /// ([`super::sheet`]): for coarse spheres, 2r at least the shell thickness. Its bonds are
+    /// not scaled by the coarse-graining rule: a sheet is calibrated at its own resolution.
+    Sheet,
 }
 
 impl Default for ShellParams {
@@ -120,6 +137,7 @@ impl Default for ShellParams {
             density: SHELL_DENSITY,
             lattice_rotation: [0.0; 3],
             min_thickness_radii: DEFAULT_MIN_THICKNESS_RADII,
+            form: ShellForm::Lattice,
         }
     }
 }
@@ -166,6 +184,12 @@ impl ShellParams {
             20.0,
             "sphere radii, between 4 (one sheet) and 20",
         )?;
+        if self.form == ShellForm::Sheet && 2.0 * self.sphere_radius < self.thickness {
+            return Err(PodError::SheetThinnerThanShell {
+                radius_mm: self.sphere_radius * 1e3,
+                thickness_mm: self.thickness * 1e3,
+            });
+        }
         Ok(())
     }
 }
@@ -181,6 +205,9 @@ pub struct ShellLayer {
     pub sphere_radius: f64,
     /// Depth range of sphere centres below the outer surface, m: [r, t_m − r].
     pub centre_depths: (f64, f64),
+    /// The layout (a sheet: t_m = 2r, every centre r deep).
+    #[serde(default)]
+    pub form: ShellForm,
 }
 
 impl ShellLayer {
@@ -188,12 +215,16 @@ impl ShellLayer {
     pub fn new(params: &ShellParams) -> Result<Self, PodError> {
         params.validate()?;
         let r = params.sphere_radius;
-        let model_thickness = params.thickness.max(params.min_thickness_radii * r);
+        let model_thickness = match params.form {
+            ShellForm::Lattice => params.thickness.max(params.min_thickness_radii * r),
+            ShellForm::Sheet => 2.0 * r,
+        };
         Ok(ShellLayer {
             thickness: params.thickness,
             model_thickness,
             sphere_radius: r,
             centre_depths: (r, model_thickness - r),
+            form: params.form,
         })
     }
 
@@ -219,8 +250,20 @@ impl ShellLayer {
     }
 
     /// Centres of the shell spheres, m, in a fixed order, for a lattice whose cube axes are
-    /// turned by `rotation` against the pod's axes.
+    /// turned by `rotation` against the pod's axes (a sheet's sampling lattice).
     pub fn sphere_centres(
+        &self,
+        surface: &(impl PodSurface + ?Sized),
+        rotation: nalgebra::Rotation3<f64>,
+    ) -> Vec<Vec3> {
+        match self.form {
+            ShellForm::Lattice => self.lattice_centres(surface, rotation),
+            ShellForm::Sheet => super::sheet::sheet_centres(surface, self.sphere_radius, rotation),
+        }
+    }
+
+    /// The clipped lattice's centres (module doc).
+    fn lattice_centres(
         &self,
         surface: &(impl PodSurface + ?Sized),
         rotation: nalgebra::Rotation3<f64>,

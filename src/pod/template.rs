@@ -2,7 +2,8 @@
 //!
 //! # Bonds (layered bonding, docs/physics.md §3)
 //! - **Shell–shell**: every pair of shell spheres with |xᵢ − xⱼ| ≤ (rᵢ + rⱼ)(1 + tol),
-//!   tol = `shell.contact_tolerance` — the touching lattice neighbours.
+//!   tol = `shell.contact_tolerance` — the touching lattice neighbours (a sheet:
+//!   [`SHEET_BOND_REACH`], its first ring of neighbours).
 //! - **Suture**: the shell–shell bonds whose two spheres lie on opposite sides of the suture
 //!   plane ([`PodSurface::suture_plane`], y = 0 for the analytic pod; a sphere on the plane
 //!   counts as the +normal side). Their `strength_factor` is `shell.suture_strength`; every
@@ -39,7 +40,8 @@ use super::ellipsoid::Ellipsoid;
 use super::error::PodError;
 use super::kernel::{fill_kernel, fit_kernels};
 use super::shape::PodShape;
-use super::shell::ShellLayer;
+use super::sheet::SHEET_BOND_REACH;
+use super::shell::{ShellForm, ShellLayer};
 use super::size::PodDims;
 use super::surface::{Aabb, PodSurface};
 use super::PodParams;
@@ -379,7 +381,10 @@ fn build_bonds(
     for (i, s) in spheres.iter().enumerate() {
         members[s.part as usize].push(i as u32);
     }
-    let tol = params.shell.contact_tolerance;
+    let tol = match params.shell.form {
+        ShellForm::Lattice => params.shell.contact_tolerance,
+        ShellForm::Sheet => SHEET_BOND_REACH,
+    };
     let kgap = params.kernels.bond_gap;
     let (origin, normal) = suture_plane;
     let side = |p: &Vec3| (p - origin).dot(&normal) >= 0.0;
