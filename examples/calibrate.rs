@@ -7,8 +7,9 @@
 //!
 //! The coarse-graining rule does not keep a pod's critical load across resolutions (docs/calibration.md,
 //! validation), so a machine run should use bonds calibrated at its own resolution:
-//! `cargo run --release --example calibrate -- --shell-radius 0.0008 --kernel-radius 0.0005
-//! --kernel-density-kept --out out/calibrate_0.8mm` calibrates the sheller's pod.
+//! `cargo run --release --example calibrate -- --sheet --shell-radius 0.0008 --kernel-radius
+//! 0.0008 --orientations 8 --out out/calibrate_sheet_0.8mm` calibrates the sheller's pod: a
+//! sheet shell, each design point the mean critical load over 8 lattice orientations.
 //!
 //! With the paper's bond parameters this model's pod is far weaker and more compliant than a
 //! real pod (it fails at ≈0.15 N, docs/calibration.md's validation section says why), so the chain starts
@@ -21,8 +22,9 @@
 
 use arachis::doe::Term;
 use arachis::error::{Error, Result};
-use arachis::experiments::compression_config::compress;
-use arachis::experiments::study::{point_overrides, run_study, Study, StudyDesign, StudyFactor};
+use arachis::experiments::study::{
+    compress_oriented, point_overrides, run_study, Study, StudyDesign, StudyFactor,
+};
 use arachis::io::document::Override;
 use clap::Parser;
 use std::path::{Path, PathBuf};
@@ -40,6 +42,15 @@ struct Args {
     /// (`coarse_graining.match_kernel_mass: false`, as the sheller's pods).
     #[arg(long)]
     kernel_density_kept: bool,
+    /// Lattice orientations per design point: each point's response is the mean critical load
+    /// over this many uniformly random orientations of the shell's lattice (1: the lattice as
+    /// the pod file places it).
+    #[arg(long, default_value_t = 1)]
+    orientations: usize,
+    /// Build the shell as one sheet of spheres on the outer surface (`pod.shell.form=Sheet`)
+    /// instead of a clipped lattice.
+    #[arg(long)]
+    sheet: bool,
     /// Output directory.
     #[arg(long, default_value = "out/calibrate")]
     out: PathBuf,
@@ -99,6 +110,10 @@ fn chain(args: &Args) -> Result<()> {
     if args.kernel_density_kept {
         resolution.push("coarse_graining.match_kernel_mass=false".into());
     }
+    if args.sheet {
+        resolution.push("pod.shell.form=Sheet".into());
+    }
+    let orientations = args.orientations;
     let overrides = |set: &[String]| -> Vec<Override> {
         resolution
             .iter()
@@ -110,9 +125,13 @@ fn chain(args: &Args) -> Result<()> {
     println!("0. Range finding");
     let run = |set: &[String], name: &str| -> Result<(Option<f64>, f64)> {
         let ov = overrides(set);
-        let (_, rep) = compress(&experiment, &ov, &out.join("0_range").join(name))?;
-        let peak = rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max);
-        Ok((rep.critical_load, peak))
+        let (f, sharp, _) = compress_oriented(
+            &experiment,
+            &ov,
+            &out.join("0_range").join(name),
+            orientations,
+        )?;
+        Ok((sharp.then_some(f), f))
     };
     let shell = |kn: f64, kt: f64, sc: f64, tc: f64| {
         vec![
@@ -188,6 +207,7 @@ fn chain(args: &Args) -> Result<()> {
         target: None,
         concurrent: 2,
         vary_seed: None,
+        orientations,
     };
 
     // 1. Plackett–Burman screening, linear model in all eight factors.
@@ -387,11 +407,26 @@ fn chain(args: &Args) -> Result<()> {
     for o in ov.iter().filter(|o| o.path.starts_with("materials.")) {
         println!("   {o}");
     }
-    let (_, rep) = compress(&experiment, &ov, &out.join("4_verification"))?;
+    let (f, sharp, each) =
+        compress_oriented(&experiment, &ov, &out.join("4_verification"), orientations)?;
     println!(
-        "   verification run: critical load {} (target {TARGET} N)",
-        rep.critical_load
-            .map_or("none".into(), |f| format!("{f:.2} N"))
+        "   verification run: {} {f:.2} N (target {TARGET} N){}",
+        if sharp {
+            "critical load"
+        } else {
+            "highest force (not every run dropped sharply)"
+        },
+        if each.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; by orientation {}",
+                each.iter()
+                    .map(|f| format!("{f:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
     );
     Ok(())
 }

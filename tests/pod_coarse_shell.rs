@@ -98,8 +98,16 @@ fn the_coarse_sheet_pod_has_the_drawn_size_and_the_reference_mass() {
         let ext = s.bounds.extents();
         for k in 0..3 {
             let err = ext[k] / drawn[k] - 1.0;
-            println!("{rotation:?} axis {k}: {:.3} mm ({:+.2} %)", ext[k] * 1e3, 100.0 * err);
-            assert!(err.abs() <= 0.03, "axis {k}: envelope {:+.2} % off", 100.0 * err);
+            println!(
+                "{rotation:?} axis {k}: {:.3} mm ({:+.2} %)",
+                ext[k] * 1e3,
+                100.0 * err
+            );
+            assert!(
+                err.abs() <= 0.03,
+                "axis {k}: envelope {:+.2} % off",
+                100.0 * err
+            );
         }
         let f = CoarseGraining::default().factors(&params, &t, 1).unwrap();
         let mass = s.shell_mass * f.shell_density + s.kernel_mass * f.kernel_density;
@@ -121,7 +129,10 @@ fn the_coarse_sheet_pod_has_the_drawn_size_and_the_reference_mass() {
         for (a, &i) in shell.iter().enumerate() {
             for &j in &shell[a + 1..] {
                 let d = (t.spheres[i].position - t.spheres[j].position).norm();
-                assert!(d >= 2.0 * r * (1.0 - 1e-6), "spheres {i} and {j} overlap: {d:e}");
+                assert!(
+                    d >= 2.0 * r * (1.0 - 1e-6),
+                    "spheres {i} and {j} overlap: {d:e}"
+                );
             }
         }
         let mut degree = vec![0usize; t.spheres.len()];

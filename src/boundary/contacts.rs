@@ -2,6 +2,13 @@
 //! and rolling history of a contact carried from the previous step's contact on the same body
 //! with the closest normal.
 //!
+//! A one-sided part (a mesh that particles touch from its front only, such as a check flap)
+//! lets spheres through from its back: while a sphere's centre is behind it there is no
+//! contact, and when the centre comes through, the contact that begins is about a radius deep.
+//! Such a contact is recorded as passing and exerts no force for as long as the sphere keeps
+//! touching the part; a sphere arriving at the front begins its contact at one step's
+//! approach and is pushed back as by any wall.
+//!
 //! Contacts are stored per fixed chunk of particles (double-buffered), so a step allocates
 //! nothing once the buffers have grown, and the per-body sums are thread-count independent.
 
@@ -20,6 +27,10 @@ use serde::{Deserialize, Serialize};
 pub const CHUNK: usize = 1024;
 /// A previous contact on the same body passes its history on if the normals agree this well.
 const SAME_CONTACT_COS: f64 = 0.7;
+/// A contact with a one-sided part that begins deeper than this × the radius is a sphere
+/// passing through from the back, not one arriving at the front: an arriving sphere's first
+/// overlap is one step's approach (µm), a crossing sphere's is about its radius.
+const CROSSING_DEPTH: f64 = 0.5;
 
 /// One particle–boundary contact and its history.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
@@ -35,6 +46,9 @@ pub struct BoundaryContact {
     /// Overlap at the last step, m.
     #[serde(default)]
     pub overlap: f64,
+    /// A sphere passing through a one-sided part from its back (module doc): no force.
+    #[serde(default)]
+    pub passing: bool,
 }
 
 /// The contacts of one chunk of particles.
@@ -255,16 +269,27 @@ impl BoundaryContacts {
                         if !meshes && matches!(body.surface, Surface::Mesh(_)) {
                             continue;
                         }
+                        let one_sided = body.surface.one_sided();
                         body.surface.for_each_contact(&sphere.x, r, |sc| {
-                            let (shear, roll) =
-                                take_history(history, b as u32, &sc.normal, &mut used);
+                            let earlier = take_history(history, b as u32, &sc.normal, &mut used);
+                            let passing = match earlier {
+                                Some(h) => h.passing,
+                                None => one_sided && sc.overlap > CROSSING_DEPTH * r,
+                            };
+                            let (shear, roll) = earlier
+                                .map_or((Vec3::zeros(), Vec3::zeros()), |h| (h.shear, h.roll));
                             let mut contact = BoundaryContact {
                                 body: b as u32,
                                 normal: sc.normal,
                                 shear,
                                 roll,
                                 overlap: sc.overlap,
+                                passing,
                             };
+                            if passing {
+                                new.list.push(contact);
+                                return;
+                            }
                             let (fi, ti, load, nc) =
                                 contact_force(pass, &sphere, body, &sc, &mut contact);
                             *f += fi;
@@ -299,14 +324,14 @@ impl BoundaryContacts {
     }
 }
 
-/// History of the previous contact on body `b` whose normal is closest to `normal`.
+/// The previous contact on body `b` whose normal is closest to `normal`, if any.
 #[inline]
-fn take_history(
-    history: &[BoundaryContact],
+fn take_history<'a>(
+    history: &'a [BoundaryContact],
     b: u32,
     normal: &Vec3,
     used: &mut u64,
-) -> (Vec3, Vec3) {
+) -> Option<&'a BoundaryContact> {
     let mut best: Option<(usize, f64)> = None;
     for (k, h) in history.iter().enumerate().take(64) {
         if h.body != b || *used & (1 << k) != 0 {
@@ -317,13 +342,10 @@ fn take_history(
             best = Some((k, cos));
         }
     }
-    match best {
-        Some((k, _)) => {
-            *used |= 1 << k;
-            (history[k].shear, history[k].roll)
-        }
-        None => (Vec3::zeros(), Vec3::zeros()),
-    }
+    best.map(|(k, _)| {
+        *used |= 1 << k;
+        &history[k]
+    })
 }
 
 /// Force and torque on particle `i` from one boundary contact, and the reaction on the body.

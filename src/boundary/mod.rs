@@ -35,6 +35,11 @@ pub enum Surface {
 }
 
 impl Surface {
+    /// `true` for a mesh that particles touch from one side only.
+    pub fn one_sided(&self) -> bool {
+        matches!(self, Surface::Mesh(m) if m.side() != crate::geometry::Side::Both)
+    }
+
     /// Calls `f` with every contact of a sphere at `x` with radius `r`.
     #[inline]
     pub fn for_each_contact(&self, x: &Vec3, r: f64, mut f: impl FnMut(SurfaceContact)) {

@@ -156,6 +156,7 @@ impl ResolutionSpec {
             target: None,
             concurrent: self.concurrent,
             vary_seed: None,
+            orientations: 1,
         })
     }
 

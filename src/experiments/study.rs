@@ -111,6 +111,16 @@ pub struct Study {
     /// + 1), so that repeated points (centre points) are replicates with their own pod.
     #[serde(default)]
     pub vary_seed: Option<String>,
+    /// Lattice orientations per point (default 1: the pod as the experiment gives it). With
+    /// more, each point runs the compression once for each of the uniformly random
+    /// orientations 0, 1, … of the shell's lattice ([`super::resolution::lattice_rotation`])
+    /// and its response is their mean: a machine meets its pods in every orientation.
+    #[serde(default = "one")]
+    pub orientations: usize,
+}
+
+fn one() -> usize {
+    1
 }
 
 fn two() -> usize {
@@ -127,8 +137,12 @@ pub struct PointResult {
     /// Response: the critical load, N, or the highest force when the curve shows no sharp
     /// drop within the test (`sharp_drop` false).
     pub response: f64,
-    /// Whether the shell failed with a sharp drop within the test.
+    /// Whether the shell failed with a sharp drop within the test (with several
+    /// orientations: in every one).
     pub sharp_drop: bool,
+    /// The response of each lattice orientation, N (empty for a single one).
+    #[serde(default)]
+    pub orientation_responses: Vec<f64>,
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Fingerprint of what the point ran (experiment file and overrides); a stored result
@@ -209,6 +223,9 @@ impl Study {
         for s in &self.set {
             Override::parse(s).map_err(|m| Error::Input(doc.error("set", m)))?;
         }
+        if self.orientations == 0 || self.orientations > 64 {
+            return Err(doc.error("orientations", "must be between 1 and 64").into());
+        }
         if self.concurrent == 0 {
             return Err(doc.error("concurrent", "must be at least 1").into());
         }
@@ -286,6 +303,45 @@ impl StoredPoint for PointResult {
     }
 }
 
+/// The response of one point: the critical load (or the highest force without a sharp drop)
+/// of the compression with overrides `ov`, written into `dir`; with `orientations` > 1 the
+/// mean over that many lattice orientations (each in `dir/orientation_k`), whether every one
+/// dropped sharply, and each one's response.
+pub fn compress_oriented(
+    experiment: &Path,
+    ov: &[Override],
+    dir: &Path,
+    orientations: usize,
+) -> Result<(f64, bool, Vec<f64>)> {
+    let one = |ov: &[Override], dir: &Path| -> Result<(f64, bool)> {
+        let (_, rep) = compress(experiment, ov, dir)?;
+        let highest = rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max);
+        Ok((
+            rep.critical_load.unwrap_or(highest),
+            rep.critical_load.is_some(),
+        ))
+    };
+    if orientations <= 1 {
+        let (f, sharp) = one(ov, dir)?;
+        return Ok((f, sharp, Vec::new()));
+    }
+    let mut forces = Vec::with_capacity(orientations);
+    let mut all_sharp = true;
+    for k in 0..orientations {
+        let [x, y, z] = super::resolution::lattice_rotation(k);
+        let mut turned = ov.to_vec();
+        turned.push(Override {
+            path: "pod.shell.lattice_rotation".into(),
+            value: format!("({x:e}, {y:e}, {z:e})"),
+        });
+        let (f, sharp) = one(&turned, &dir.join(format!("orientation_{k}")))?;
+        forces.push(f);
+        all_sharp &= sharp;
+    }
+    let mean = forces.iter().sum::<f64>() / orientations as f64;
+    Ok((mean, all_sharp, forces))
+}
+
 /// Runs (or continues) a study and writes its report into `out`.
 pub fn run_study(
     path: &Path,
@@ -328,7 +384,16 @@ pub fn run_study(
         experiment_text.push_str(&std::fs::read_to_string(&m).map_err(|e| Error::io(&m, e))?);
     }
     let signatures: Vec<String> = (0..design.len())
-        .map(|k| point_signature(&experiment_text, &point_overrides(&study, k, &real[k])))
+        .map(|k| {
+            let mut ov = point_overrides(&study, k, &real[k]);
+            if study.orientations > 1 {
+                ov.push(Override {
+                    path: "orientations".into(),
+                    value: study.orientations.to_string(),
+                });
+            }
+            point_signature(&experiment_text, &ov)
+        })
         .collect();
     let todo: Vec<usize> = (0..design.len())
         .filter(|&k| read_point(out, k, &signatures[k]).is_none())
@@ -357,21 +422,16 @@ pub fn run_study(
                 let dir = point_dir(out, k);
                 let ov = point_overrides(&study, k, &real[k]);
                 let start = std::time::Instant::now();
-                let r = compress(&experiment, &ov, &dir).map(|(_, rep)| {
-                    let highest = rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max);
-                    (
-                        rep.critical_load.unwrap_or(highest),
-                        rep.critical_load.is_some(),
-                    )
-                });
+                let r = compress_oriented(&experiment, &ov, &dir, study.orientations);
                 bar.inc(1);
                 match r {
-                    Ok((response, sharp_drop)) => {
+                    Ok((response, sharp_drop, orientation_responses)) => {
                         let res = PointResult {
                             coded: design.runs[k].clone(),
                             real: real[k].clone(),
                             response,
                             sharp_drop,
+                            orientation_responses,
                             wall_seconds: start.elapsed().as_secs_f64(),
                             signature: signatures[k].clone(),
                         };

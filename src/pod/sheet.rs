@@ -91,7 +91,8 @@ pub fn sheet_centres(
     let mut sheet = spread(&centre_surface, &samples, count, s);
     for _ in 0..COUNT_PASSES {
         let spacing = mean_nearest(&sheet.0);
-        let next = ((count as f64 * (spacing / s).powi(2)).round() as usize).clamp(6, samples.len());
+        let next =
+            ((count as f64 * (spacing / s).powi(2)).round() as usize).clamp(6, samples.len());
         if next == count {
             break;
         }

@@ -227,6 +227,23 @@ impl At60Dimensions {
         m
     }
 
+    /// The inlet's check flap: the cover's arc across the inlet window, wound so that its
+    /// front faces the drum. Listed in the machine file as a one-sided part (`side: Front`),
+    /// it lets pods fall from the hopper into the drum and turns back those the bars throw up
+    /// at it, as the cover does (src/boundary/contacts.rs, one-sided parts).
+    pub fn inlet_flap(&self) -> MeshBuilder {
+        let (i0, i1) = self.inlet_arc();
+        let n = ((i1 - i0) / TAU * SEGMENTS as f64).ceil().max(1.0) as usize;
+        // From i1 down to i0: the reversed winding puts the normals towards the axis.
+        MeshBuilder::cylinder_y(
+            (0.0, 0.0),
+            self.concave_radius(),
+            (-1.0, self.drum_length + 1.0),
+            (i1, i0),
+            n,
+        )
+    }
+
     /// The two fixed end plates, just outside the rotor's end disks.
     pub fn end_plates(&self) -> MeshBuilder {
         let r = self.concave_radius() + self.concave_bar_thickness + 5.0;
@@ -341,6 +358,7 @@ impl At60Dimensions {
             ),
             ("concave.stl", self.concave()),
             ("cover.stl", self.cover()),
+            ("flap.stl", self.inlet_flap()),
             ("end_plates.stl", self.end_plates()),
             ("hopper.stl", self.hopper()),
             ("screen.stl", self.screen()),

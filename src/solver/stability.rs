@@ -312,7 +312,7 @@ impl std::ops::Add for Zeta {
 fn add_boundary(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) -> f64 {
     let p = &sim.particles;
     let mut zeta: f64 = 0.0;
-    for (i, contact) in sim.boundary_contact_list() {
+    for (i, contact) in sim.boundary_contact_list().filter(|(_, c)| !c.passing) {
         let body = &sim.bodies[contact.body as usize];
         let c = sim
             .table
