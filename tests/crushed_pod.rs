@@ -1,4 +1,5 @@
-//! A sheller pod (0.8 mm shell spheres, its calibrated bonds) crushed between two plates to 13 %
+//! A sheller pod (a sheet of 0.8 mm shell spheres, 0.8 mm kernel spheres, its calibrated
+//! bonds) crushed between two plates to 13 %
 //! of its thickness at 1 m/s, past the failure of its kernels: the run goes to the end
 //! with no guard trip under the step control, and the energy in the pod never exceeds the work
 //! the plate has done on it.
@@ -35,15 +36,15 @@ fn a_pod_crushed_past_kernel_failure_runs_to_the_end_within_the_work_done_on_it(
     materials: "{}",
     pod: (
         shape: (length: 0.01875, width: 0.01254, thickness: 0.01444),
-        shell: (sphere_radius: 0.0008, min_thickness_radii: 4.0),
-        kernels: (sphere_radius: 0.0005),
+        shell: (sphere_radius: 0.0008, form: Sheet),
+        kernels: (sphere_radius: 0.0008),
     ),
-    coarse_graining: (match_kernel_mass: false),
     test: (plate_speed: 1.0, max_displacement: 0.0125, drop_fraction: 0.3,
            initial_gap: 0.00002, bond_step_fraction: 0.2, records_per_mm: 100.0),
     snapshots: 0,
 )"#,
-        root.join("materials/peanut_calibrated_0.8mm.ron").display()
+        root.join("materials/peanut_calibrated_sheet_0.8mm.ron")
+            .display()
     );
     let path = dir.path().join("crush.ron");
     std::fs::write(&path, text).unwrap();

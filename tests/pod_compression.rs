@@ -1,8 +1,10 @@
-//! The virtual compression test: rate independence (the paper's pod and the sheller's), and at
+//! The virtual compression test: rate independence (the paper's pod, the sheller's sheet pod
+//! and the earlier 0.8 mm lattice pod), the shipped calibrations' loads, and at
 //! a coarse resolution (0.6 mm shell spheres, with the coarse-graining rule) the effect of the
 //! shell's bond strength, the release of both kernels after failure, and bad pod input.
 
 use arachis::experiments::compression_config::compress;
+use arachis::experiments::study::compress_oriented;
 use arachis::io::document::Override;
 use std::path::{Path, PathBuf};
 
@@ -48,8 +50,8 @@ fn critical_load(set: &[&str]) -> (f64, Vec<bool>) {
 }
 
 // Plate speed. Tolerance: 3 % between two speeds (the paper's 2 mm/min is too slow to
-// simulate). Checked on the two pods that matter: the paper's (0.2 mm spheres, its bonds) and
-// the sheller's (0.8 mm, its calibrated bonds). The weak coarse pod of the tests below is not
+// simulate). Checked on the pods that matter: the paper's (0.2 mm spheres, its bonds) and
+// the sheller's (a sheet of 0.8 mm spheres, its calibrated bonds; and the earlier 0.8 mm lattice pod). The weak coarse pod of the tests below is not
 // rate-independent to 3 %: with the paper's bonds at 0.6 mm (shell modelled 4 radii thick,
 // the earlier rule) its failure was the crushing of a few spheres under the plate, 0.162 N at
 // 0.05 m/s against 0.145 N at 0.1 m/s (docs/calibration.md); not remeasured with κ = 5.
@@ -79,8 +81,39 @@ fn plate_speed_does_not_change_the_critical_load_of_the_paper_pod() {
     );
 }
 
+/// The sheller's pod: a sheet of 0.8 mm shell spheres, 0.8 mm kernel spheres.
+const SHEET_POD: &str =
+    "(shell: (sphere_radius: 0.0008, form: Sheet), kernels: (sphere_radius: 0.0008))";
+/// Its calibration.
+const SHEET_MATERIALS: &str = "materials/peanut_calibrated_sheet_0.8mm.ron";
+
 #[test]
 fn plate_speed_does_not_change_the_critical_load_of_the_sheller_pod() {
+    assert_rate_independent(SHEET_MATERIALS, SHEET_POD, &[], "0.05", "0.2");
+}
+
+#[test]
+fn the_sheller_pod_fails_on_average_at_the_load_it_was_calibrated_to() {
+    // The shipped calibration was fitted so that the mean critical load of the sheller's pod
+    // over the lattice orientations 0–7 is the paper's physical 41.85 N. Any change to the
+    // contact or bond laws, or to the sheet, that moves it needs a recalibration. Tolerance
+    // 5 % (issue 21), and every orientation must fail with a sharp drop.
+    let dir = tempfile::tempdir().unwrap();
+    let path = config(dir.path(), SHEET_MATERIALS, SHEET_POD);
+    let (mean, sharp, each) = compress_oriented(&path, &[], &dir.path().join("out"), 8).unwrap();
+    eprintln!("sheller pod: mean critical load {mean:.2} N over {each:.2?}");
+    assert!(
+        sharp,
+        "an orientation did not fail with a sharp drop: {each:?}"
+    );
+    assert!(
+        (mean / 41.85 - 1.0).abs() < 0.05,
+        "mean critical load {mean} N, calibrated to 41.85 N"
+    );
+}
+
+#[test]
+fn plate_speed_does_not_change_the_critical_load_of_the_lattice_pod() {
     assert_rate_independent(
         "materials/peanut_calibrated_0.8mm.ron",
         "(shell: (sphere_radius: 0.0008, min_thickness_radii: 4.0), kernels: (sphere_radius: 0.0005))",
@@ -91,9 +124,9 @@ fn plate_speed_does_not_change_the_critical_load_of_the_sheller_pod() {
 }
 
 #[test]
-fn the_sheller_pod_fails_at_the_load_it_was_calibrated_to() {
-    // The shipped calibration (materials/peanut_calibrated_0.8mm.ron) was fitted so that the
-    // sheller's pod, lattice along its axes, fails at the paper's physical 41.85 N. Any change
+fn the_lattice_pod_fails_at_the_load_it_was_calibrated_to() {
+    // The earlier calibration (materials/peanut_calibrated_0.8mm.ron) was fitted so that the
+    // 0.8 mm lattice pod, lattice along its axes, fails at the paper's physical 41.85 N. Any change
     // to the contact or bond laws that moves this load needs a recalibration. Tolerance: 3 %.
     let (load, _) = critical_load_of(
         "materials/peanut_calibrated_0.8mm.ron",

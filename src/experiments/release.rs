@@ -4,7 +4,12 @@
 //! The shell of a pod breaks into fragments: connected pieces of shell spheres still joined by
 //! intact shell–shell bonds. A fragment *holds* a kernel when it surrounds it: seen from the
 //! kernel's centre, the fragment's spheres cover at least [`HOLD_COVERAGE`] of all directions
-//! (rays cast along a Fibonacci sphere of [`DIRECTIONS`] directions). A kernel is **released**
+//! (rays cast along a Fibonacci sphere of [`DIRECTIONS`] directions; a ray meets the fragment
+//! where it passes within ρ = max(r, d̄/√3) of one of its sphere centres, d̄ the mean length of
+//! the fragment's intact bonds: discs of radius d̄/√3 about the sites of a hexagonal sheet of
+//! spacing d̄ close it, as its bonds do, where the spheres alone leave gaps — a sheet shell's
+//! spheres stand 10 % of a diameter apart, and its spheres alone cover only about 75 % of the
+//! directions). A kernel is **released**
 //! when no fragment of its pod holds it. An intact pod covers its kernels almost completely; a
 //! pod split along its suture leaves each kernel in a half-shell covering about half the
 //! directions, and a kernel thrown clear of its shell sees none of it.
@@ -65,15 +70,47 @@ pub fn shell_fragments(sim: &Simulation, pod: u32) -> Vec<Vec<usize>> {
         .collect()
 }
 
-/// Fraction of `dirs` along which a ray from `c` meets one of `spheres`.
-fn coverage(p: &Particles, c: &Vec3, spheres: &[usize], dirs: &[Vec3]) -> f64 {
+/// The reach ρ (m) of each fragment's spheres for the rays (module doc): max(r, d̄/√3) per
+/// sphere, d̄ the mean length of the fragment's intact bonds (r alone without bonds).
+fn fragment_reach(sim: &Simulation, fragments: &[Vec<usize>]) -> Vec<f64> {
+    let p = &sim.particles;
+    let mut of = std::collections::HashMap::new();
+    for (f, members) in fragments.iter().enumerate() {
+        for &i in members {
+            of.insert(i, f);
+        }
+    }
+    let mut sums = vec![(0.0, 0usize); fragments.len()];
+    for b in sim.bonds.list.iter().filter(|b| b.is_intact()) {
+        if let (Some(&f), Some(&g)) = (of.get(&(b.i as usize)), of.get(&(b.j as usize))) {
+            if f == g {
+                sums[f].0 += (p.position[b.i as usize] - p.position[b.j as usize]).norm();
+                sums[f].1 += 1;
+            }
+        }
+    }
+    sums.iter()
+        .map(|&(d, n)| {
+            if n > 0 {
+                d / n as f64 / 3f64.sqrt()
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// Fraction of `dirs` along which a ray from `c` passes within max(rᵢ, `reach`) of one of
+/// `spheres`.
+fn coverage(p: &Particles, c: &Vec3, spheres: &[usize], reach: f64, dirs: &[Vec3]) -> f64 {
     let hit = dirs
         .iter()
         .filter(|d| {
             spheres.iter().any(|&i| {
                 let s = p.position[i] - c;
                 let t = s.dot(d);
-                t > 0.0 && (s - *d * t).norm_squared() <= p.radius[i] * p.radius[i]
+                let rho = p.radius[i].max(reach);
+                t > 0.0 && (s - *d * t).norm_squared() <= rho * rho
             })
         })
         .count();
@@ -84,6 +121,7 @@ fn coverage(p: &Particles, c: &Vec3, spheres: &[usize], dirs: &[Vec3]) -> f64 {
 pub fn kernel_release(sim: &Simulation, pod: u32) -> Vec<KernelRelease> {
     let p = &sim.particles;
     let fragments = shell_fragments(sim, pod);
+    let reach = fragment_reach(sim, &fragments);
     let dirs = directions();
     let mut kernels: std::collections::BTreeMap<u8, (Vec3, usize)> = Default::default();
     for i in 0..p.len() {
@@ -99,7 +137,8 @@ pub fn kernel_release(sim: &Simulation, pod: u32) -> Vec<KernelRelease> {
             let c = sum / n as f64;
             let cov = fragments
                 .iter()
-                .map(|f| coverage(p, &c, f, &dirs))
+                .zip(&reach)
+                .map(|(f, &rho)| coverage(p, &c, f, rho, &dirs))
                 .fold(0.0, f64::max);
             KernelRelease {
                 kernel,
