@@ -107,6 +107,8 @@ fn a_sheller_whose_pods_would_not_fit_memory_is_refused_before_building_them() {
             "pod.shell.sphere_radius=0.00002",
             "--set",
             "pod.kernels.sphere_radius=0.00002",
+            "--set",
+            "pod.shell.form=Lattice",
         ],
         &[],
     );
@@ -133,6 +135,8 @@ fn pods_wider_than_the_inlet_are_refused_before_the_size_check_and_the_templates
             "pod.shell.sphere_radius=0.00002",
             "--set",
             "pod.kernels.sphere_radius=0.00002",
+            "--set",
+            "pod.shell.form=Lattice",
         ],
         &[],
     );

@@ -443,6 +443,13 @@ impl PodSurface for PodShape {
         }
     }
 
+    /// The exact foot point, and the normal from the gradient of the inside test there.
+    fn outer_foot(&self, p: &Vec3) -> (Vec3, Vec3) {
+        let q = self.closest_point(p);
+        let n = self.eval(&q).1.try_normalize(0.0).unwrap_or_else(Vec3::z);
+        (q, n)
+    }
+
     fn bounds(&self) -> Aabb {
         let half = 0.5 * self.dims().as_vec();
         Aabb {

@@ -13,7 +13,7 @@
 //! # Method
 //! 1. **Samples of the centre surface** (depth r): the sites of a fine FCC lattice
 //!    (nearest-neighbour distance r, turned by the shell's lattice rotation) within r/2 of
-//!    it, each projected onto it by Newton steps along the distance's gradient. Their count
+//!    it, each projected onto it (the outer surface's foot point, moved a radius inwards along its normal). Their count
 //!    times the site volume r³/√2 over the band's width r estimates the surface's area A.
 //! 2. **Count**: N = A / (√3/2 · s²), the number of spheres a hexagonal sheet of spacing
 //!    s = 2r(1 + [`SHEET_GAP`]) puts on A; after each spread (3, 4) N is corrected by the
@@ -84,7 +84,7 @@ pub fn sheet_centres(
     let area = near.len() as f64 * site_volume / r;
     let samples: Vec<Vec3> = near
         .into_par_iter()
-        .map(|p| centre_surface.project(p))
+        .map(|p| centre_surface.project(&p).0)
         .collect();
     let s = 2.0 * r * (1.0 + SHEET_GAP);
     let mut count = ((area / (0.5 * 3f64.sqrt() * s * s)).round() as usize).clamp(6, samples.len());
@@ -150,28 +150,11 @@ impl<S: PodSurface + ?Sized> CentreSurface<'_, S> {
         self.surface.outer_distance(p) + self.depth
     }
 
-    /// Unit normal (outward) at `p`: the gradient of the distance by central differences.
-    fn normal(&self, p: &Vec3) -> Vec3 {
-        let h = 1e-3 * self.depth;
-        let mut g = Vec3::zeros();
-        for k in 0..3 {
-            let mut e = Vec3::zeros();
-            e[k] = h;
-            g[k] = self.surface.outer_distance(&(p + e)) - self.surface.outer_distance(&(p - e));
-        }
-        g.try_normalize(0.0).unwrap_or_else(Vec3::z)
-    }
-
-    /// `p` moved onto the surface along the normal (Newton steps on the distance).
-    fn project(&self, mut p: Vec3) -> Vec3 {
-        for _ in 0..4 {
-            let d = self.offset(&p);
-            if d.abs() < 1e-12 {
-                break;
-            }
-            p -= d * self.normal(&p);
-        }
-        p
+    /// The point of this surface under `p` (the outer foot point moved the depth inwards) and
+    /// the outward unit normal there.
+    fn project(&self, p: &Vec3) -> (Vec3, Vec3) {
+        let (q, n) = self.surface.outer_foot(p);
+        (q - self.depth * n, n)
     }
 }
 
@@ -260,14 +243,16 @@ fn relax<S: PodSurface + ?Sized>(
     s: f64,
 ) {
     let range = RELAX_RANGE * s;
+    let mut normals: Vec<Vec3> = points.par_iter().map(|p| surface.project(p).1).collect();
     for _ in 0..RELAX_STEPS {
         let near = neighbours(points, range);
-        let moved: Vec<Vec3> = points
+        let moved: Vec<(Vec3, Vec3)> = points
             .par_iter()
+            .zip(normals.par_iter())
             .enumerate()
-            .map(|(i, p)| {
+            .map(|(i, (p, n))| {
                 if i < pinned {
-                    return *p;
+                    return (*p, *n);
                 }
                 let mut push = Vec3::zeros();
                 for &j in &near[i] {
@@ -276,12 +261,14 @@ fn relax<S: PodSurface + ?Sized>(
                     let w = 1.0 - rho / range;
                     push += d / rho * (w * w);
                 }
-                let n = surface.normal(p);
                 let tangential = push - n * n.dot(&push);
-                surface.project(p + tangential * (RELAX_RATE * s))
+                surface.project(&(p + tangential * (RELAX_RATE * s)))
             })
             .collect();
-        points.copy_from_slice(&moved);
+        for (k, (p, n)) in moved.into_iter().enumerate() {
+            points[k] = p;
+            normals[k] = n;
+        }
     }
 }
 
@@ -313,7 +300,7 @@ fn separate<S: PodSurface + ?Sized>(
                     let share = if j < pinned { 1.0 } else { 0.5 };
                     push += d / rho * (share * (target - rho));
                 }
-                surface.project(p + push)
+                surface.project(&(p + push)).0
             })
             .collect();
         points.copy_from_slice(&moved);

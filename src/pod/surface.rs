@@ -58,6 +58,21 @@ pub trait PodSurface: Sync {
     /// The bounding box of the outer surface, m.
     fn bounds(&self) -> Aabb;
 
+    /// The point of the outer surface closest to `p` (m) and the outward unit normal there.
+    /// Default: one Newton step on the distance, its gradient by central differences.
+    fn outer_foot(&self, p: &Vec3) -> (Vec3, Vec3) {
+        let d = self.outer_distance(p);
+        let h = 1e-7;
+        let mut g = Vec3::zeros();
+        for k in 0..3 {
+            let mut e = Vec3::zeros();
+            e[k] = h;
+            g[k] = self.outer_distance(&(p + e)) - self.outer_distance(&(p - e));
+        }
+        let n = g.try_normalize(0.0).unwrap_or_else(Vec3::z);
+        (p - d * n, n)
+    }
+
     /// `true` strictly inside the outer surface.
     fn inside_outer(&self, p: &Vec3) -> bool {
         self.outer_distance(p) < 0.0
