@@ -30,9 +30,10 @@ struct Options {
     /// A short preview: 0.2 s of machine time, no end-of-process rule.
     #[arg(long)]
     preview: bool,
-    /// Full resolution: the paper's 0.2 mm shell spheres (10 439 spheres per mean pod, 28 ×
-    /// the default; hours, not measured to the end). The default
-    /// materials are calibrated at 0.8 mm and do not carry over: calibrate at 0.2 mm first
+    /// Full resolution: the paper's 0.2 mm shell spheres in a lattice shell, 0.5 mm kernel
+    /// spheres (10 439 spheres per mean pod, 34 × the default; hours, not measured to the
+    /// end). The default materials are calibrated for the 0.8 mm sheet and do not carry over:
+    /// calibrate at 0.2 mm first
     /// (`--example calibrate -- --shell-radius 0.0002`) and pass that file with
     /// `--set materials=...`.
     #[arg(long)]
@@ -62,7 +63,8 @@ fn main() -> ExitCode {
     }
     if o.full {
         texts.push("pod.shell.sphere_radius=0.0002".into());
-        texts.push("coarse_graining.match_kernel_mass=true".into());
+        texts.push("pod.shell.form=Lattice".into());
+        texts.push("pod.kernels.sphere_radius=0.0005".into());
     }
     let mut overrides = Vec::new();
     for t in &texts {
