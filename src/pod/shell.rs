@@ -54,7 +54,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{in_range, positive, PodError};
 use super::lattice::{axis_plane_spacing, PlacedLattice};
-use super::surface::PodSurface;
+use super::surface::{outward_normal, PodSurface};
 use crate::Vec3;
 use rustc_hash::FxHashMap;
 
@@ -381,18 +381,6 @@ impl ShellLayer {
 /// above it.
 fn proud(p: &Vec3, normal: &Vec3, mut neighbours: impl Iterator<Item = Vec3>, plane: f64) -> bool {
     neighbours.all(|q| (q - p).dot(normal) < -0.5 * plane)
-}
-
-/// Outward unit normal of the outer surface nearest `p` (m): the gradient of the signed
-/// distance, by central differences of step `step` (m).
-fn outward_normal(surface: &(impl PodSurface + ?Sized), p: &Vec3, step: f64) -> Vec3 {
-    let mut g = Vec3::zeros();
-    for k in 0..3 {
-        let mut e = Vec3::zeros();
-        e[k] = step;
-        g[k] = surface.outer_distance(&(p + e)) - surface.outer_distance(&(p - e));
-    }
-    g.try_normalize(0.0).unwrap_or_else(Vec3::z)
 }
 
 /// Removes, until none is left, the sites that sit [`proud`] of the others (the order of the

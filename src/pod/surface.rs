@@ -62,14 +62,7 @@ pub trait PodSurface: Sync {
     /// Default: one Newton step on the distance, its gradient by central differences.
     fn outer_foot(&self, p: &Vec3) -> (Vec3, Vec3) {
         let d = self.outer_distance(p);
-        let h = 1e-7;
-        let mut g = Vec3::zeros();
-        for k in 0..3 {
-            let mut e = Vec3::zeros();
-            e[k] = h;
-            g[k] = self.outer_distance(&(p + e)) - self.outer_distance(&(p - e));
-        }
-        let n = g.try_normalize(0.0).unwrap_or_else(Vec3::z);
+        let n = outward_normal(self, p, 1e-7);
         (p - d * n, n)
     }
 
@@ -101,4 +94,16 @@ pub trait PodSurface: Sync {
     fn suture_plane(&self) -> (Vec3, Vec3) {
         (Vec3::zeros(), Vec3::y())
     }
+}
+
+/// Outward unit normal of the outer surface nearest `p` (m): the gradient of the signed
+/// distance, by central differences of step `step` (m).
+pub(crate) fn outward_normal(surface: &(impl PodSurface + ?Sized), p: &Vec3, step: f64) -> Vec3 {
+    let mut g = Vec3::zeros();
+    for k in 0..3 {
+        let mut e = Vec3::zeros();
+        e[k] = step;
+        g[k] = surface.outer_distance(&(p + e)) - surface.outer_distance(&(p - e));
+    }
+    g.try_normalize(0.0).unwrap_or_else(Vec3::z)
 }
