@@ -164,7 +164,7 @@ pub fn write_diagnostic(
             .filter(|b| b.i as usize == i || b.j as usize == i)
         {
             let other = if b.i as usize == i { b.j } else { b.i } as usize;
-            let (sigma, tau) = b.load.stresses(&b.section);
+            let (sigma, tau) = b.load.stresses(sim.bonds.section(b));
             let _ = writeln!(
                 t,
                 "  bond with id {} ({:?}): σ {:.4e} Pa, τ {:.4e} Pa",

@@ -566,7 +566,10 @@ pub fn particle_snapshot(s: &Simulation) -> Snapshot<'static> {
     let p = &s.particles;
     let mut intact = s.bonds.by_id();
     intact.retain(|b| b.is_intact());
-    let stresses: Vec<(f64, f64)> = intact.iter().map(|b| b.load.stresses(&b.section)).collect();
+    let stresses: Vec<(f64, f64)> = intact
+        .iter()
+        .map(|b| b.load.stresses(s.bonds.section(b)))
+        .collect();
     Snapshot {
         points: p.position.iter().map(|x| [x.x, x.y, x.z]).collect(),
         lines: intact.iter().map(|b| [b.i, b.j]).collect(),

@@ -162,7 +162,7 @@ fn bond_layout_depends_only_on_strip_labels_and_ids() {
     // The bond pass runs bonds in memory order; the layout must follow from the particles'
     // strip labels and the bonds' ids alone (not from the layout before), or a rebuild would
     // change the order of the force sums and so the bits.
-    use arachis::bonds::{Bond, BondState, Bonds};
+    use arachis::bonds::{Bond, BondState, Bonds, NewBond};
     use arachis::model::bond_law::{BondLoad, BondParams, BondSection};
     use rand::{RngExt, SeedableRng};
     let params = BondParams {
@@ -175,11 +175,11 @@ fn bond_layout_depends_only_on_strip_labels_and_ids() {
     };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let particles = 400;
-    let bonds: Vec<Bond> = (0..3000)
+    let bonds: Vec<NewBond> = (0..3000)
         .map(|_| {
             let i = rng.random_range(0..particles);
             let j = (i + rng.random_range(1..particles)) % particles;
-            Bond {
+            NewBond {
                 i: i as u32,
                 j: j as u32,
                 id: 0,
@@ -235,7 +235,7 @@ fn bond_layout_depends_only_on_strip_labels_and_ids() {
     assert_eq!(ids(&moved), before);
     // Bonds added to a laid-out store (a pod fed in) are numbered on and laid out as if
     // the store had been built in creation order.
-    let more: Vec<Bond> = bonds[..500].to_vec();
+    let more: Vec<NewBond> = bonds[..500].to_vec();
     moved.extend(more.iter().copied());
     let mut built = Bonds::default();
     built.extend(bonds.iter().chain(&more).copied());
@@ -243,4 +243,94 @@ fn bond_layout_depends_only_on_strip_labels_and_ids() {
     built.schedule(&first);
     assert_eq!(ids(&moved), ids(&built));
     assert_eq!(moved.len(), 3500);
+}
+
+#[test]
+fn bond_store_shares_sections_idles_broken_bonds_and_keeps_the_checkpoint_form() {
+    use arachis::bonds::{BondState, Bonds, BrokenBond, NewBond};
+    use arachis::model::bond_law::{BondLoad, BondParams, BondSection};
+    let params = BondParams {
+        normal_stiffness: 1e10,
+        shear_stiffness: 1e9,
+        normal_strength: 1e5,
+        shear_strength: 1e5,
+        disk_scale: 1.0,
+        scatter: None,
+    };
+    // Six bonds along a chain of seven particles, two strength factors: two sections.
+    let made: Vec<NewBond> = (0..6u32)
+        .map(|k| NewBond {
+            i: k,
+            j: k + 1,
+            id: 0,
+            section: BondSection::new(&params, 1e-3, 1e-3, 1.0, if k % 2 == 0 { 1.0 } else { 0.5 }),
+            load: BondLoad {
+                normal_force: f64::from(k),
+                ..BondLoad::default()
+            },
+            state: if k == 3 {
+                BondState::Broken
+            } else {
+                BondState::Intact
+            },
+        })
+        .collect();
+    let mut bonds = Bonds::default();
+    bonds.extend(made.iter().copied());
+    assert_eq!(bonds.sections.len(), 2, "equal sections are shared");
+    for (b, m) in bonds.list.iter().zip(&made) {
+        assert_eq!(bonds.section(b).bits(), m.section.bits());
+    }
+
+    // The broken bond is laid out but never run.
+    bonds.schedule(&[0, 0, 1, 1, 2, 2, 3]);
+    let ran = bonds.strips.run(|_| 1);
+    assert_eq!((ran, bonds.strips.len()), (5, 6));
+
+    // Checkpoints hold every bond with its section written out, in creation order of the
+    // fields, as before the sections were shared: old checkpoints stay readable.
+    #[derive(serde::Serialize)]
+    struct Written<'a> {
+        list: Vec<NewBond>,
+        broken: &'a [BrokenBond],
+    }
+    let config = bincode::config::standard();
+    let bytes = bincode::serde::encode_to_vec(&bonds, config).unwrap();
+    let mut expected: Vec<NewBond> = bonds
+        .list
+        .iter()
+        .map(|b| NewBond {
+            i: b.i,
+            j: b.j,
+            id: b.id,
+            section: *bonds.section(b),
+            load: b.load,
+            state: b.state,
+        })
+        .collect();
+    let written = Written {
+        list: std::mem::take(&mut expected),
+        broken: &bonds.broken,
+    };
+    assert_eq!(
+        bytes,
+        bincode::serde::encode_to_vec(&written, config).unwrap()
+    );
+    let (back, _): (Bonds, usize) = bincode::serde::decode_from_slice(&bytes, config).unwrap();
+    assert_eq!(back.sections.len(), 2);
+    let key = |s: &Bonds| {
+        s.list
+            .iter()
+            .map(|b| {
+                (
+                    b.id,
+                    b.i,
+                    b.j,
+                    s.section(b).bits(),
+                    b.load.normal_force.to_bits(),
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(key(&back), key(&bonds));
 }

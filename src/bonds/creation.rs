@@ -1,7 +1,7 @@
 //! Bond creation: at a chosen time, between every pair of particles of the same cluster whose
 //! contact spheres overlap and whose material pair has bond parameters (docs/physics.md §3).
 
-use super::{Bond, BondState};
+use super::{BondState, NewBond};
 use crate::model::bond_law::{BondLoad, BondSection};
 use crate::model::InteractionTable;
 use crate::neighbors::CellGrid;
@@ -48,11 +48,11 @@ pub fn new_bond(
     j: usize,
     stiffness_factor: f64,
     strength_factor: f64,
-) -> Option<Bond> {
+) -> Option<NewBond> {
     let params = table.bond(p.material[i] as usize, p.material[j] as usize)?;
     let d = p.position[i] - p.position[j];
     let n = d.try_normalize(0.0)?;
-    Some(Bond {
+    Some(NewBond {
         i: i as u32,
         j: j as u32,
         id: 0,
@@ -79,7 +79,7 @@ pub fn create_bonds(
     table: &InteractionTable,
     how: &BondCreation,
     seed: u64,
-) -> Vec<Bond> {
+) -> Vec<NewBond> {
     let r_max = p.max_radius() * how.contact_radius_factor;
     if p.is_empty() || r_max <= 0.0 {
         return Vec::new();

@@ -1,7 +1,7 @@
 //! The bond stability limits on the time step (docs/physics.md §4): translational
 //! Δt ≤ 2√(m/(kn A)) and rotational Δt ≤ 2√(Ip/(kn I)), for the lighter particle of each bond.
 
-use super::Bond;
+use super::NewBond;
 use crate::model::Material;
 use crate::particles::Particles;
 use crate::solver::StepLimit;
@@ -12,9 +12,9 @@ use crate::solver::StepLimit;
 pub const DEFAULT_BOND_FRACTION: f64 = 0.1;
 
 /// The tightest bond limit over `bonds`, naming the material that sets it.
-pub fn bond_limit(bonds: &[Bond], p: &Particles, materials: &[Material]) -> Option<StepLimit> {
+pub fn bond_limit(bonds: &[NewBond], p: &Particles, materials: &[Material]) -> Option<StepLimit> {
     let mut best: Option<(f64, usize, &'static str)> = None;
-    for b in bonds.iter().filter(|b| b.is_intact()) {
+    for b in bonds.iter().filter(|b| b.state == super::BondState::Intact) {
         let (i, j) = (b.i as usize, b.j as usize);
         let light = if p.mass[i] <= p.mass[j] { i } else { j };
         let (m, ip) = (p.mass[light], p.inertia[light]);

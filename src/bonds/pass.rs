@@ -16,6 +16,7 @@ pub fn add_bond_loads(bonds: &mut Bonds, p: &mut Particles, dt: f64, time: f64) 
     let (pos, vel, omega, radius) = (&p.position, &p.velocity, &p.omega, &p.radius);
     let force = SharedMut::new(&mut p.force);
     let torque = SharedMut::new(&mut p.torque);
+    let sections = &bonds.sections;
     let list = SharedMut::new(&mut bonds.list);
     let newly = bonds.strips.run(|k| {
         // SAFETY: the strip schedule runs bond k once, never concurrently with another bond
@@ -28,7 +29,7 @@ pub fn add_bond_loads(bonds: &mut Bonds, p: &mut Particles, dt: f64, time: f64) 
             let (i, j) = (b.i as usize, b.j as usize);
             let d = pos[i] - pos[j];
             let len = d.norm();
-            let n = d / len;
+            let n = d * (1.0 / len);
             let arm_i = len * radius[i] / (radius[i] + radius[j]);
             let lever_i = n * (-arm_i);
             let lever_j = n * (len - arm_i);
@@ -38,8 +39,9 @@ pub fn add_bond_loads(bonds: &mut Bonds, p: &mut Particles, dt: f64, time: f64) 
                 omega_rel: omega[i] - omega[j],
                 omega_mean: (omega[i] + omega[j]) * 0.5,
             };
-            b.load.advance(&b.section, &kin, dt);
-            if let Some(mode) = b.load.failure(&b.section) {
+            let section = &sections[b.section as usize];
+            b.load.advance(section, &kin, dt);
+            if let Some(mode) = b.load.failure(section) {
                 b.state = BondState::BrokeNow(mode);
                 return 1;
             }

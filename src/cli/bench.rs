@@ -1,9 +1,12 @@
-//! `arachis bench bonds`: bond updates per second on a bonded block (the Yade anchor's
-//! geometry, scaled to the requested bond count).
+//! `arachis bench`: bond updates per second on a bonded block (the Yade anchor's geometry,
+//! scaled to the requested bond count), memory per particle, and the step of a stored run
+//! (a checkpoint) phase by phase.
 
 use arachis::error::Error;
 use arachis::io::document::Override;
+use arachis::run::RunState;
 use arachis::scenario::Scenario;
+use arachis::solver::phase_clock::Phase;
 use clap::{Args, Subcommand};
 use std::time::Instant;
 
@@ -38,6 +41,20 @@ pub enum BenchKind {
         #[arg(long, default_value_t = 20)]
         steps: u64,
     },
+    /// The step of a stored run, phase by phase: reads a checkpoint (for example one of the
+    /// sheller's, `out/sheller/checkpoints/ckpt_*.bin`), takes `warmup` steps, then times
+    /// `steps` steps and prints particle-steps per second and the wall time of each phase.
+    /// Nothing is written; pods still to be fed are not fed.
+    Checkpoint {
+        /// The checkpoint file.
+        path: std::path::PathBuf,
+        /// Steps to time.
+        #[arg(long, default_value_t = 2000)]
+        steps: u64,
+        /// Steps taken before timing (the first rebuilds the schedules' caches).
+        #[arg(long, default_value_t = 50)]
+        warmup: u64,
+    },
 }
 
 /// Runs the command.
@@ -45,6 +62,11 @@ pub fn run(a: BenchArgs) -> Result<(), Error> {
     match a.what {
         BenchKind::Bonds { bonds, steps } => bench_bonds(bonds, steps),
         BenchKind::Memory { particles, steps } => bench_memory(particles, steps),
+        BenchKind::Checkpoint {
+            path,
+            steps,
+            warmup,
+        } => bench_checkpoint(&path, steps, warmup),
     }
 }
 
@@ -138,5 +160,41 @@ fn bench_bonds(bonds: usize, steps: u64) -> Result<(), Error> {
         nb as f64 * steps as f64 / wall,
         sim.particles.len() as f64 * steps as f64 / wall
     );
+    Ok(())
+}
+
+fn bench_checkpoint(path: &std::path::Path, steps: u64, warmup: u64) -> Result<(), Error> {
+    let state: RunState = arachis::checkpoint::read(path)?;
+    let mut sim = state.sim;
+    sim.restore_schedules();
+    sim.run_steps(warmup);
+    sim.time_phases();
+    let start = Instant::now();
+    sim.run_steps(steps);
+    let wall = start.elapsed().as_secs_f64();
+    let n = sim.particles.len();
+    println!(
+        "BENCH checkpoint particles={n} bonds_intact={} pair_contacts={} steps={steps} \
+         dt={:.3e} threads={} wall={wall:.3} s particle_steps_per_s={:.3e}",
+        sim.bonds.intact(),
+        sim.pair_contacts(),
+        sim.dt,
+        rayon::current_num_threads(),
+        n as f64 * steps as f64 / wall
+    );
+    let (strips, far_bonds) = sim.bonds.strips.shape();
+    let (_, far_pairs) = sim.pair_strips().shape();
+    println!(
+        "strips={strips} far_bonds={far_bonds} of {} far_pairs={far_pairs} of {}",
+        sim.bonds.len(),
+        sim.pair_count()
+    );
+    let clock = sim.phase_times().expect("timed");
+    println!("| phase | wall s | share |");
+    println!("|---|---|---|");
+    for phase in Phase::ALL {
+        let s = clock.spent(phase).as_secs_f64();
+        println!("| {} | {s:.3} | {:.1} % |", phase.name(), 100.0 * s / wall);
+    }
     Ok(())
 }

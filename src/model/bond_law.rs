@@ -91,6 +91,9 @@ pub enum BreakMode {
     Shear,
 }
 
+/// Number of values in a [`BondSection`].
+pub const SECTION_WORDS: usize = 9;
+
 /// Section properties and the per-bond constants, fixed when the bond forms.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct BondSection {
@@ -134,6 +137,23 @@ impl BondSection {
             inv_area: 1.0 / a,
             radius_over_i: r / i,
         }
+    }
+
+    /// The section's values as bits (equal bits, equal section), for sharing one section
+    /// among the bonds that have it.
+    pub fn bits(&self) -> [u64; SECTION_WORDS] {
+        [
+            self.radius,
+            self.kn_a,
+            self.kt_a,
+            self.kt_j,
+            self.kn_i,
+            self.sigma_c,
+            self.tau_c,
+            self.inv_area,
+            self.radius_over_i,
+        ]
+        .map(f64::to_bits)
     }
 
     /// Area A = πR_B², m².
@@ -210,8 +230,8 @@ fn small_sin_cos(theta: f64) -> (f64, f64) {
     if theta.abs() < 1e-3 {
         let t2 = theta * theta;
         (
-            theta * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0)),
-            1.0 - t2 / 2.0 * (1.0 - t2 / 12.0),
+            theta * (1.0 - t2 * (1.0 / 6.0) * (1.0 - t2 * (1.0 / 20.0))),
+            1.0 - t2 * 0.5 * (1.0 - t2 * (1.0 / 12.0)),
         )
     } else {
         theta.sin_cos()
@@ -261,6 +281,19 @@ impl BondLoad {
     /// The failure mode if the bond's stresses exceed its strengths.
     #[inline]
     pub fn failure(&self, sec: &BondSection) -> Option<BreakMode> {
+        // Most bonds are far from their strength: decide those on squared magnitudes, with no
+        // square root. σ ≤ σc ⇔ |Mt|R_B/I ≤ σc + Fn/A, and τ ≤ τc ⇔ |Ft|/A ≤ τc − |Mn|R_B/J.
+        let tension_room = sec.sigma_c + self.normal_force * sec.inv_area;
+        let shear_room = sec.tau_c - self.twist.abs() * 0.5 * sec.radius_over_i;
+        if tension_room >= 0.0
+            && shear_room >= 0.0
+            && self.bending.norm_squared() * (sec.radius_over_i * sec.radius_over_i)
+                <= tension_room * tension_room
+            && self.shear_force.norm_squared() * (sec.inv_area * sec.inv_area)
+                <= shear_room * shear_room
+        {
+            return None;
+        }
         let (sigma, tau) = self.stresses(sec);
         if sigma <= sec.sigma_c && tau <= sec.tau_c {
             return None;

@@ -17,10 +17,13 @@ use rayon::prelude::*;
 /// The strip schedule of a set of pairs.
 #[derive(Clone, Debug, Default)]
 pub struct Strips {
-    /// Item indices grouped by strip; the last group holds the far-apart pairs.
+    /// Item indices grouped by strip, then the far-apart pairs, then the idle items (never
+    /// run).
     order: Vec<u32>,
-    /// Group offsets into `order` (len = strips + 2).
+    /// Group offsets into `order` (len = strips + 3).
     offsets: Vec<u32>,
+    /// Number of strips.
+    n_strips: usize,
 }
 
 /// Slab labels of `positions` along their longest axis, slabs at least `width` wide.
@@ -52,22 +55,34 @@ impl Strips {
     /// Schedules `count` pairs; `pair(k)` gives the particles of pair k, `label` the strip of
     /// each particle.
     pub fn new(count: usize, label: &[u32], pair: impl Fn(usize) -> (usize, usize)) -> Self {
+        Self::new_active(count, label, |k| Some(pair(k)))
+    }
+
+    /// [`Strips::new`] for items of which some are idle: `pair(k)` is `None` for an item that
+    /// is laid out (after the far group) but never run.
+    pub fn new_active(
+        count: usize,
+        label: &[u32],
+        pair: impl Fn(usize) -> Option<(usize, usize)>,
+    ) -> Self {
         let n_strips = label.iter().max().map_or(1, |m| *m as usize + 1);
-        let far = n_strips; // group of far-apart pairs
-        let group = |k: usize| {
-            let (i, j) = pair(k);
-            let (a, b) = (label[i], label[j]);
-            if a.abs_diff(b) <= 1 {
-                a.min(b) as usize
-            } else {
-                far
+        let (far, idle) = (n_strips, n_strips + 1);
+        let group = |k: usize| match pair(k) {
+            None => idle,
+            Some((i, j)) => {
+                let (a, b) = (label[i], label[j]);
+                if a.abs_diff(b) <= 1 {
+                    a.min(b) as usize
+                } else {
+                    far
+                }
             }
         };
-        let mut offsets = vec![0u32; n_strips + 2];
+        let mut offsets = vec![0u32; n_strips + 3];
         for k in 0..count {
             offsets[group(k) + 1] += 1;
         }
-        for s in 0..=n_strips {
+        for s in 0..=idle {
             offsets[s + 1] += offsets[s];
         }
         let mut fill = offsets.clone();
@@ -77,7 +92,11 @@ impl Strips {
             order[*slot as usize] = k as u32;
             *slot += 1;
         }
-        Strips { order, offsets }
+        Strips {
+            order,
+            offsets,
+            n_strips,
+        }
     }
 
     /// Orders the items of each strip (and the far group) by `key(k)` instead of by index.
@@ -128,7 +147,7 @@ impl Strips {
     /// `f` may write to both particles of its pair and to the pair's own state through
     /// [`SharedMut`]: no two concurrent calls touch the same particle or pair.
     pub fn run(&self, f: impl Fn(usize) -> usize + Sync) -> usize {
-        let n_strips = self.offsets.len() - 2;
+        let n_strips = self.n_strips;
         let mut total = 0;
         for parity in 0..2 {
             let strips: Vec<usize> = (parity..n_strips).step_by(2).collect();
@@ -143,6 +162,15 @@ impl Strips {
                 .iter()
                 .map(|&k| f(k as usize))
                 .sum::<usize>()
+    }
+
+    /// Number of strips, and how many items fall in the far group (run one by one, after the
+    /// strips).
+    pub fn shape(&self) -> (usize, usize) {
+        if self.offsets.is_empty() {
+            return (0, 0);
+        }
+        (self.n_strips, self.group(self.n_strips).len())
     }
 
     /// Number of items scheduled.
@@ -162,7 +190,7 @@ impl Strips {
     where
         T: Copy + Default + Send + std::ops::Add<Output = T>,
     {
-        let n_strips = self.offsets.len() - 2;
+        let n_strips = self.n_strips;
         let mut total = T::default();
         for parity in 0..2 {
             let strips: Vec<usize> = (parity..n_strips).step_by(2).collect();

@@ -5,7 +5,7 @@
 use super::PodTemplate;
 use crate::bonds::creation::new_bond;
 use crate::bonds::limits::bond_limit;
-use crate::bonds::Bond;
+use crate::bonds::NewBond;
 use crate::particles::{Layer, Particles, Sphere};
 use crate::scenario::MaterialSet;
 use crate::solver::stability::critical_step;
@@ -59,7 +59,7 @@ fn pod_at_rest(
     materials: &MaterialSet,
     shell: u16,
     kernel: u16,
-) -> (Particles, Vec<Bond>) {
+) -> (Particles, Vec<NewBond>) {
     let mut p = Particles::default();
     for s in &template.spheres {
         let m = if s.layer == Layer::Shell {

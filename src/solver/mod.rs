@@ -4,6 +4,7 @@
 pub mod energy;
 pub mod kick;
 pub mod pair_forces;
+pub mod phase_clock;
 pub mod simulation;
 pub mod stability;
 pub mod timestep;

@@ -3,6 +3,7 @@
 use super::energy::EnergyMeter;
 use super::kick::{faster, BodyForces, MassProperties};
 use super::pair_forces::{add_pair_loads, add_pair_loads_tracked, NonConservative};
+use super::phase_clock::{Phase, PhaseClock};
 use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
 use crate::boundary::contacts::{BoundaryPass, Drift};
 use crate::boundary::{Body, BodyLoad, BoundaryContacts, MeshClearance, Surface};
@@ -152,6 +153,9 @@ pub struct Simulation {
     health: Health,
     forces_valid: bool,
     rebuilds: u64,
+    /// Wall time per phase, when a benchmark asked for it (see [`Simulation::time_phases`]).
+    #[serde(skip)]
+    clock: Option<PhaseClock>,
 }
 
 impl Simulation {
@@ -206,6 +210,7 @@ impl Simulation {
             health: Health::default(),
             forces_valid: false,
             rebuilds: 0,
+            clock: None,
         }
     }
 
@@ -259,11 +264,15 @@ impl Simulation {
     }
 
     fn advance(&mut self, defer: bool) {
+        if let Some(c) = &mut self.clock {
+            c.start();
+        }
         if let Some(c) = self.step_control {
             if self.steps.is_multiple_of(u64::from(c.every.max(1))) {
                 self.substeps = self.substeps_needed(&c);
             }
         }
+        self.lap(Phase::StepCheck);
         if self.substeps <= 1 {
             self.advance_by_dt(defer);
         } else {
@@ -326,6 +335,7 @@ impl Simulation {
             m.advance(&self.bodies, &self.body_loads, self.time, self.dt);
             m.sync_bodies(&mut self.bodies);
         }
+        self.lap(Phase::Machine);
         self.time += self.dt;
         // The particles' first half kick and drift happen in the boundary pass.
         self.compute_forces(true, defer);
@@ -362,7 +372,7 @@ impl Simulation {
     /// stored pair list and strip labels, so a restored run takes the same steps bit for bit).
     pub fn restore_schedules(&mut self) {
         self.pairs.restore_schedule();
-        self.bonds.schedule(&self.pairs.labels);
+        self.schedule_bonds();
     }
 
     /// Marks the forces stale (after positions or velocities were edited from outside; a
@@ -477,6 +487,11 @@ impl Simulation {
             .collect()
     }
 
+    /// The parallel schedule of the neighbour pairs.
+    pub fn pair_strips(&self) -> &crate::neighbors::strips::Strips {
+        &self.pairs.strips
+    }
+
     /// Number of neighbour-list rebuilds so far.
     pub fn rebuilds(&self) -> u64 {
         self.rebuilds
@@ -510,7 +525,7 @@ impl Simulation {
                 keep_roll,
                 |_, _| true,
             );
-            self.bonds.schedule(&self.pairs.labels);
+            self.schedule_bonds();
             // Particles fed in later (a pod feed) may be the first or the largest ones.
             let r_max = self.particles.max_radius();
             for b in &mut self.bodies {
@@ -564,11 +579,13 @@ impl Simulation {
             self.kick_pending = false;
             self.health.max_speed2 = speed2;
         }
+        self.lap(Phase::Boundary);
         if step {
             // `update_neighbors` also rebuilds when there was no anchor to measure from.
             let half = 0.5 * self.skin;
             self.update_neighbors(moved2 > half * half);
         }
+        self.lap(Phase::Neighbours);
         let (force, torque) = (&mut self.particles.force, &mut self.particles.torque);
         for l in &self.loads {
             force[l.particle] += l.force;
@@ -601,10 +618,12 @@ impl Simulation {
         };
         self.contacts = contacts;
         self.health.max_overlap = overlap;
+        self.lap(Phase::Pairs);
         if self.bonds.strips.len() != self.bonds.len() {
-            self.bonds.schedule(&self.pairs.labels);
+            self.schedule_bonds();
         }
         add_bond_loads(&mut self.bonds, &mut self.particles, self.dt, self.time);
+        self.lap(Phase::Bonds);
         if defer {
             self.kick_pending = true;
         } else {
@@ -617,6 +636,31 @@ impl Simulation {
                 .finish(&self.particles, loads, pair_elastic, self.dt, step);
         }
         self.forces_valid = true;
+        self.lap(Phase::Kick);
+    }
+
+    /// Lays out the bond schedule on the positions of the last neighbour rebuild (stored, so a
+    /// restored run gets the same schedule), on slabs at least as wide as the pair list's.
+    fn schedule_bonds(&mut self) {
+        let cell = 2.0 * self.particles.max_radius() + self.skin;
+        self.bonds.schedule_at(&self.pairs.anchor, cell);
+    }
+
+    /// Charges the time since the last lap to `phase`, when phases are being timed.
+    fn lap(&mut self, phase: Phase) {
+        if let Some(c) = &mut self.clock {
+            c.lap(phase);
+        }
+    }
+
+    /// Starts timing every phase of every step from now on (for benchmarks).
+    pub fn time_phases(&mut self) {
+        self.clock = Some(PhaseClock::default());
+    }
+
+    /// Wall time per phase since [`Simulation::time_phases`], if it was called.
+    pub fn phase_times(&self) -> Option<&PhaseClock> {
+        self.clock.as_ref()
     }
 }
 

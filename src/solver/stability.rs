@@ -225,7 +225,7 @@ fn add_bonds(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) {
         let n = d / len;
         let (nn, tp) = projectors(&n);
         let arm_i = len * p.radius[i] / (p.radius[i] + p.radius[j]);
-        let sec = &bond.section;
+        let sec = sim.bonds.section(bond);
         for (q, arm) in [(i, -arm_i), (j, len - arm_i)] {
             // SAFETY: the schedule never runs two bonds of one particle at once.
             let k = unsafe { shared.get(q) };
