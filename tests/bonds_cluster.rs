@@ -157,22 +157,27 @@ fn bad_bond_input_is_named() {
     }
 }
 
-#[test]
-fn bond_layout_depends_only_on_strip_labels_and_ids() {
-    // The bond pass runs bonds in memory order; the layout must follow from the particles'
-    // strip labels and the bonds' ids alone (not from the layout before), or a rebuild would
-    // change the order of the force sums and so the bits.
-    use arachis::bonds::{Bond, BondState, Bonds, NewBond};
-    use arachis::model::bond_law::{BondLoad, BondParams, BondSection};
-    use rand::{RngExt, SeedableRng};
-    let params = BondParams {
+/// Bond parameters for the bond store's bookkeeping tests (their values do not matter there).
+fn plain_bond_params() -> arachis::model::bond_law::BondParams {
+    arachis::model::bond_law::BondParams {
         normal_stiffness: 1e10,
         shear_stiffness: 1e9,
         normal_strength: 1e5,
         shear_strength: 1e5,
         disk_scale: 1.0,
         scatter: None,
-    };
+    }
+}
+
+#[test]
+fn bond_layout_depends_only_on_strip_labels_and_ids() {
+    // The bond pass runs bonds in memory order; the layout must follow from the particles'
+    // strip labels and the bonds' ids alone (not from the layout before), or a rebuild would
+    // change the order of the force sums and so the bits.
+    use arachis::bonds::{Bond, BondState, Bonds, NewBond};
+    use arachis::model::bond_law::{BondLoad, BondSection};
+    use rand::{RngExt, SeedableRng};
+    let params = plain_bond_params();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let particles = 400;
     let bonds: Vec<NewBond> = (0..3000)
@@ -248,15 +253,8 @@ fn bond_layout_depends_only_on_strip_labels_and_ids() {
 #[test]
 fn bond_store_shares_sections_idles_broken_bonds_and_keeps_the_checkpoint_form() {
     use arachis::bonds::{BondState, Bonds, BrokenBond, NewBond};
-    use arachis::model::bond_law::{BondLoad, BondParams, BondSection};
-    let params = BondParams {
-        normal_stiffness: 1e10,
-        shear_stiffness: 1e9,
-        normal_strength: 1e5,
-        shear_strength: 1e5,
-        disk_scale: 1.0,
-        scatter: None,
-    };
+    use arachis::model::bond_law::{BondLoad, BondSection};
+    let params = plain_bond_params();
     // Six bonds along a chain of seven particles, two strength factors: two sections.
     let made: Vec<NewBond> = (0..6u32)
         .map(|k| NewBond {
