@@ -16,9 +16,9 @@ pub struct EndRule {
     /// Share of the spheres that may stay behind (fragments caught on the bars), in [0, 1).
     pub remaining: f64,
     /// Steady rule: the window, s. With 50 pods one pod is 2 points of the rate, so a window
-    /// in which the rate may move less than a point is a time in which no pod is shelled;
-    /// the default is about twice the longest pause between shellings in the tail of the
-    /// default run's feed seeds (docs/validation.md).
+    /// in which the rate may move less than a point is a time in which no pod is shelled.
+    /// Unshelled pods do not leave the AT60 model's chamber, so the rate a run ends on grows
+    /// with this window (docs/validation.md, the end rule).
     pub steady_window: f64,
     /// Steady rule: the most the shelling rate (a fraction) may move within the window.
     pub steady_change: f64,
@@ -30,7 +30,7 @@ impl Default for EndRule {
             chamber: vec!["hopper".into(), "drum".into()],
             inlet: vec!["hopper".into()],
             remaining: 0.02,
-            steady_window: 0.2,
+            steady_window: 0.1,
             steady_change: 0.01,
         }
     }
@@ -140,10 +140,7 @@ mod tests {
 
     #[test]
     fn a_steady_rate_ends_it_only_once_the_inlet_is_empty_and_a_window_has_passed() {
-        let r = EndRule {
-            steady_window: 0.1,
-            ..EndRule::default()
-        };
+        let r = EndRule::default();
         let flat: Vec<(f64, f64)> = (0..=10).map(|k| (0.01 * k as f64, 0.8)).collect();
         assert!(r.ended(&flat, &state(0.11, 0.805, 0.5, 0.0)).is_some());
         // Pods still above the drum: no end, however flat.
