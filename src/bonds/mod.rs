@@ -9,7 +9,6 @@ pub mod record;
 use crate::model::bond_law::{BondLoad, BondSection, SECTION_WORDS};
 use crate::model::BreakMode;
 use crate::neighbors::strips::Strips;
-use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
@@ -103,15 +102,7 @@ impl From<StoredBonds> for Bonds {
         };
         bonds.list.reserve(s.list.len());
         for b in s.list {
-            let section = bonds.section_id(b.section);
-            bonds.list.push(Bond {
-                i: b.i,
-                j: b.j,
-                id: b.id,
-                section,
-                load: b.load,
-                state: b.state,
-            });
+            bonds.push(b, b.id);
         }
         bonds
     }
@@ -157,17 +148,21 @@ impl Bonds {
     /// already held; the schedule is rebuilt at the next neighbour rebuild.
     pub fn extend(&mut self, bonds: impl IntoIterator<Item = NewBond>) {
         for b in bonds {
-            let section = self.section_id(b.section);
-            let id = self.list.len() as u32;
-            self.list.push(Bond {
-                i: b.i,
-                j: b.j,
-                id,
-                section,
-                load: b.load,
-                state: b.state,
-            });
+            self.push(b, self.list.len() as u32);
         }
+    }
+
+    /// Stores `b` with id `id`, its section in the shared table.
+    fn push(&mut self, b: NewBond, id: u32) {
+        let section = self.section_id(b.section);
+        self.list.push(Bond {
+            i: b.i,
+            j: b.j,
+            id,
+            section,
+            load: b.load,
+            state: b.state,
+        });
     }
 
     /// The index of `section` in the table, added if no equal section is there yet.
@@ -199,20 +194,6 @@ impl Bonds {
         strips.sort_groups_by_key(|k| list[k].id);
         strips.lay_out(&mut self.list);
         self.strips = strips;
-    }
-
-    /// [`Bonds::schedule`] on slabs of their own: at least `min_width` (m) wide and at least as
-    /// wide as the longest intact bond at `positions`, so that no bond spans more than two
-    /// neighbouring slabs and none has to run alone after the parallel strips.
-    pub fn schedule_at(&mut self, positions: &[Vec3], min_width: f64) {
-        let longest = self
-            .list
-            .iter()
-            .filter(|b| b.is_intact())
-            .map(|b| (positions[b.i as usize] - positions[b.j as usize]).norm())
-            .fold(0.0, f64::max);
-        let labels = crate::neighbors::strips::labels(positions, min_width.max(longest));
-        self.schedule(&labels);
     }
 
     /// The bonds in creation (id) order, for outputs that must not depend on where the

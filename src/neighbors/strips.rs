@@ -147,21 +147,7 @@ impl Strips {
     /// `f` may write to both particles of its pair and to the pair's own state through
     /// [`SharedMut`]: no two concurrent calls touch the same particle or pair.
     pub fn run(&self, f: impl Fn(usize) -> usize + Sync) -> usize {
-        let n_strips = self.n_strips;
-        let mut total = 0;
-        for parity in 0..2 {
-            let strips: Vec<usize> = (parity..n_strips).step_by(2).collect();
-            total += strips
-                .par_iter()
-                .map(|&s| self.group(s).iter().map(|&k| f(k as usize)).sum::<usize>())
-                .sum::<usize>();
-        }
-        total
-            + self
-                .group(n_strips)
-                .iter()
-                .map(|&k| f(k as usize))
-                .sum::<usize>()
+        self.run_fold(f)
     }
 
     /// Number of strips, and how many items fall in the far group (run one by one, after the

@@ -372,7 +372,7 @@ impl Simulation {
     /// stored pair list and strip labels, so a restored run takes the same steps bit for bit).
     pub fn restore_schedules(&mut self) {
         self.pairs.restore_schedule();
-        self.schedule_bonds();
+        self.bonds.schedule(&self.pairs.labels);
     }
 
     /// Marks the forces stale (after positions or velocities were edited from outside; a
@@ -525,7 +525,7 @@ impl Simulation {
                 keep_roll,
                 |_, _| true,
             );
-            self.schedule_bonds();
+            self.bonds.schedule(&self.pairs.labels);
             // Particles fed in later (a pod feed) may be the first or the largest ones.
             let r_max = self.particles.max_radius();
             for b in &mut self.bodies {
@@ -620,7 +620,7 @@ impl Simulation {
         self.health.max_overlap = overlap;
         self.lap(Phase::Pairs);
         if self.bonds.strips.len() != self.bonds.len() {
-            self.schedule_bonds();
+            self.bonds.schedule(&self.pairs.labels);
         }
         add_bond_loads(&mut self.bonds, &mut self.particles, self.dt, self.time);
         self.lap(Phase::Bonds);
@@ -637,13 +637,6 @@ impl Simulation {
         }
         self.forces_valid = true;
         self.lap(Phase::Kick);
-    }
-
-    /// Lays out the bond schedule on the positions of the last neighbour rebuild (stored, so a
-    /// restored run gets the same schedule), on slabs at least as wide as the pair list's.
-    fn schedule_bonds(&mut self) {
-        let cell = 2.0 * self.particles.max_radius() + self.skin;
-        self.bonds.schedule_at(&self.pairs.anchor, cell);
     }
 
     /// Charges the time since the last lap to `phase`, when phases are being timed.
