@@ -255,6 +255,22 @@ pub fn is_sheller_run(out: &Path) -> bool {
     out.join(INVOCATION).is_file()
 }
 
+/// Whether `out` holds a stopped run of this sheller file with these overrides and at least
+/// one checkpoint, so that [`resume_sheller`] continues it instead of starting again.
+pub fn can_resume(out: &Path, path: &Path, overrides: &[Override]) -> bool {
+    let Ok(text) = std::fs::read_to_string(out.join(INVOCATION)) else {
+        return false;
+    };
+    let Ok(inv) = ron::from_str::<ShellerInvocation>(&text) else {
+        return false;
+    };
+    let config = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    let set: Vec<String> = overrides.iter().map(|o| o.to_string()).collect();
+    inv.config == config
+        && inv.set == set
+        && crate::checkpoint::list(out).is_ok_and(|l| !l.is_empty())
+}
+
 /// Loads, prepares and runs a sheller file; outputs in `out`.
 pub fn run_sheller(
     path: &Path,

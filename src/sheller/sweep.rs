@@ -4,7 +4,7 @@
 //! process (`--point K`, for a cluster scheduler), and a collect step merges whatever points
 //! exist into a table (mean ± sample standard deviation over seeds) and PNG plots.
 
-use super::run::run_sheller;
+use super::run::{can_resume, resume_sheller, run_sheller};
 use crate::error::{Error, InputError, Result};
 use crate::experiments::study::point_signature;
 use crate::io::document::{self, Document, Override};
@@ -92,7 +92,7 @@ pub struct SweepResult {
     pub drum_power: f64,
     /// Mean drum speed, rpm.
     pub drum_rpm_mean: f64,
-    /// Wall time, s.
+    /// Wall time, s (of the last stretch when the point was resumed from a checkpoint).
     pub wall_seconds: f64,
     /// Fingerprint of the inputs (a result with another fingerprint is stale).
     pub signature: String,
@@ -248,7 +248,13 @@ impl Sweep {
             return Ok(r);
         }
         let start = std::time::Instant::now();
-        let result = run_sheller(&self.sheller, &self.point_overrides(k), &dir, mode, None);
+        // A point stopped part-way (a killed job, a reboot) continues from its checkpoint.
+        let overrides = self.point_overrides(k);
+        let result = if can_resume(&dir, &self.sheller, &overrides) {
+            resume_sheller(&dir, mode, None)
+        } else {
+            run_sheller(&self.sheller, &overrides, &dir, mode, None)
+        };
         let (_, report) = match result {
             Ok(r) => r,
             Err(e) => {
