@@ -53,6 +53,7 @@ struct Args {
 }
 
 fn main() -> ExitCode {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let a = Args::parse();
     let spec = ResolutionSpec {
         experiment: a.experiment,

@@ -204,6 +204,7 @@ fn roll(a: &SphereArgs, speed: f64, time: f64) -> Result<(), String> {
 }
 
 fn main() {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let cli = Cli::parse();
     let result = match &cli.case {
         Case::Impact {

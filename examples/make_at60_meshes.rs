@@ -8,6 +8,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let dims: At60Dimensions = match std::env::args().nth(1) {
         Some(path) => match std::fs::read_to_string(&path)
             .map_err(|e| e.to_string())

@@ -8,6 +8,7 @@ use std::time::Instant;
 use arachis::pod::{PodParams, PodShape, PodTemplate};
 
 fn main() {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let radii: Vec<f64> = {
         let args: Vec<f64> = std::env::args()
             .skip(1)

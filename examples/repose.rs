@@ -35,6 +35,7 @@ struct Options {
 }
 
 fn main() -> ExitCode {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let o = Options::parse();
     let mut base = Vec::new();
     for t in &o.set {

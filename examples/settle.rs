@@ -10,6 +10,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios/settle.ron");
     let out = Path::new("out/settle");
     let result = Scenario::load(&path, &[])

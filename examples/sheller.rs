@@ -50,6 +50,7 @@ struct Options {
 }
 
 fn main() -> ExitCode {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let o = Options::parse();
     let mut texts = o.set.clone();
     if let Some(r) = o.rpm {

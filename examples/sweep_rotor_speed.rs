@@ -10,23 +10,15 @@ use std::path::Path;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let mut overrides = Vec::new();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let text = if a == "--set" {
-            it.next().cloned().unwrap_or_default()
-        } else {
-            a.clone()
-        };
-        match Override::parse(&text) {
-            Ok(o) => overrides.push(o),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
-            }
+    let overrides = match Override::parse_args(&args) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
         }
-    }
+    };
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/sweep_rotor_speed.ron");
     let out = Path::new("out/sweep");
     let pool = rayon::ThreadPoolBuilder::new()

@@ -49,6 +49,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
 }
 
 fn main() -> ExitCode {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let cli = Cli::parse();
     if let Some(n) = cli.max_particles {
         arachis::sizing::set_max_particles(n);

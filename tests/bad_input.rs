@@ -186,3 +186,27 @@ fn the_peanut_material_file_loads() {
         "no shell–kernel bonds"
     );
 }
+
+/// Output into a pipe whose reader has gone (`arachis ... | head`) ends the process quietly,
+/// as a Unix tool does, instead of panicking on the write.
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_the_output_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let sweep = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/sweep_rotor_speed.ron");
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_arachis"))
+        .arg("sweep")
+        .arg(&sweep)
+        .arg("--out")
+        .arg(dir.path())
+        .arg("--list")
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    assert_eq!(out.status.signal(), Some(13), "ended by SIGPIPE: {:?}", out.status);
+}

@@ -38,6 +38,23 @@ impl Override {
         })
     }
 
+    /// Parses an example's command-line arguments: `path=value` words, each optionally after
+    /// `--set`.
+    pub fn parse_args(args: &[String]) -> Result<Vec<Self>, String> {
+        let mut overrides = Vec::new();
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            let text = if a == "--set" {
+                it.next()
+                    .ok_or_else(|| "--set needs a path=value after it".to_string())?
+            } else {
+                a
+            };
+            overrides.push(Override::parse(text)?);
+        }
+        Ok(overrides)
+    }
+
     /// The overrides that fall under `prefix.` (for a file named by a field), with the prefix removed.
     pub fn under(overrides: &[Override], prefix: &str) -> Vec<Override> {
         let head = format!("{prefix}.");

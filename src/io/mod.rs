@@ -1,7 +1,8 @@
-//! Input and output: RON documents with overrides, CSV series, VTK snapshots, progress, the
+//! Input and output: RON documents with overrides, CSV series, VTK snapshots, progress, closed pipes, the
 //! resumable point store of studies and sweeps.
 
 pub mod document;
+pub mod pipe;
 pub mod point_store;
 pub mod progress;
 pub mod ron_paths;
