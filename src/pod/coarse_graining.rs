@@ -25,11 +25,9 @@
 //! band: its shell bonds are left as given (calibrated at the sheet's own resolution) and only
 //! the densities are set.
 //!
-//! Measured over sixteen lattice orientations with the paper's bonds
-//! (`cargo run --release --example coarse_graining -- --orientations 16`, docs/calibration.md, pods), the
-//! mean critical load of coarse pods at 0.25, 0.3, 0.4, 0.5, 0.6 and 0.8 mm lies 1 to 8 % below
-//! the 0.2 mm mean. Two earlier forms kept too few layers: κ = 4 (a band of 2r, two lattice
-//! planes) left them 8 to 21 % below, and w = t_m with κ = 4, 35 to 48 %.
+//! How closely the rule keeps the critical load across resolutions is measured by
+//! `cargo run --release --example coarse_graining -- --orientations 16`; the figures, and the
+//! earlier forms of the band that kept too few layers, are in docs/calibration.md (pods).
 
 use super::shell::{ShellForm, ShellLayer};
 use super::template::PodTemplate;

@@ -16,10 +16,9 @@
 //! t_m = max(t, κ r) with κ ≥ 4 ([`ShellParams::min_thickness_radii`]). The default κ = 5 is
 //! the default shell's t / r at the paper's 0.2 mm spheres: a coarse shell then keeps the
 //! reference's cross-section in radii (a band of centres 3r wide, about three lattice planes
-//! along the cube axes) instead of thinning to two planes. Over sixteen lattice orientations
-//! that keeps the coarse pods' mean critical load within 1–8 % of the 0.2 mm pod's at 0.25 to
-//! 0.8 mm, where κ = 4 left them 8–21 % below (docs/calibration.md, pods). (A κ above t / r₀ thickens the
-//! reference shell too.) A shell thinner than κ r is
+//! along the cube axes) instead of thinning to two planes, which keeps the coarse pods' mean
+//! critical load closer to the reference pod's (docs/calibration.md, pods). (A κ above t / r₀
+//! thickens the reference shell too.) A shell thinner than κ r is
 //! therefore modelled thicker than it is, inwards (the cavity shrinks accordingly);
 //! [`ShellLayer::model_thickness`] reports the value. With the defaults (t = 1 mm,
 //! r = 0.2 mm) t_m = t. A sphere radius above the thickness is refused

@@ -156,8 +156,8 @@ pub struct ShellerConfig {
     pub step_control: Option<StepControl>,
     /// Verlet skin as a fraction of the smaller of the pods' two sphere radii (default 0.4, the
     /// library's). The pods' fast particles rebuild the neighbour list every few steps; a
-    /// wider skin rebuilds less often for a few more pairs to check (1.0: the time loop of the
-    /// default run's first 0.05 s is 25 % shorter; docs/validation.md says why it is not the default).
+    /// wider skin rebuilds less often for a few more pairs to check (docs/validation.md
+    /// measures the trade and says why 1.0 is not the default).
     #[serde(default = "skin_fraction")]
     pub skin_fraction: f64,
     /// Outputs.
