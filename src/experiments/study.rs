@@ -5,7 +5,9 @@
 //! where a study stopped and retries only the failed and missing points. Then the analysis
 //! and the report (Markdown, CSV, PNG).
 
-use super::compression_config::compress;
+use super::compression_config::CompressionConfig;
+pub use super::response::compress_oriented;
+use super::response::{CompressionTest, PodResponse};
 use crate::doe::{
     analyze_factors, box_behnken, fractional_factorial, full_factorial, plackett_burman, report,
     Analysis, Dataset, Design, Factor, Goal, Levels, ModelKind,
@@ -13,6 +15,7 @@ use crate::doe::{
 use crate::error::{Error, InputError, Result};
 use crate::io::document::{self, Document, Override};
 use crate::io::point_store::{self, StoredPoint};
+use crate::io::ron_paths::resolve_names;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -303,169 +306,209 @@ impl StoredPoint for PointResult {
     }
 }
 
-/// The response of one point: the critical load (or the highest force without a sharp drop)
-/// of the compression with overrides `ov`, written into `dir`; with `orientations` > 1 the
-/// mean over that many lattice orientations (each in `dir/orientation_k`), whether every one
-/// dropped sharply, and each one's response.
-pub fn compress_oriented(
-    experiment: &Path,
-    ov: &[Override],
-    dir: &Path,
-    orientations: usize,
-) -> Result<(f64, bool, Vec<f64>)> {
-    let one = |ov: &[Override], dir: &Path| -> Result<(f64, bool)> {
-        let (_, rep) = compress(experiment, ov, dir)?;
-        let highest = rep.result.curve.iter().map(|p| p.force).fold(0.0, f64::max);
-        Ok((
-            rep.critical_load.unwrap_or(highest),
-            rep.critical_load.is_some(),
-        ))
-    };
-    if orientations <= 1 {
-        let (f, sharp) = one(ov, dir)?;
-        return Ok((f, sharp, Vec::new()));
-    }
-    let mut forces = Vec::with_capacity(orientations);
-    let mut all_sharp = true;
-    for k in 0..orientations {
-        let [x, y, z] = super::resolution::lattice_rotation(k);
-        let mut turned = ov.to_vec();
-        turned.push(Override {
-            path: "pod.shell.lattice_rotation".into(),
-            value: format!("({x:e}, {y:e}, {z:e})"),
-        });
-        let (f, sharp) = one(&turned, &dir.join(format!("orientation_{k}")))?;
-        forces.push(f);
-        all_sharp &= sharp;
-    }
-    let mean = forces.iter().sum::<f64>() / orientations as f64;
-    Ok((mean, all_sharp, forces))
+/// A loaded study ready to run: its design, the real levels of each point, the experiment
+/// file and each point's fingerprint.
+struct Plan {
+    study: Study,
+    design: Design,
+    factors: Vec<Factor>,
+    real: Vec<Vec<f64>>,
+    experiment: PathBuf,
+    signatures: Vec<String>,
 }
 
-/// Runs (or continues) a study and writes its report into `out`.
-pub fn run_study(
-    path: &Path,
-    overrides: &[Override],
+impl Plan {
+    /// Loads the study at `path`, checks its experiment and factor paths, and fingerprints
+    /// its points.
+    fn load(path: &Path, overrides: &[Override]) -> Result<Self> {
+        let (study, doc) = Study::load(path, overrides)?;
+        let design = study.design(&doc)?;
+        let factors = study.doe_factors();
+        let real = design
+            .to_real(&factors)
+            .map_err(|e| Error::Input(doc.error("design", e.to_string())))?;
+        let experiment = doc.dir().join(&study.experiment);
+        if !experiment.exists() {
+            return Err(InputError::field(
+                &doc.path,
+                doc.index.line("experiment"),
+                "experiment",
+                format!("no such file {}", experiment.display()),
+            )
+            .into());
+        }
+        check_paths(&study, &doc, &experiment, &real[0])?;
+        let texts = ExperimentTexts::read(&experiment)?;
+        let signatures = (0..design.len())
+            .map(|k| texts.signature(&study, k, &real[k]))
+            .collect();
+        Ok(Plan {
+            study,
+            design,
+            factors,
+            real,
+            experiment,
+            signatures,
+        })
+    }
+
+    fn stored(&self, out: &Path, k: usize) -> Option<PointResult> {
+        read_point(out, k, &self.signatures[k])
+    }
+
+    /// Runs point `k` and stores its result; the failure, if it failed.
+    fn run_point(
+        &self,
+        out: &Path,
+        k: usize,
+        response: &dyn PodResponse,
+    ) -> Option<(usize, String)> {
+        let dir = point_dir(out, k);
+        let ov = point_overrides(&self.study, k, &self.real[k]);
+        let start = std::time::Instant::now();
+        match response.measure(&self.experiment, &ov, &dir, self.study.orientations) {
+            Ok(load) => {
+                let res = PointResult {
+                    coded: self.design.runs[k].clone(),
+                    real: self.real[k].clone(),
+                    response: load.load,
+                    sharp_drop: load.sharp_drop,
+                    orientation_responses: load.by_orientation,
+                    wall_seconds: start.elapsed().as_secs_f64(),
+                    signature: self.signatures[k].clone(),
+                };
+                point_store::write(&dir, &res)
+                    .err()
+                    .map(|e| (k, format!("cannot write the result: {e}")))
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                point_store::write_error(&dir, &msg);
+                Some((k, msg))
+            }
+        }
+    }
+}
+
+/// Checks every factor path against the experiment file before anything runs.
+fn check_paths(study: &Study, doc: &Document, experiment: &Path, real: &[f64]) -> Result<()> {
+    let probe = point_overrides(study, 0, real);
+    CompressionConfig::load(experiment, &probe)
+        .and_then(|(c, d)| c.prepare(&d, &probe).map(|_| ()))
+        .map_err(|e| {
+            Error::Input(doc.error(
+                "factors",
+                format!("a factor's path does not fit the experiment: {e}"),
+            ))
+        })
+}
+
+/// The texts that decide what a point computes: the experiment file and the material file
+/// it names.
+struct ExperimentTexts {
+    experiment: String,
+    materials: Option<String>,
+}
+
+impl ExperimentTexts {
+    fn read(experiment: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(experiment).map_err(|e| Error::io(experiment, e))?;
+        let materials = match CompressionConfig::load(experiment, &[]) {
+            Ok((c, d)) => {
+                let m = d.dir().join(&c.materials);
+                Some(std::fs::read_to_string(&m).map_err(|e| Error::io(&m, e))?)
+            }
+            Err(_) => None,
+        };
+        Ok(ExperimentTexts {
+            experiment: text,
+            materials,
+        })
+    }
+
+    /// The fingerprint of point `k` at axis levels `real`. Name-addressed paths count as the
+    /// index paths they resolve to, so `interactions[shell,shell]` and `interactions.2` (the
+    /// same element) give one fingerprint.
+    fn signature(&self, study: &Study, k: usize, real: &[f64]) -> String {
+        let mut ov = point_overrides(study, k, real);
+        if study.orientations > 1 {
+            ov.push(Override {
+                path: "orientations".into(),
+                value: study.orientations.to_string(),
+            });
+        }
+        let ov: Vec<Override> = ov.iter().map(|o| self.resolved(o)).collect();
+        let mut text = self.experiment.clone();
+        text.push_str(self.materials.as_deref().unwrap_or(""));
+        point_signature(&text, &ov)
+    }
+
+    /// `o` with its path's names resolved to indices in the file it reaches (kept as given
+    /// where they do not resolve; the run reports that).
+    fn resolved(&self, o: &Override) -> Override {
+        let path = match (o.path.strip_prefix("materials."), &self.materials) {
+            (Some(rest), Some(m)) => resolve_names(m, rest).map(|p| format!("materials.{p}")),
+            _ => resolve_names(&self.experiment, &o.path),
+        };
+        Override {
+            path: path.unwrap_or_else(|_| o.path.clone()),
+            value: o.value.clone(),
+        }
+    }
+}
+
+fn progress_bar(len: usize, done: usize, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::new(len as u64);
+    b.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} points, ETA {eta} {msg}")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    b.set_prefix("study");
+    b.set_position(done as u64);
+    b
+}
+
+/// Runs the points `todo`, `concurrent` at once; the failures, sorted by point.
+fn run_points(
+    plan: &Plan,
+    todo: &[usize],
     out: &Path,
     quiet: bool,
-) -> Result<StudyOutcome> {
-    let (study, doc) = Study::load(path, overrides)?;
-    let design = study.design(&doc)?;
-    let factors = study.doe_factors();
-    let real = design
-        .to_real(&factors)
-        .map_err(|e| Error::Input(doc.error("design", e.to_string())))?;
-    let experiment = doc.dir().join(&study.experiment);
-    if !experiment.exists() {
-        return Err(InputError::field(
-            &doc.path,
-            doc.index.line("experiment"),
-            "experiment",
-            format!("no such file {}", experiment.display()),
-        )
-        .into());
-    }
-    // Check every factor path against the experiment file before running anything.
-    let probe = point_overrides(&study, 0, &real[0]);
-    if let Err(e) = super::compression_config::CompressionConfig::load(&experiment, &probe)
-        .and_then(|(c, d)| c.prepare(&d, &probe).map(|_| ()))
-    {
-        return Err(Error::Input(doc.error(
-            "factors",
-            format!("a factor's path does not fit the experiment: {e}"),
-        )));
-    }
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    // The experiment file and the material file it names decide what a point computes.
-    let mut experiment_text =
-        std::fs::read_to_string(&experiment).map_err(|e| Error::io(&experiment, e))?;
-    if let Ok((c, d)) = super::compression_config::CompressionConfig::load(&experiment, &[]) {
-        let m = d.dir().join(&c.materials);
-        experiment_text.push_str(&std::fs::read_to_string(&m).map_err(|e| Error::io(&m, e))?);
-    }
-    let signatures: Vec<String> = (0..design.len())
-        .map(|k| {
-            let mut ov = point_overrides(&study, k, &real[k]);
-            if study.orientations > 1 {
-                ov.push(Override {
-                    path: "orientations".into(),
-                    value: study.orientations.to_string(),
-                });
-            }
-            point_signature(&experiment_text, &ov)
-        })
-        .collect();
-    let todo: Vec<usize> = (0..design.len())
-        .filter(|&k| read_point(out, k, &signatures[k]).is_none())
-        .collect();
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        let b = ProgressBar::new(design.len() as u64);
-        b.set_style(
-            ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} points, ETA {eta} {msg}")
-                .expect("static template")
-                .progress_chars("=> "),
-        );
-        b.set_prefix("study");
-        b.set_position((design.len() - todo.len()) as u64);
-        b
-    };
+    response: &dyn PodResponse,
+) -> Result<Vec<(usize, String)>> {
+    let bar = progress_bar(plan.design.len(), plan.design.len() - todo.len(), quiet);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(study.concurrent.min(rayon::current_num_threads().max(1)))
+        .num_threads(
+            plan.study
+                .concurrent
+                .min(rayon::current_num_threads().max(1)),
+        )
         .build()
         .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
-    let failures: Vec<(usize, String)> = pool.install(|| {
+    let mut failures: Vec<(usize, String)> = pool.install(|| {
         todo.par_iter()
             .with_max_len(1)
             .filter_map(|&k| {
-                let dir = point_dir(out, k);
-                let ov = point_overrides(&study, k, &real[k]);
-                let start = std::time::Instant::now();
-                let r = compress_oriented(&experiment, &ov, &dir, study.orientations);
+                let failure = plan.run_point(out, k, response);
                 bar.inc(1);
-                match r {
-                    Ok((response, sharp_drop, orientation_responses)) => {
-                        let res = PointResult {
-                            coded: design.runs[k].clone(),
-                            real: real[k].clone(),
-                            response,
-                            sharp_drop,
-                            orientation_responses,
-                            wall_seconds: start.elapsed().as_secs_f64(),
-                            signature: signatures[k].clone(),
-                        };
-                        point_store::write(&dir, &res)
-                            .err()
-                            .map(|e| (k, format!("cannot write the result: {e}")))
-                    }
-                    Err(e) => {
-                        let msg = e.to_string();
-                        point_store::write_error(&dir, &msg);
-                        Some((k, msg))
-                    }
-                }
+                failure
             })
             .collect()
     });
     bar.finish();
-    let points: Vec<Option<PointResult>> = (0..design.len())
-        .map(|k| read_point(out, k, &signatures[k]))
-        .collect();
-    let mut failures = failures;
     failures.sort();
-    let mut files = Vec::new();
-    // The data table, whatever happened.
-    let mut csv = String::new();
-    csv.push_str(
-        &study
-            .factors
-            .iter()
-            .map(|f| f.name.clone())
-            .collect::<Vec<_>>()
-            .join(","),
-    );
-    csv.push_str(",critical_load_N\n");
+    Ok(failures)
+}
+
+/// Writes the data table (`data.csv`: real levels and response) and the run table
+/// (`points.csv`: sharp drop, wall time) of the points that finished.
+fn write_tables(study: &Study, points: &[Option<PointResult>], out: &Path) -> Result<[PathBuf; 2]> {
+    let names: Vec<&str> = study.factors.iter().map(|f| f.name.as_str()).collect();
+    let mut csv = format!("{},critical_load_N\n", names.join(","));
     let mut flags = String::from("point,sharp_drop,wall_seconds\n");
     for (k, p) in points.iter().enumerate() {
         if let Some(p) = p {
@@ -476,34 +519,77 @@ pub fn run_study(
     }
     let data_path = out.join("data.csv");
     std::fs::write(&data_path, &csv).map_err(|e| Error::io(&data_path, e))?;
-    files.push(data_path.clone());
     let flags_path = out.join("points.csv");
     std::fs::write(&flags_path, &flags).map_err(|e| Error::io(&flags_path, e))?;
-    files.push(flags_path);
-    let analysis =
-        if study.model != "none" && failures.is_empty() && points.iter().all(|p| p.is_some()) {
-            let data = Dataset {
-                path: data_path,
-                factor_names: study.factors.iter().map(|f| f.name.clone()).collect(),
-                response_name: "critical_load_N".into(),
-                x: points.iter().flatten().map(|p| p.real.clone()).collect(),
-                y: points.iter().flatten().map(|p| p.response).collect(),
-            };
-            let names: Vec<&str> = if study.model_factors.is_empty() {
-                data.factor_names.iter().map(|s| s.as_str()).collect()
-            } else {
-                study.model_factors.iter().map(|s| s.as_str()).collect()
-            };
-            let model: ModelKind = study.model.parse().expect("validated");
-            let mut a = analyze_factors(&data, &names, model, Levels::Ranges(factors.clone()))?;
-            if let Some(t) = study.target {
-                a = a.with_optimum(Goal::Target(t))?;
-            }
-            files.extend(report::write_report(&a, out)?);
-            Some(a)
-        } else {
-            None
-        };
+    Ok([data_path, flags_path])
+}
+
+/// The study's model fitted to the finished points (and its optimum for the study's target),
+/// with its report written into `out`; the report's files are added to `files`.
+fn analyse(
+    plan: &Plan,
+    points: &[Option<PointResult>],
+    data_path: &Path,
+    out: &Path,
+    files: &mut Vec<PathBuf>,
+) -> Result<Analysis> {
+    let study = &plan.study;
+    let data = Dataset {
+        path: data_path.to_path_buf(),
+        factor_names: study.factors.iter().map(|f| f.name.clone()).collect(),
+        response_name: "critical_load_N".into(),
+        x: points.iter().flatten().map(|p| p.real.clone()).collect(),
+        y: points.iter().flatten().map(|p| p.response).collect(),
+    };
+    let names: Vec<&str> = if study.model_factors.is_empty() {
+        data.factor_names.iter().map(|s| s.as_str()).collect()
+    } else {
+        study.model_factors.iter().map(|s| s.as_str()).collect()
+    };
+    let model: ModelKind = study.model.parse().expect("validated");
+    let mut a = analyze_factors(&data, &names, model, Levels::Ranges(plan.factors.clone()))?;
+    if let Some(t) = study.target {
+        a = a.with_optimum(Goal::Target(t))?;
+    }
+    files.extend(report::write_report(&a, out)?);
+    Ok(a)
+}
+
+/// Runs (or continues) a study and writes its report into `out`.
+pub fn run_study(
+    path: &Path,
+    overrides: &[Override],
+    out: &Path,
+    quiet: bool,
+) -> Result<StudyOutcome> {
+    run_study_with(path, overrides, out, quiet, &CompressionTest)
+}
+
+/// [`run_study`] with each point measured by `response` instead of the compression test.
+pub fn run_study_with(
+    path: &Path,
+    overrides: &[Override],
+    out: &Path,
+    quiet: bool,
+    response: &dyn PodResponse,
+) -> Result<StudyOutcome> {
+    let plan = Plan::load(path, overrides)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let todo: Vec<usize> = (0..plan.design.len())
+        .filter(|&k| plan.stored(out, k).is_none())
+        .collect();
+    let failures = run_points(&plan, &todo, out, quiet, response)?;
+    let points: Vec<Option<PointResult>> = (0..plan.design.len())
+        .map(|k| plan.stored(out, k))
+        .collect();
+    let [data_path, flags_path] = write_tables(&plan.study, &points, out)?;
+    let mut files = vec![data_path.clone(), flags_path];
+    let complete = failures.is_empty() && points.iter().all(|p| p.is_some());
+    let analysis = if plan.study.model != "none" && complete {
+        Some(analyse(&plan, &points, &data_path, out, &mut files)?)
+    } else {
+        None
+    };
     Ok(StudyOutcome {
         points,
         failures,
