@@ -3,7 +3,8 @@
 //! the response of each point — the critical load of the compression test. Points run several
 //! at once; each finished point is written to disk at once (atomically), so a rerun continues
 //! where a study stopped and retries only the failed and missing points. Then the analysis
-//! and the report (Markdown, CSV, PNG).
+//! and the report (Markdown, CSV, PNG). [`run_study_with`] measures the points with another
+//! [`PodResponse`] (a known function in tests).
 
 use super::compression_config::CompressionConfig;
 pub use super::response::compress_oriented;
@@ -28,8 +29,8 @@ pub struct StudyFactor {
     /// Name in the tables and equations (e.g. "A1").
     pub name: String,
     /// Override path into the experiment file (e.g.
-    /// `materials.interactions.2.bond.normal_stiffness`); several paths move together when
-    /// separated by `+` (e.g. critical normal and shear stress as one factor).
+    /// `materials.interactions[shell,shell].bond.normal_stiffness`); several paths move
+    /// together when separated by `+` (e.g. critical normal and shear stress as one factor).
     pub path: String,
     /// Real value at coded −1.
     pub low: f64,
