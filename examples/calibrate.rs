@@ -83,6 +83,7 @@ impl Args {
 }
 
 fn main() -> std::process::ExitCode {
+    arachis::io::pipe::end_quietly_on_closed_pipe();
     let args = Args::parse();
     let run = || -> Result<()> {
         let pool = rayon::ThreadPoolBuilder::new()
