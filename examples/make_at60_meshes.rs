@@ -21,8 +21,8 @@ fn main() -> ExitCode {
         },
         None => At60Dimensions::default(),
     };
-    if let Err((field, msg)) = dims.validate() {
-        eprintln!("error: {field}: {msg}");
+    if let Err(e) = dims.validate() {
+        eprintln!("error: {e}");
         return ExitCode::from(2);
     }
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes/at60");

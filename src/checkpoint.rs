@@ -5,6 +5,7 @@
 //! bincode (serde). A checkpoint from another format version is refused with a clear message.
 
 use crate::error::{Error, InputError, Result};
+use crate::field_check::{positive, Checked};
 use serde::{de::DeserializeOwned, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -36,6 +37,16 @@ fn ten() -> Option<f64> {
 
 fn three() -> usize {
     3
+}
+
+impl CheckpointSpec {
+    /// Checks the wall-time interval (positive where given).
+    pub fn validate(&self) -> Checked {
+        match self.every_minutes {
+            Some(m) => positive("every_minutes", m),
+            None => Ok(()),
+        }
+    }
 }
 
 impl Default for CheckpointSpec {

@@ -2,6 +2,7 @@
 //! limits stop the run with a diagnostic beside the last good checkpoint.
 
 use crate::error::{Error, Result};
+use crate::field_check::{limit, Checked};
 use crate::solver::Simulation;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -25,6 +26,14 @@ fn default_max_speed() -> f64 {
 
 fn default_max_overlap() -> f64 {
     0.5
+}
+
+impl GuardSpec {
+    /// Checks the limits (positive; `inf` turns a guard off).
+    pub fn validate(&self) -> Checked {
+        limit("max_speed", self.max_speed)?;
+        limit("max_overlap", self.max_overlap)
+    }
 }
 
 impl Default for GuardSpec {

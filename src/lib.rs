@@ -2,6 +2,8 @@
 //!
 //! Layers, bottom up:
 //!
+//! - input checks: [`field_check`] (the rules every `validate` applies and their typed field
+//!   error);
 //! - physics of one contact or bond: [`model`] (materials, the interaction table, Hertz–Mindlin,
 //!   rolling resistance, the bond law);
 //! - state: [`particles`] (the store), [`bonds`] (bond store, creation, step limits),
@@ -26,6 +28,7 @@ pub mod checkpoint;
 pub mod doe;
 pub mod error;
 pub mod experiments;
+pub mod field_check;
 pub mod geometry;
 pub mod guards;
 pub mod io;

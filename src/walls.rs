@@ -1,5 +1,6 @@
 //! Analytic walls: infinite planes (half-spaces) and boxes that hold particles inside.
 
+use crate::field_check::{direction, increasing, Checked};
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +39,19 @@ fn zero() -> Vec3 {
 }
 
 impl Wall {
+    /// Checks the geometry: a non-zero plane normal, a box with max > min on every axis.
+    pub fn validate(&self) -> Checked {
+        match self {
+            Wall::Plane { normal, .. } => direction("normal", normal),
+            Wall::Box { min, max, .. } => {
+                for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                    increasing("max", &format!("box {axis} bounds"), min[k], max[k])?;
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// The wall's name.
     pub fn name(&self) -> &str {
         match self {

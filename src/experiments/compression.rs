@@ -10,6 +10,7 @@ use crate::bonds::creation::new_bond;
 use crate::boundary::{Body, Surface};
 use crate::error::{Error, Result};
 use crate::experiments::release::{kernel_release, KernelRelease};
+use crate::field_check::{positive, within, zero_or_positive, Checked, Interval};
 use crate::particles::{Layer, Particles, Sphere};
 use crate::pod::template::{TemplateBond, TemplateSphere};
 use crate::scenario::MaterialSet;
@@ -83,6 +84,22 @@ pub struct CompressionSpec {
     /// use it to save time; the failure itself is found the same way.
     #[serde(default)]
     pub stop_after_failure: Option<f64>,
+}
+
+impl CompressionSpec {
+    /// Checks the values a user gave.
+    pub fn validate(&self) -> Checked {
+        positive("plate_speed", self.plate_speed)?;
+        positive("max_displacement", self.max_displacement)?;
+        positive("records_per_mm", self.records_per_mm)?;
+        positive("bond_step_fraction", self.bond_step_fraction)?;
+        within(
+            "drop_fraction",
+            self.drop_fraction,
+            Interval::Open(0.0, 1.0),
+        )?;
+        zero_or_positive("initial_gap", self.initial_gap)
+    }
 }
 
 impl Default for CompressionSpec {

@@ -4,6 +4,7 @@
 
 use super::compression::{critical_point, run, CompressionResult, CompressionSpec, PodInstance};
 use crate::error::{Error, Result};
+use crate::field_check::{FieldError, Nested};
 use crate::io::document::{self, Document, Override};
 use crate::io::vtk::PvdIndex;
 use crate::plot::{line_chart, Series};
@@ -85,34 +86,10 @@ impl CompressionConfig {
         Ok((c, doc))
     }
 
+    /// Checks the test and the pod; paths are from the file's root.
     fn validate(&self, doc: &Document) -> Result<()> {
-        let t = &self.test;
-        for (f, v) in [
-            ("test.plate_speed", t.plate_speed),
-            ("test.max_displacement", t.max_displacement),
-            ("test.records_per_mm", t.records_per_mm),
-            ("test.bond_step_fraction", t.bond_step_fraction),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(doc.error(f, format!("must be positive, got {v}")).into());
-            }
-        }
-        if !(t.drop_fraction > 0.0 && t.drop_fraction < 1.0) {
-            return Err(doc
-                .error(
-                    "test.drop_fraction",
-                    format!("must lie in (0, 1), got {}", t.drop_fraction),
-                )
-                .into());
-        }
-        if !(t.initial_gap >= 0.0) {
-            return Err(doc
-                .error("test.initial_gap", "must be zero or positive")
-                .into());
-        }
-        self.pod
-            .validate()
-            .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
+        doc.check(self.test.validate().under("test"))?;
+        doc.check(self.pod.validate().map_err(FieldError::from).under("pod"))?;
         Ok(())
     }
 
@@ -127,8 +104,11 @@ impl CompressionConfig {
             "use larger spheres",
         )
         .map_err(|m| Error::Input(doc.error("pod", m)))?;
-        let template = PodTemplate::build(&self.pod, self.seed)
-            .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
+        let template = doc.check(
+            PodTemplate::build(&self.pod, self.seed)
+                .map_err(FieldError::from)
+                .under("pod"),
+        )?;
         let factors = self
             .coarse_graining
             .factors(&self.pod, &template, self.seed)

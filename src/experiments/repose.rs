@@ -14,6 +14,7 @@
 //! the quadrants with at least three such rings.
 
 use crate::error::{Error, Result};
+use crate::field_check::{at_least_one, positive, zero_or_positive, Checked, FieldError, Nested};
 use crate::geometry::mesh_builder::MeshBuilder;
 use crate::io::document::{self, Document, Override};
 use crate::io::progress::ProgressMode;
@@ -110,35 +111,25 @@ pub struct ReposeReport {
 }
 
 impl ReposeConfig {
+    /// Checks the tube, the lift, the times and the pods; paths are from the file's root.
+    fn check(&self) -> Checked {
+        positive("inner_diameter", self.inner_diameter)?;
+        positive("tube_height", self.tube_height)?;
+        positive("sample_mass", self.sample_mass)?;
+        positive("lift_speed", self.lift_speed)?;
+        positive("lift_height", self.lift_height)?;
+        zero_or_positive("fill_time", self.fill_time)?;
+        zero_or_positive("settle_time", self.settle_time)?;
+        if let Some(n) = self.pods {
+            at_least_one("pods", n as u64)?;
+        }
+        self.pod.validate().map_err(FieldError::from).under("pod")
+    }
+
     /// Loads and checks a repose file.
     pub fn load(path: &Path, overrides: &[Override]) -> Result<(Self, Document)> {
         let (c, doc): (ReposeConfig, Document) = document::load(path, overrides, &["materials"])?;
-        for (field, v) in [
-            ("inner_diameter", c.inner_diameter),
-            ("tube_height", c.tube_height),
-            ("sample_mass", c.sample_mass),
-            ("lift_speed", c.lift_speed),
-            ("lift_height", c.lift_height),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(doc
-                    .error(field, format!("must be positive, got {v}"))
-                    .into());
-            }
-        }
-        for (field, v) in [("fill_time", c.fill_time), ("settle_time", c.settle_time)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(doc
-                    .error(field, format!("must be zero or more, got {v}"))
-                    .into());
-            }
-        }
-        if c.pods == Some(0) {
-            return Err(doc.error("pods", "at least one pod").into());
-        }
-        c.pod
-            .validate()
-            .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
+        doc.check(c.check())?;
         Ok((c, doc))
     }
 }

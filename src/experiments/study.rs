@@ -11,6 +11,9 @@ use crate::doe::{
     Analysis, Dataset, Design, Factor, Goal, Levels, ModelKind,
 };
 use crate::error::{Error, InputError, Result};
+use crate::field_check::{
+    at_least_one, finite, not_empty, positive, within, Checked, FieldError, Interval, Nested,
+};
 use crate::io::document::{self, Document, Override};
 use crate::io::point_store::{self, StoredPoint};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -55,6 +58,27 @@ impl StudyFactor {
         } else {
             axis
         }
+    }
+
+    /// Checks the levels (finite and different, positive on a log scale) and the path.
+    fn validate(&self) -> Checked {
+        if self.log {
+            positive("low", self.low)
+                .and_then(|()| positive("high", self.high))
+                .map_err(|e| e.context("a log factor needs positive levels"))?;
+        }
+        finite("low", self.low)?;
+        finite("high", self.high)?;
+        if self.high == self.low {
+            return Err(FieldError::new(
+                "high",
+                format!("must differ from low ({})", self.low),
+            ));
+        }
+        if self.path.split('+').any(|p| p.trim().is_empty()) {
+            return Err(FieldError::new("path", "empty path"));
+        }
+        Ok(())
     }
 }
 
@@ -190,46 +214,31 @@ impl Study {
         Ok((s, doc))
     }
 
+    /// Checks the factors, the model, the overrides and the counts.
     fn validate(&self, doc: &Document) -> Result<()> {
-        if self.factors.is_empty() {
-            return Err(doc.error("factors", "at least one factor is needed").into());
-        }
+        Ok(doc.check(self.check())?)
+    }
+
+    /// [`Self::validate`] with paths from the file's root.
+    fn check(&self) -> Checked {
+        not_empty("factors", &self.factors, "factor")?;
         for (k, f) in self.factors.iter().enumerate() {
-            if f.log && !(f.low > 0.0 && f.high > 0.0) {
-                return Err(doc
-                    .error(
-                        &format!("factors.{k}.low"),
-                        "a log factor needs positive levels",
-                    )
-                    .into());
-            }
-            if !(f.low.is_finite() && f.high.is_finite() && f.high != f.low) {
-                return Err(doc
-                    .error(
-                        &format!("factors.{k}.high"),
-                        "low and high must be finite and differ",
-                    )
-                    .into());
-            }
-            if f.path.split('+').any(|p| p.trim().is_empty()) {
-                return Err(doc.error(&format!("factors.{k}.path"), "empty path").into());
-            }
+            f.validate().under(format_args!("factors.{k}"))?;
         }
         if self.model != "none" {
             self.model
                 .parse::<ModelKind>()
-                .map_err(|m| Error::Input(doc.error("model", m)))?;
+                .map_err(|m| FieldError::new("model", m))?;
         }
         for s in &self.set {
-            Override::parse(s).map_err(|m| Error::Input(doc.error("set", m)))?;
+            Override::parse(s).map_err(|m| FieldError::new("set", m))?;
         }
-        if self.orientations == 0 || self.orientations > 64 {
-            return Err(doc.error("orientations", "must be between 1 and 64").into());
-        }
-        if self.concurrent == 0 {
-            return Err(doc.error("concurrent", "must be at least 1").into());
-        }
-        Ok(())
+        within(
+            "orientations",
+            self.orientations as f64,
+            Interval::Closed(1.0, 64.0),
+        )?;
+        at_least_one("concurrent", self.concurrent as u64)
     }
 
     /// The design in coded units.

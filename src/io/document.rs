@@ -3,6 +3,7 @@
 
 use super::ron_paths::{resolve_names, splice, RonIndex};
 use crate::error::InputError;
+use crate::field_check::FieldError;
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
 
@@ -68,6 +69,12 @@ impl Document {
     /// An error about the field at `field` (dotted path), with its line.
     pub fn error(&self, field: &str, message: impl Into<String>) -> InputError {
         InputError::field(&self.path, self.index.line(field), field, message)
+    }
+
+    /// A check's outcome with its error located: `field` (a path from the document's root)
+    /// and its line.
+    pub fn check<T>(&self, checked: Result<T, FieldError>) -> Result<T, InputError> {
+        checked.map_err(|e| self.error(&e.field, e.reason))
     }
 
     /// The directory relative paths in this document are resolved against.

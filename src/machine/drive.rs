@@ -1,6 +1,10 @@
 //! Drives: how a machine part moves. Prescribed drives give the part's pose at any time (rapier
 //! moves a kinematic body along it); the motor drive turns a dynamic body on a revolute joint.
 
+use crate::field_check::{
+    direction, finite, finite_vector, increasing, not_empty, positive, zero_or_positive, Checked,
+    FieldError,
+};
 use crate::Vec3;
 use nalgebra::{Unit, UnitQuaternion};
 use serde::{Deserialize, Serialize};
@@ -94,8 +98,53 @@ pub fn rpm_to_rad(rpm: f64) -> f64 {
     rpm * 2.0 * PI / 60.0
 }
 
-fn finite(v: &Vec3) -> bool {
-    v.iter().all(|c| c.is_finite())
+/// The speed, axis and centre of a turning drive.
+fn check_turning(rpm: f64, axis: &Vec3, centre: &Vec3) -> Checked {
+    finite("rpm", rpm)?;
+    direction("axis", axis)?;
+    finite_vector("centre", centre)
+}
+
+/// A position profile: at least one point, finite, times strictly increasing.
+fn check_profile(points: &[(f64, Vec3)]) -> Checked {
+    not_empty("points", points, "point")?;
+    for (k, (t, d)) in points.iter().enumerate() {
+        let field = format!("points.{k}");
+        finite(&field, *t).map_err(|e| e.context("time"))?;
+        finite_vector(&field, d).map_err(|e| e.context("displacement"))?;
+        if k > 0 {
+            increasing(&field, "times", points[k - 1].0, *t)?;
+        }
+    }
+    Ok(())
+}
+
+/// A motor's torque: a limit ≥ 0 or a torque–speed curve (speeds strictly increasing,
+/// torques ≥ 0), not both.
+fn check_motor_torque(torque_limit: Option<f64>, curve: Option<&[(f64, f64)]>) -> Checked {
+    match (torque_limit, curve) {
+        (None, None) => Err(FieldError::new(
+            "torque_limit",
+            "a motor needs a `torque_limit` or a torque–speed `curve`",
+        )),
+        (Some(_), Some(_)) => Err(FieldError::new(
+            "curve",
+            "give either `torque_limit` or `curve`, not both",
+        )),
+        (Some(t), None) => zero_or_positive("torque_limit", t),
+        (None, Some(c)) => {
+            not_empty("curve", c, "(rpm, torque) point")?;
+            for (k, (w, t)) in c.iter().enumerate() {
+                let at = format!("curve.{k}");
+                finite(&at, *w).map_err(|e| e.context("speed"))?;
+                zero_or_positive(&at, *t).map_err(|e| e.context("torque"))?;
+                if k > 0 {
+                    increasing(&at, "speeds", c[k - 1].0, *w)?;
+                }
+            }
+            Ok(())
+        }
+    }
 }
 
 impl Drive {
@@ -111,12 +160,10 @@ impl Drive {
         }
     }
 
-    /// Checks the values; returns the offending field (relative to the drive) and the reason.
-    pub fn validate(&self) -> Result<(), (String, String)> {
-        let err = |f: &str, m: String| Err((f.to_string(), m));
-        let axis_ok = |a: &Vec3| finite(a) && a.norm() > 0.0;
+    /// Checks the values; paths are relative to the drive.
+    pub fn validate(&self) -> Checked {
         match self {
-            Drive::Fixed => {}
+            Drive::Fixed => Ok(()),
             Drive::Rotation {
                 rpm,
                 axis,
@@ -124,79 +171,22 @@ impl Drive {
                 ramp,
                 start,
             } => {
-                if !rpm.is_finite() {
-                    return err("rpm", format!("must be finite, got {rpm}"));
-                }
-                if !axis_ok(axis) {
-                    return err("axis", "rotation axis must be a non-zero vector".into());
-                }
-                if !finite(centre) {
-                    return err("centre", "must be finite".into());
-                }
-                if !(ramp.is_finite() && *ramp >= 0.0) {
-                    return err(
-                        "ramp",
-                        format!("ramp-up time must be zero or positive, got {ramp}"),
-                    );
-                }
-                if !(start.is_finite() && *start >= 0.0) {
-                    return err(
-                        "start",
-                        format!("start time must be zero or positive, got {start}"),
-                    );
-                }
+                check_turning(*rpm, axis, centre)?;
+                zero_or_positive("ramp", *ramp)?;
+                zero_or_positive("start", *start)
             }
-            Drive::Translation { velocity } => {
-                if !finite(velocity) {
-                    return err("velocity", "must be finite".into());
-                }
-            }
-            Drive::Profile { points } => {
-                if points.is_empty() {
-                    return err(
-                        "points",
-                        "a position profile needs at least one point".into(),
-                    );
-                }
-                for (k, (t, d)) in points.iter().enumerate() {
-                    if !(t.is_finite() && finite(d)) {
-                        return err(&format!("points.{k}"), "must be finite".into());
-                    }
-                    if k > 0 && !(*t > points[k - 1].0) {
-                        return err(
-                            &format!("points.{k}"),
-                            format!(
-                                "times must increase strictly, got {t} after {}",
-                                points[k - 1].0
-                            ),
-                        );
-                    }
-                }
-            }
+            Drive::Translation { velocity } => finite_vector("velocity", velocity),
+            Drive::Profile { points } => check_profile(points),
             Drive::Oscillation {
-                direction,
+                direction: d,
                 amplitude,
                 frequency,
                 phase,
             } => {
-                if !axis_ok(direction) {
-                    return err("direction", "must be a non-zero vector".into());
-                }
-                if !(amplitude.is_finite() && *amplitude >= 0.0) {
-                    return err(
-                        "amplitude",
-                        format!("must be zero or positive, got {amplitude}"),
-                    );
-                }
-                if !(frequency.is_finite() && *frequency >= 0.0) {
-                    return err(
-                        "frequency",
-                        format!("must be zero or positive, got {frequency}"),
-                    );
-                }
-                if !phase.is_finite() {
-                    return err("phase", "must be finite".into());
-                }
+                direction("direction", d)?;
+                zero_or_positive("amplitude", *amplitude)?;
+                zero_or_positive("frequency", *frequency)?;
+                finite("phase", *phase)
             }
             Drive::Motor {
                 rpm,
@@ -208,71 +198,13 @@ impl Drive {
                 curve,
                 initial_rpm,
             } => {
-                if !rpm.is_finite() {
-                    return err("rpm", format!("must be finite, got {rpm}"));
-                }
-                if !axis_ok(axis) {
-                    return err("axis", "rotation axis must be a non-zero vector".into());
-                }
-                if !finite(centre) {
-                    return err("centre", "must be finite".into());
-                }
-                if !(inertia.is_finite() && *inertia > 0.0) {
-                    return err(
-                        "inertia",
-                        format!("moment of inertia must be positive, got {inertia}"),
-                    );
-                }
-                if !(mass.is_finite() && *mass > 0.0) {
-                    return err("mass", format!("must be positive, got {mass}"));
-                }
-                if !initial_rpm.is_finite() {
-                    return err("initial_rpm", "must be finite".into());
-                }
-                match (torque_limit, curve) {
-                    (None, None) => {
-                        return err(
-                            "torque_limit",
-                            "a motor needs a `torque_limit` or a torque–speed `curve`".into(),
-                        )
-                    }
-                    (Some(_), Some(_)) => {
-                        return err(
-                            "curve",
-                            "give either `torque_limit` or `curve`, not both".into(),
-                        )
-                    }
-                    (Some(t), None) => {
-                        if !(t.is_finite() && *t >= 0.0) {
-                            return err(
-                                "torque_limit",
-                                format!("must be zero or positive, got {t}"),
-                            );
-                        }
-                    }
-                    (None, Some(c)) => {
-                        if c.is_empty() {
-                            return err("curve", "needs at least one (rpm, torque) point".into());
-                        }
-                        for (k, (w, t)) in c.iter().enumerate() {
-                            if !(w.is_finite() && t.is_finite() && *t >= 0.0) {
-                                return err(
-                                    &format!("curve.{k}"),
-                                    "speed must be finite and torque zero or positive".into(),
-                                );
-                            }
-                            if k > 0 && !(*w > c[k - 1].0) {
-                                return err(
-                                    &format!("curve.{k}"),
-                                    "speeds must increase strictly".into(),
-                                );
-                            }
-                        }
-                    }
-                }
+                check_turning(*rpm, axis, centre)?;
+                positive("inertia", *inertia)?;
+                positive("mass", *mass)?;
+                finite("initial_rpm", *initial_rpm)?;
+                check_motor_torque(*torque_limit, curve.as_deref())
             }
         }
-        Ok(())
     }
 
     /// The point about which the part turns or its torque is reported, when the drive names one.

@@ -20,6 +20,9 @@
 
 use super::drive::Drive;
 use crate::error::InputError;
+use crate::field_check::{
+    finite_vector, increasing, not_empty, positive, Checked, FieldError, Nested,
+};
 use crate::geometry::{load_mesh, ImportedMesh, Side};
 use crate::io::document::{self, Document, Override};
 use crate::io::ron_paths::RonIndex;
@@ -91,6 +94,17 @@ fn one() -> f64 {
     1.0
 }
 
+impl PartSpec {
+    /// Checks the scale, the reference point and the drive; paths are relative to the part.
+    pub fn validate(&self) -> Checked {
+        positive("scale", self.scale)?;
+        if let Some(r) = &self.reference {
+            finite_vector("reference", r)?;
+        }
+        self.drive.validate().under("drive")
+    }
+}
+
 /// A machine file loaded, checked and its meshes read.
 pub struct LoadedMachine {
     /// The spec after overrides.
@@ -114,59 +128,46 @@ impl MachineSpec {
     /// Checks every value except materials of other files; errors name the field, its line
     /// and the part.
     pub fn validate(&self, doc: &Document) -> Result<(), InputError> {
+        doc.check(self.check())
+    }
+
+    /// [`Self::validate`] with paths from the document's root.
+    fn check(&self) -> Checked {
         for (k, m) in self.materials.iter().enumerate() {
-            m.validate()
-                .map_err(|(f, msg)| doc.error(&format!("materials.{k}.{f}"), msg))?;
+            m.validate().under(format_args!("materials.{k}"))?;
         }
         for (k, it) in self.interactions.iter().enumerate() {
-            it.validate()
-                .map_err(|(f, msg)| doc.error(&format!("interactions.{k}.{f}"), msg))?;
+            it.validate().under(format_args!("interactions.{k}"))?;
         }
-        if self.parts.is_empty() {
-            return Err(doc.error("parts", "a machine needs at least one part"));
-        }
+        not_empty("parts", &self.parts, "part")?;
         for (k, p) in self.parts.iter().enumerate() {
-            let part = |field: &str, msg: String| {
-                doc.error(
-                    &format!("parts.{k}.{field}"),
-                    format!("part '{}': {msg}", p.name),
-                )
+            let checked = if self.parts[..k].iter().any(|o| o.name == p.name) {
+                Err(FieldError::new(
+                    "name",
+                    format!("part '{}' is defined twice", p.name),
+                ))
+            } else {
+                p.validate()
             };
-            if self.parts[..k].iter().any(|o| o.name == p.name) {
-                return Err(part("name", format!("part '{}' is defined twice", p.name)));
-            }
-            if !(p.scale.is_finite() && p.scale > 0.0) {
-                return Err(part("scale", format!("must be positive, got {}", p.scale)));
-            }
-            if let Some(r) = &p.reference {
-                if !r.iter().all(|c| c.is_finite()) {
-                    return Err(part("reference", "must be finite".into()));
-                }
-            }
-            p.drive
-                .validate()
-                .map_err(|(f, msg)| part(&format!("drive.{f}"), msg))?;
+            checked
+                .map_err(|e| e.context(format_args!("part '{}'", p.name)))
+                .under(format_args!("parts.{k}"))?;
         }
         for (k, z) in self.zones.iter().enumerate() {
             z.region
                 .validate()
-                .map_err(|(f, msg)| doc.error(&format!("zones.{k}.region.{f}"), msg))?;
+                .under(format_args!("zones.{k}.region"))?;
             if self.zones[..k].iter().any(|o| o.name == z.name) {
-                return Err(doc.error(
-                    &format!("zones.{k}.name"),
+                return Err(FieldError::new(
+                    format!("zones.{k}.name"),
                     format!("zone '{}' is defined twice", z.name),
                 ));
             }
         }
-        if let Some((a, b)) = self.window {
-            if !(a.is_finite() && b.is_finite() && b > a) {
-                return Err(doc.error(
-                    "window",
-                    format!("window must be (start, end) with end > start, got ({a}, {b})"),
-                ));
-            }
+        match self.window {
+            Some((start, end)) => increasing("window", "the window (start, end)", start, end),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Reads every part's mesh (paths relative to the machine file).

@@ -6,6 +6,7 @@
 //! each step they are rotated by the rotation that takes the previous bond normal onto the
 //! current one, then about the normal by the pair's mean spin.
 
+use crate::field_check::{positive, within, Checked, Interval, Nested};
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -46,37 +47,17 @@ pub struct BondScatter {
 }
 
 impl BondParams {
-    /// Checks the values a user gave; returns the offending field and the reason.
-    pub fn validate(&self) -> Result<(), (String, String)> {
-        let positive = [
-            ("normal_stiffness", self.normal_stiffness),
-            ("shear_stiffness", self.shear_stiffness),
-            ("normal_strength", self.normal_strength),
-            ("shear_strength", self.shear_strength),
-        ];
-        for (field, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err((field.into(), format!("must be positive, got {v}")));
-            }
-        }
-        if !(self.disk_scale.is_finite() && self.disk_scale > 0.0) {
-            return Err((
-                "disk_scale".into(),
-                format!(
-                    "bonded disk scale λ must be positive, got {}",
-                    self.disk_scale
-                ),
-            ));
-        }
+    /// Checks the values a user gave.
+    pub fn validate(&self) -> Checked {
+        positive("normal_stiffness", self.normal_stiffness)?;
+        positive("shear_stiffness", self.shear_stiffness)?;
+        positive("normal_strength", self.normal_strength)?;
+        positive("shear_strength", self.shear_strength)?;
+        positive("disk_scale", self.disk_scale)?;
         if let Some(s) = &self.scatter {
-            for (field, v) in [
-                ("scatter.stiffness", s.stiffness),
-                ("scatter.strength", s.strength),
-            ] {
-                if !(v.is_finite() && (0.0..1.0).contains(&v)) {
-                    return Err((field.into(), format!("must lie in [0, 1), got {v}")));
-                }
-            }
+            let half_width = Interval::ClosedOpen(0.0, 1.0);
+            within("stiffness", s.stiffness, half_width).under("scatter")?;
+            within("strength", s.strength, half_width).under("scatter")?;
         }
         Ok(())
     }

@@ -5,6 +5,7 @@
 use super::bond_law::BondParams;
 use super::material::Material;
 use super::rolling::RollingModel;
+use crate::field_check::{within, zero_or_positive, Checked, Interval, Nested};
 use serde::{Deserialize, Serialize};
 
 /// The contact (and bond) parameters of one unordered pair of materials.
@@ -29,40 +30,20 @@ pub struct Interaction {
 }
 
 impl Interaction {
-    /// Checks the values a user gave; returns the offending field and the reason.
-    pub fn validate(&self) -> Result<(), (String, String)> {
-        let e = self.restitution;
-        if !(e.is_finite() && e > 0.0 && e <= 1.0) {
-            return Err((
-                "restitution".into(),
-                format!("coefficient of restitution must lie in (0, 1], got {e}"),
-            ));
+    /// Checks the values a user gave.
+    pub fn validate(&self) -> Checked {
+        within(
+            "restitution",
+            self.restitution,
+            Interval::OpenClosed(0.0, 1.0),
+        )?;
+        zero_or_positive("friction", self.friction)?;
+        zero_or_positive("rolling_friction", self.rolling_friction)?;
+        self.rolling.validate().under("rolling")?;
+        match &self.bond {
+            Some(b) => b.validate().under("bond"),
+            None => Ok(()),
         }
-        if !(self.friction.is_finite() && self.friction >= 0.0) {
-            return Err((
-                "friction".into(),
-                format!(
-                    "friction coefficient must be zero or positive, got {}",
-                    self.friction
-                ),
-            ));
-        }
-        if !(self.rolling_friction.is_finite() && self.rolling_friction >= 0.0) {
-            return Err((
-                "rolling_friction".into(),
-                format!(
-                    "rolling friction coefficient must be zero or positive, got {}",
-                    self.rolling_friction
-                ),
-            ));
-        }
-        self.rolling
-            .validate()
-            .map_err(|(f, m)| (format!("rolling.{f}"), m))?;
-        if let Some(b) = &self.bond {
-            b.validate().map_err(|(f, m)| (format!("bond.{f}"), m))?;
-        }
-        Ok(())
     }
 }
 

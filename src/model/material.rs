@@ -1,5 +1,6 @@
 //! Materials: the bulk properties EDEM asks for (density, shear modulus, Poisson ratio).
 
+use crate::field_check::{positive, within, Checked, Interval};
 use serde::{Deserialize, Serialize};
 
 /// A material as EDEM defines it. Steel is a material too.
@@ -29,23 +30,10 @@ impl Material {
             / (0.1631 * self.poisson + 0.8766)
     }
 
-    /// Checks the values a user gave; returns the offending field and the reason.
-    pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        if !(self.density.is_finite() && self.density > 0.0) {
-            return Err(("density", format!("must be positive, got {}", self.density)));
-        }
-        if !(self.shear_modulus.is_finite() && self.shear_modulus > 0.0) {
-            return Err((
-                "shear_modulus",
-                format!("must be positive, got {}", self.shear_modulus),
-            ));
-        }
-        if !(self.poisson.is_finite() && self.poisson > -1.0 && self.poisson < 0.5) {
-            return Err((
-                "poisson",
-                format!("must lie in (-1, 0.5), got {}", self.poisson),
-            ));
-        }
-        Ok(())
+    /// Checks the values a user gave.
+    pub fn validate(&self) -> Checked {
+        positive("density", self.density)?;
+        positive("shear_modulus", self.shear_modulus)?;
+        within("poisson", self.poisson, Interval::Open(-1.0, 0.5))
     }
 }

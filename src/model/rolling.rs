@@ -1,6 +1,7 @@
 //! Rolling resistance: EDEM's type A (constant directional torque, Sakaguchi 1993) and the
 //! elastic–plastic spring–dashpot of Ai et al. (2011, Powder Technology 206, model C).
 
+use crate::field_check::{within, Checked, Interval};
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -38,16 +39,13 @@ pub enum RollingModel {
 
 impl RollingModel {
     /// Checks the values a user gave.
-    pub fn validate(&self) -> Result<(), (String, String)> {
-        if let RollingModel::ElasticPlastic { damping } = *self {
-            if !(damping.is_finite() && (0.0..=1.0).contains(&damping)) {
-                return Err((
-                    "damping".into(),
-                    format!("rolling damping ratio must lie in [0, 1], got {damping}"),
-                ));
+    pub fn validate(&self) -> Checked {
+        match *self {
+            RollingModel::ElasticPlastic { damping } => {
+                within("damping", damping, Interval::Closed(0.0, 1.0))
             }
+            _ => Ok(()),
         }
-        Ok(())
     }
 
     /// Whether the model keeps a rolling spring as contact history.

@@ -2,6 +2,8 @@
 //! [`PodParams`](super::PodParams) it is about (dotted path, e.g. `shell.sphere_radius`) and
 //! prints lengths in millimetres.
 
+use crate::field_check::{self, FieldError, Interval};
+
 /// Everything that can go wrong while building a pod template.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PodError {
@@ -106,13 +108,9 @@ pub enum PodError {
     },
 }
 
-/// `Ok` when `value` is finite and > 0.
+/// `Ok` when `value` is finite and > 0 (the rule of [`field_check::positive`]).
 pub(crate) fn positive(field: &'static str, value: f64) -> Result<(), PodError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(PodError::NotPositive { field, value })
-    }
+    field_check::positive(field, value).map_err(|_| PodError::NotPositive { field, value })
 }
 
 /// `Ok` when `lo <= value <= hi` (and finite).
@@ -123,14 +121,17 @@ pub(crate) fn in_range(
     hi: f64,
     expected: &'static str,
 ) -> Result<(), PodError> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(())
-    } else {
-        Err(PodError::OutOfRange {
-            field,
-            value,
-            expected,
-        })
+    field_check::within(field, value, Interval::Closed(lo, hi)).map_err(|_| PodError::OutOfRange {
+        field,
+        value,
+        expected,
+    })
+}
+
+/// A pod error as a field error: the field of [`super::PodParams`] and the whole message.
+impl From<PodError> for FieldError {
+    fn from(e: PodError) -> Self {
+        FieldError::new(e.field(), e.to_string())
     }
 }
 

@@ -2,6 +2,7 @@
 //! (`materials/peanut.ron`) also holds, validated the same way.
 
 use crate::error::InputError;
+use crate::field_check::{not_empty, FieldError, Nested};
 use crate::io::document::{self, Document, Override};
 use crate::model::{Interaction, InteractionTable, Material};
 use serde::{Deserialize, Serialize};
@@ -55,32 +56,28 @@ impl MaterialSet {
     }
 
     /// Checks every value; `prefix` is the dotted path of the set within its document
-    /// (empty for a material file, where the fields sit at the top).
+    /// (empty for a material file, where the fields sit at the top). Returns the material pairs
+    /// that have an interaction.
     pub fn validate(&self, doc: &Document, prefix: &str) -> Result<Vec<(u16, u16)>, InputError> {
-        let at = |p: String| {
-            if prefix.is_empty() {
-                p
-            } else {
-                format!("{prefix}.{p}")
-            }
-        };
-        if self.materials.is_empty() {
-            return Err(doc.error(&at("materials".into()), "at least one material is needed"));
-        }
+        doc.check(self.check().under(prefix))
+    }
+
+    /// [`Self::validate`] with paths relative to the set.
+    fn check(&self) -> Result<Vec<(u16, u16)>, FieldError> {
+        not_empty("materials", &self.materials, "material")?;
         for (k, m) in self.materials.iter().enumerate() {
-            m.validate()
-                .map_err(|(f, msg)| doc.error(&at(format!("materials.{k}.{f}")), msg))?;
+            m.validate().under(format_args!("materials.{k}"))?;
             if self.materials[..k].iter().any(|o| o.name == m.name) {
-                return Err(doc.error(
-                    &at(format!("materials.{k}.name")),
+                return Err(FieldError::new(
+                    format!("materials.{k}.name"),
                     format!("material '{}' is defined twice", m.name),
                 ));
             }
         }
-        let known = |k: usize, slot: usize, name: &str| -> Result<u16, InputError> {
+        let known = |k: usize, slot: usize, name: &str| {
             self.index(name).ok_or_else(|| {
-                doc.error(
-                    &at(format!("interactions.{k}.materials.{slot}")),
+                FieldError::new(
+                    format!("interactions.{k}.materials.{slot}"),
                     format!("unknown material '{name}'"),
                 )
             })
@@ -89,12 +86,11 @@ impl MaterialSet {
         for (k, it) in self.interactions.iter().enumerate() {
             let a = known(k, 0, &it.materials.0)?;
             let b = known(k, 1, &it.materials.1)?;
-            it.validate()
-                .map_err(|(f, msg)| doc.error(&at(format!("interactions.{k}.{f}")), msg))?;
+            it.validate().under(format_args!("interactions.{k}"))?;
             let key = (a.min(b), a.max(b));
             if seen.contains(&key) {
-                return Err(doc.error(
-                    &at(format!("interactions.{k}.materials")),
+                return Err(FieldError::new(
+                    format!("interactions.{k}.materials"),
                     format!(
                         "interaction between '{}' and '{}' is defined twice",
                         it.materials.0, it.materials.1

@@ -12,6 +12,9 @@ use crate::bonds::{create_bonds, BondCreation};
 use crate::boundary::{Body, Surface};
 use crate::checkpoint::CheckpointSpec;
 use crate::error::InputError;
+use crate::field_check::{
+    finite_vector, positive, within, zero_or_positive, Checked, FieldError, Interval, Nested,
+};
 use crate::guards::GuardSpec;
 use crate::io::document::{self, Document, Override};
 use crate::model::{Interaction, InteractionTable, Material};
@@ -40,6 +43,19 @@ pub struct OutputSpec {
     /// Interval of VTK particle snapshots, s (default: duration / 20; 0 disables them).
     #[serde(default)]
     pub snapshot_every: Option<f64>,
+}
+
+impl OutputSpec {
+    /// Checks the intervals (zero or positive where given).
+    pub fn validate(&self) -> Checked {
+        if let Some(v) = self.series_every {
+            zero_or_positive("series_every", v)?;
+        }
+        if let Some(v) = self.snapshot_every {
+            zero_or_positive("snapshot_every", v)?;
+        }
+        Ok(())
+    }
 }
 
 /// A scenario as written in its RON file.
@@ -157,31 +173,7 @@ impl Scenario {
             interactions: self.interactions.clone(),
         };
         let seen = set.validate(doc, "")?;
-        let mut particle_materials = Vec::new();
-        for (k, set) in self.particles.iter().enumerate() {
-            let m = self.material_index(set.material()).ok_or_else(|| {
-                doc.error(
-                    &format!("particles.{k}.material"),
-                    format!("unknown material '{}'", set.material()),
-                )
-            })?;
-            particle_materials.push((m, format!("particles.{k}.material")));
-            if let ParticleSet::List { spheres, .. } = set {
-                for (s, sp) in spheres.iter().enumerate() {
-                    if let Some(name) = &sp.material {
-                        let m = self.material_index(name).ok_or_else(|| {
-                            doc.error(
-                                &format!("particles.{k}.spheres.{s}.material"),
-                                format!("unknown material '{name}'"),
-                            )
-                        })?;
-                        particle_materials.push((m, format!("particles.{k}.spheres.{s}.material")));
-                    }
-                }
-            }
-            set.validate()
-                .map_err(|(f, msg)| doc.error(&format!("particles.{k}.{f}"), msg))?;
-        }
+        let particle_materials = doc.check(self.check_particle_sets())?;
         // Before anything is placed: the count must fit the machine (or --max-particles).
         let counts: Vec<f64> = self.particles.iter().map(|s| s.count_estimate()).collect();
         if let Err(m) = crate::sizing::check(
@@ -192,36 +184,60 @@ impl Scenario {
             let field = largest.map_or("particles".into(), |k| format!("particles.{k}"));
             return Err(doc.error(&field, m));
         }
-        let mut wall_materials = Vec::new();
-        for (k, w) in self.walls.iter().enumerate() {
-            let m = self.material_index(w.material()).ok_or_else(|| {
-                doc.error(
-                    &format!("walls.{k}.material"),
-                    format!("unknown material '{}'", w.material()),
-                )
-            })?;
-            wall_materials.push(m);
-            match w {
-                Wall::Plane { normal, .. } if !(normal.norm() > 0.0) => {
-                    return Err(doc.error(&format!("walls.{k}.normal"), "normal must be non-zero"));
+        let wall_materials = doc.check(self.check_walls())?;
+        doc.check(self.check_pairs(&seen, &particle_materials, &wall_materials))?;
+        doc.check(self.check_settings())
+    }
+
+    /// Index of the material `name` that `field` gives.
+    fn known_material(&self, field: &str, name: &str) -> Result<u16, FieldError> {
+        self.material_index(name)
+            .ok_or_else(|| FieldError::new(field, format!("unknown material '{name}'")))
+    }
+
+    /// Checks the particle sets; returns the materials they use, each with the field naming it.
+    fn check_particle_sets(&self) -> Result<Vec<(u16, String)>, FieldError> {
+        let mut used = Vec::new();
+        for (k, set) in self.particles.iter().enumerate() {
+            let field = format!("particles.{k}.material");
+            used.push((self.known_material(&field, set.material())?, field));
+            if let ParticleSet::List { spheres, .. } = set {
+                for (s, sp) in spheres.iter().enumerate() {
+                    if let Some(name) = &sp.material {
+                        let field = format!("particles.{k}.spheres.{s}.material");
+                        used.push((self.known_material(&field, name)?, field));
+                    }
                 }
-                Wall::Box { min, max, .. } if (0..3).any(|a| max[a] <= min[a]) => {
-                    return Err(doc.error(&format!("walls.{k}.max"), "box must have max > min"));
-                }
-                _ => {}
             }
+            set.validate().under(format_args!("particles.{k}"))?;
         }
-        // Every pair that can meet needs an interaction.
-        for (m, field) in &particle_materials {
-            for (o, _) in particle_materials.iter().chain(
-                wall_materials
-                    .iter()
-                    .map(|w| (*w, String::new()))
-                    .collect::<Vec<_>>()
-                    .iter(),
-            ) {
+        Ok(used)
+    }
+
+    /// Checks the walls; returns their materials.
+    fn check_walls(&self) -> Result<Vec<u16>, FieldError> {
+        let mut used = Vec::new();
+        for (k, w) in self.walls.iter().enumerate() {
+            used.push(self.known_material(&format!("walls.{k}.material"), w.material())?);
+            w.validate().under(format_args!("walls.{k}"))?;
+        }
+        Ok(used)
+    }
+
+    /// Every pair of materials that can meet (particle–particle, particle–wall) needs an
+    /// interaction; `seen` holds the pairs that have one.
+    fn check_pairs(
+        &self,
+        seen: &[(u16, u16)],
+        particle_materials: &[(u16, String)],
+        wall_materials: &[u16],
+    ) -> Checked {
+        let others = particle_materials.iter().map(|(m, _)| *m);
+        let others: Vec<u16> = others.chain(wall_materials.iter().copied()).collect();
+        for (m, field) in particle_materials {
+            for o in &others {
                 if !seen.contains(&((*m).min(*o), (*m).max(*o))) {
-                    return Err(doc.error(
+                    return Err(FieldError::new(
                         field,
                         format!(
                             "no interaction defined between '{}' and '{}'",
@@ -231,97 +247,37 @@ impl Scenario {
                 }
             }
         }
-        if !(self.duration.is_finite() && self.duration > 0.0) {
-            return Err(doc.error(
-                "duration",
-                format!("must be positive, got {}", self.duration),
-            ));
-        }
-        if let Some(c) = &self.step_control {
-            c.validate()
-                .map_err(|(f, m)| doc.error(&format!("step_control.{f}"), m))?;
-        }
-        if let Some(dt) = self.step {
-            if !(dt.is_finite() && dt > 0.0) {
-                return Err(doc.error("step", format!("must be positive, got {dt}")));
-            }
-        }
-        if !(self.bond_step_fraction > 0.0 && self.bond_step_fraction <= 1.0) {
-            return Err(doc.error(
-                "bond_step_fraction",
-                format!("must lie in (0, 1], got {}", self.bond_step_fraction),
-            ));
-        }
-        if !(self.bonds.time.is_finite() && self.bonds.time >= 0.0) {
-            return Err(doc.error(
-                "bonds.time",
-                format!("must be zero or positive, got {}", self.bonds.time),
-            ));
-        }
-        if !(self.bonds.contact_radius_factor.is_finite()
-            && self.bonds.contact_radius_factor >= 1.0)
-        {
-            return Err(doc.error(
-                "bonds.contact_radius_factor",
-                format!(
-                    "must be at least 1, got {}",
-                    self.bonds.contact_radius_factor
-                ),
-            ));
-        }
-        if !(self.step_fraction > 0.0 && self.step_fraction <= 1.0) {
-            return Err(doc.error(
-                "step_fraction",
-                format!("must lie in (0, 1], got {}", self.step_fraction),
-            ));
-        }
-        if let Some(s) = self.skin {
-            if !(s.is_finite() && s > 0.0) {
-                return Err(doc.error("skin", format!("must be positive, got {s}")));
-            }
-        }
-        if !(self.damping.is_finite() && self.damping >= 0.0) {
-            return Err(doc.error(
-                "damping",
-                format!("must be zero or positive, got {}", self.damping),
-            ));
-        }
-        if !self.gravity.iter().all(|g| g.is_finite()) {
-            return Err(doc.error("gravity", "must be finite"));
-        }
-        if let Some(m) = self.checkpoint.every_minutes {
-            if !(m.is_finite() && m > 0.0) {
-                return Err(doc.error(
-                    "checkpoint.every_minutes",
-                    format!("must be positive, got {m}"),
-                ));
-            }
-        }
-        if !(self.guards.max_speed > 0.0) {
-            return Err(doc.error(
-                "guards.max_speed",
-                format!("must be positive, got {}", self.guards.max_speed),
-            ));
-        }
-        if !(self.guards.max_overlap > 0.0) {
-            return Err(doc.error(
-                "guards.max_overlap",
-                format!("must be positive, got {}", self.guards.max_overlap),
-            ));
-        }
-        for (f, v) in [
-            ("output.series_every", self.output.series_every),
-            ("output.snapshot_every", self.output.snapshot_every),
-        ] {
-            if let Some(v) = v {
-                if !(v.is_finite() && v >= 0.0) {
-                    return Err(doc.error(f, format!("must be zero or positive, got {v}")));
-                }
-            }
-        }
         Ok(())
     }
 
+    /// Checks the run's settings: time, step, bonds, skin, damping, gravity, checkpoints,
+    /// guards and outputs.
+    fn check_settings(&self) -> Checked {
+        positive("duration", self.duration)?;
+        if let Some(c) = &self.step_control {
+            c.validate().under("step_control")?;
+        }
+        if let Some(dt) = self.step {
+            positive("step", dt)?;
+        }
+        let fraction = Interval::OpenClosed(0.0, 1.0);
+        within("bond_step_fraction", self.bond_step_fraction, fraction)?;
+        zero_or_positive("bonds.time", self.bonds.time)?;
+        within(
+            "bonds.contact_radius_factor",
+            self.bonds.contact_radius_factor,
+            Interval::AtLeast(1.0),
+        )?;
+        within("step_fraction", self.step_fraction, fraction)?;
+        if let Some(s) = self.skin {
+            positive("skin", s)?;
+        }
+        zero_or_positive("damping", self.damping)?;
+        finite_vector("gravity", &self.gravity)?;
+        self.checkpoint.validate().under("checkpoint")?;
+        self.guards.validate().under("guards")?;
+        self.output.validate().under("output")
+    }
     /// The interaction table over this scenario's materials.
     pub fn table(&self) -> InteractionTable {
         MaterialSet {

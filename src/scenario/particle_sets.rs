@@ -2,6 +2,9 @@
 
 use super::region::Region;
 use super::size::SizeDistribution;
+use crate::field_check::{
+    at_least_one, direction, finite_vector, not_below, positive, Checked, Nested,
+};
 use crate::Vec3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -173,51 +176,30 @@ impl ParticleSet {
         }
     }
 
-    /// Checks the set; returns the offending field (relative to the set) and the reason.
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    /// Checks the values a user gave; paths are relative to the set.
+    pub fn validate(&self) -> Checked {
         match self {
             ParticleSet::List { spheres, .. } => {
                 for (k, s) in spheres.iter().enumerate() {
-                    if !(s.radius.is_finite() && s.radius > 0.0) {
-                        return Err((
-                            format!("spheres.{k}.radius"),
-                            format!("radius must be positive, got {}", s.radius),
-                        ));
-                    }
-                    if !s.position.iter().all(|c| c.is_finite()) {
-                        return Err((format!("spheres.{k}.position"), "must be finite".into()));
-                    }
+                    let at = format!("spheres.{k}");
+                    positive("radius", s.radius).under(&at)?;
+                    finite_vector("position", &s.position).under(&at)?;
                 }
+                Ok(())
             }
             ParticleSet::Chain {
-                direction,
+                direction: d,
                 count,
                 radius,
                 ..
             } => {
-                if !(direction.norm() > 0.0 && direction.iter().all(|c| c.is_finite())) {
-                    return Err(("direction".into(), "must be a non-zero vector".into()));
-                }
-                if *count == 0 {
-                    return Err(("count".into(), "must be at least 1".into()));
-                }
-                if !(radius.is_finite() && *radius > 0.0) {
-                    return Err((
-                        "radius".into(),
-                        format!("radius must be positive, got {radius}"),
-                    ));
-                }
+                direction("direction", d)?;
+                at_least_one("count", *count as u64)?;
+                positive("radius", *radius)
             }
             ParticleSet::Block { counts, radius, .. } => {
-                if counts.0 == 0 || counts.1 == 0 || counts.2 == 0 {
-                    return Err(("counts".into(), "every count must be at least 1".into()));
-                }
-                if !(radius.is_finite() && *radius > 0.0) {
-                    return Err((
-                        "radius".into(),
-                        format!("radius must be positive, got {radius}"),
-                    ));
-                }
+                at_least_one("counts", counts.0.min(counts.1).min(counts.2) as u64)?;
+                positive("radius", *radius)
             }
             ParticleSet::Lattice {
                 region,
@@ -225,21 +207,14 @@ impl ParticleSet {
                 radius,
                 ..
             } => {
-                region
-                    .validate()
-                    .map_err(|(f, m)| (format!("region.{f}"), m))?;
-                radius
-                    .validate()
-                    .map_err(|(f, m)| (format!("radius.{f}"), m))?;
-                if !(spacing.is_finite() && *spacing >= 2.0 * radius.max()) {
-                    return Err((
-                        "spacing".into(),
-                        format!(
-                            "lattice spacing must be at least twice the largest radius ({}), got {spacing}",
-                            2.0 * radius.max()
-                        ),
-                    ));
-                }
+                region.validate().under("region")?;
+                radius.validate().under("radius")?;
+                not_below(
+                    "spacing",
+                    *spacing,
+                    "twice the largest radius",
+                    2.0 * radius.max(),
+                )
             }
             ParticleSet::Random {
                 region,
@@ -247,18 +222,11 @@ impl ParticleSet {
                 radius,
                 ..
             } => {
-                region
-                    .validate()
-                    .map_err(|(f, m)| (format!("region.{f}"), m))?;
-                radius
-                    .validate()
-                    .map_err(|(f, m)| (format!("radius.{f}"), m))?;
-                if *count == 0 {
-                    return Err(("count".into(), "must be at least 1".into()));
-                }
+                region.validate().under("region")?;
+                radius.validate().under("radius")?;
+                at_least_one("count", *count as u64)
             }
         }
-        Ok(())
     }
 
     /// How many spheres the set will hold, from its fields alone (nothing is placed): exact

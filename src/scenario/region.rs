@@ -1,5 +1,6 @@
 //! Regions that particle sets fill: boxes and cylinders.
 
+use crate::field_check::{direction, increasing, positive, Checked};
 use crate::Vec3;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
@@ -31,20 +32,14 @@ pub enum Region {
 const EDGE: f64 = 1e-9;
 
 impl Region {
-    /// Checks the geometry; returns the offending field and the reason.
-    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+    /// Checks the geometry.
+    pub fn validate(&self) -> Checked {
         match self {
             Region::Box { min, max } => {
-                if (0..3).any(|k| !(min[k].is_finite() && max[k].is_finite() && max[k] > min[k])) {
-                    return Err((
-                        "max",
-                        format!(
-                            "box must have max > min on every axis, got min {min:?} max {max:?}",
-                            min = min.as_slice(),
-                            max = max.as_slice()
-                        ),
-                    ));
+                for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                    increasing("max", &format!("box {axis} bounds"), min[k], max[k])?;
                 }
+                Ok(())
             }
             Region::Cylinder {
                 axis,
@@ -52,18 +47,11 @@ impl Region {
                 length,
                 ..
             } => {
-                if !(axis.norm() > 0.0 && axis.iter().all(|a| a.is_finite())) {
-                    return Err(("axis", "cylinder axis must be a non-zero vector".into()));
-                }
-                if !(radius.is_finite() && *radius > 0.0) {
-                    return Err(("radius", format!("must be positive, got {radius}")));
-                }
-                if !(length.is_finite() && *length > 0.0) {
-                    return Err(("length", format!("must be positive, got {length}")));
-                }
+                direction("axis", axis)?;
+                positive("radius", *radius)?;
+                positive("length", *length)
             }
         }
-        Ok(())
     }
 
     /// Axis-aligned bounds, m.

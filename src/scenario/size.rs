@@ -1,5 +1,6 @@
 //! Particle size distributions.
 
+use crate::field_check::{not_below, positive, within, zero_or_positive, Checked, Interval};
 use rand::Rng;
 use rand_distr::{Distribution, Normal, Uniform};
 use serde::{Deserialize, Serialize};
@@ -30,24 +31,14 @@ pub enum SizeDistribution {
 }
 
 impl SizeDistribution {
-    /// Checks the values; returns the offending field and the reason.
-    pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        let pos = |f: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err((f, format!("radius must be positive, got {v}")))
-            }
-        };
+    /// Checks the values.
+    pub fn validate(&self) -> Checked {
         match *self {
-            SizeDistribution::Fixed(r) => pos("0", r),
+            SizeDistribution::Fixed(r) => positive("0", r),
             SizeDistribution::Uniform { min, max } => {
-                pos("min", min)?;
-                pos("max", max)?;
-                if max < min {
-                    return Err(("max", format!("must be at least min ({min}), got {max}")));
-                }
-                Ok(())
+                positive("min", min)?;
+                positive("max", max)?;
+                not_below("max", max, "min", min)
             }
             SizeDistribution::Normal {
                 mean,
@@ -55,19 +46,11 @@ impl SizeDistribution {
                 min,
                 max,
             } => {
-                pos("mean", mean)?;
-                pos("min", min)?;
-                pos("max", max)?;
-                if !(std.is_finite() && std >= 0.0) {
-                    return Err(("std", format!("must be zero or positive, got {std}")));
-                }
-                if !(min <= mean && mean <= max) {
-                    return Err((
-                        "mean",
-                        format!("must lie in [min, max] = [{min}, {max}], got {mean}"),
-                    ));
-                }
-                Ok(())
+                positive("mean", mean)?;
+                positive("min", min)?;
+                positive("max", max)?;
+                zero_or_positive("std", std)?;
+                within("mean", mean, Interval::Closed(min, max))
             }
         }
     }

@@ -5,6 +5,7 @@
 //! gravity along −z; angles around the axis are measured from +x towards +z.
 
 use crate::error::Result;
+use crate::field_check::{above, positive, within, Checked, Interval};
 use crate::geometry::mesh_builder::MeshBuilder;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
@@ -101,9 +102,9 @@ impl At60Dimensions {
         self.drum_tip_radius + self.clearance
     }
 
-    /// Checks the dimensions; returns the offending field and the reason.
-    pub fn validate(&self) -> std::result::Result<(), (&'static str, String)> {
-        let positive = [
+    /// Checks the dimensions.
+    pub fn validate(&self) -> Checked {
+        for (f, v) in [
             ("drum_length", self.drum_length),
             ("drum_core_radius", self.drum_core_radius),
             ("bar_width", self.bar_width),
@@ -114,25 +115,26 @@ impl At60Dimensions {
             ("inlet_width", self.inlet_width),
             ("hopper_height", self.hopper_height),
             ("screen_length", self.screen_length),
-        ];
-        for (f, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err((f, format!("must be positive, got {v}")));
-            }
+        ] {
+            positive(f, v)?;
         }
-        if self.drum_tip_radius <= self.drum_core_radius {
-            return Err(("drum_tip_radius", "must exceed drum_core_radius".into()));
-        }
-        if !(0.0 < self.concave_span && self.concave_span < 300.0) {
-            return Err(("concave_span", "must lie in (0, 300) degrees".into()));
-        }
-        if self.screen_depth <= self.concave_radius() + self.concave_bar_thickness {
-            return Err((
-                "screen_depth",
-                "the screen must lie below the concave".into(),
-            ));
-        }
-        Ok(())
+        above(
+            "drum_tip_radius",
+            self.drum_tip_radius,
+            "drum_core_radius",
+            self.drum_core_radius,
+        )?;
+        within(
+            "concave_span",
+            self.concave_span,
+            Interval::Open(0.0, 300.0),
+        )?;
+        above(
+            "screen_depth",
+            self.screen_depth,
+            "the depth of the concave's underside",
+            self.concave_radius() + self.concave_bar_thickness,
+        )
     }
 
     /// The rotor: core cylinder, end disks over the bar tips, and `bars` scraper bars.

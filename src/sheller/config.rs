@@ -5,6 +5,7 @@ use super::at60::At60Dimensions;
 use super::end_rule::EndRule;
 use crate::checkpoint::CheckpointSpec;
 use crate::error::{Error, Result};
+use crate::field_check::{at_least_one, positive, zero_or_positive, Checked, FieldError, Nested};
 use crate::guards::GuardSpec;
 use crate::io::document::{self, Document, Override};
 use crate::machine::drive::Drive;
@@ -231,59 +232,29 @@ impl ShellerConfig {
     pub fn load(path: &Path, overrides: &[Override]) -> Result<(Self, Document)> {
         let (c, doc): (ShellerConfig, Document) =
             document::load(path, overrides, &["materials", "machine"])?;
-        if !(c.duration.is_finite() && c.duration > 0.0) {
-            return Err(doc.error("duration", "must be positive").into());
-        }
-        if let Some(r) = c.drum_rpm {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(doc
-                    .error("drum_rpm", format!("must be positive, got {r}"))
-                    .into());
-            }
-        }
-        if let Some(e) = &c.end {
-            e.validate()
-                .map_err(|(f, m)| doc.error(&format!("end.{f}"), m))?;
-            if !(c.output.outcome_every > 0.0) {
-                return Err(doc
-                    .error(
-                        "output.outcome_every",
-                        "an end rule is judged at the outcome rows: give a positive interval",
-                    )
-                    .into());
-            }
-        }
-        if let Some(sc) = &c.step_control {
-            sc.validate()
-                .map_err(|(f, m)| doc.error(&format!("step_control.{f}"), m))?;
-        }
-        if !(c.skin_fraction.is_finite() && c.skin_fraction > 0.0) {
-            return Err(doc
-                .error(
-                    "skin_fraction",
-                    format!("must be positive, got {}", c.skin_fraction),
-                )
-                .into());
-        }
-        let every = c.output.outcome_every;
-        if !(every.is_finite() && every >= 0.0) {
-            return Err(doc
-                .error(
-                    "output.outcome_every",
-                    format!("must be zero (none) or positive, got {every}"),
-                )
-                .into());
-        }
-        if c.feed.count == 0 {
-            return Err(doc.error("feed.count", "at least one pod").into());
-        }
-        if !(c.feed.interval > 0.0) {
-            return Err(doc.error("feed.interval", "must be positive").into());
-        }
-        c.pod
-            .validate()
-            .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
+        doc.check(c.check())?;
         Ok((c, doc))
+    }
+
+    /// Checks the values of the file; paths are from its root.
+    fn check(&self) -> Checked {
+        positive("duration", self.duration)?;
+        if let Some(r) = self.drum_rpm {
+            positive("drum_rpm", r)?;
+        }
+        if let Some(e) = &self.end {
+            e.validate().under("end")?;
+            positive("output.outcome_every", self.output.outcome_every)
+                .map_err(|e| e.context("an end rule is judged at the outcome rows"))?;
+        }
+        if let Some(sc) = &self.step_control {
+            sc.validate().under("step_control")?;
+        }
+        positive("skin_fraction", self.skin_fraction)?;
+        zero_or_positive("output.outcome_every", self.output.outcome_every)?;
+        at_least_one("feed.count", self.feed.count as u64)?;
+        positive("feed.interval", self.feed.interval)?;
+        self.pod.validate().map_err(FieldError::from).under("pod")
     }
 
     /// Refuses pods that cannot pass the inlet, or that do not fit the insertion box in every

@@ -1,6 +1,7 @@
 //! When a shelling process is over: the chamber has emptied, or the shelling rate has stopped
 //! moving with every pod past the inlet; the run's `duration` is the backstop.
 
+use crate::field_check::{not_empty, positive, within, zero_or_positive, Checked, Interval};
 use serde::{Deserialize, Serialize};
 
 /// The end-of-process rule (`end` in the sheller file), judged at every row of `outcome.csv`.
@@ -52,30 +53,12 @@ pub struct ProcessState {
 }
 
 impl EndRule {
-    /// Checks the values a user gave; returns the offending field and the reason.
-    pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        if self.chamber.is_empty() {
-            return Err(("chamber", "must name at least one region".into()));
-        }
-        if !(self.remaining.is_finite() && (0.0..1.0).contains(&self.remaining)) {
-            return Err((
-                "remaining",
-                format!("must lie in [0, 1), got {}", self.remaining),
-            ));
-        }
-        if !(self.steady_window.is_finite() && self.steady_window > 0.0) {
-            return Err((
-                "steady_window",
-                format!("must be positive, got {}", self.steady_window),
-            ));
-        }
-        if !(self.steady_change.is_finite() && self.steady_change >= 0.0) {
-            return Err((
-                "steady_change",
-                format!("must be zero or positive, got {}", self.steady_change),
-            ));
-        }
-        Ok(())
+    /// Checks the values a user gave.
+    pub fn validate(&self) -> Checked {
+        not_empty("chamber", &self.chamber, "region")?;
+        within("remaining", self.remaining, Interval::ClosedOpen(0.0, 1.0))?;
+        positive("steady_window", self.steady_window)?;
+        zero_or_positive("steady_change", self.steady_change)
     }
 
     /// Why the process is over at `now`, given the rows before it (time, shelling rate), or

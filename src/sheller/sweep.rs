@@ -7,6 +7,9 @@
 use super::run::{can_resume, resume_sheller, run_sheller};
 use crate::error::{Error, InputError, Result};
 use crate::experiments::study::point_signature;
+use crate::field_check::{
+    at_least_one, finite, not_below, not_empty, positive, FieldError, Nested,
+};
 use crate::io::document::{self, Document, Override};
 use crate::io::point_store::{self, PointLock, StoredPoint};
 use crate::io::progress::ProgressMode;
@@ -98,6 +101,45 @@ pub struct SweepResult {
     pub signature: String,
 }
 
+impl RpmRange {
+    /// The speeds from `from` to `to` in steps of `step`, rpm; paths are relative to the range.
+    pub fn speeds(&self) -> std::result::Result<Vec<f64>, FieldError> {
+        positive("step", self.step)?;
+        finite("from", self.from)?;
+        not_below("to", self.to, "from", self.from).map_err(|e| {
+            e.context(format_args!(
+                "empty sweep range: from {} to {} rpm holds no speed",
+                self.from, self.to
+            ))
+        })?;
+        let n = ((self.to - self.from) / self.step + 1e-9).floor() as usize;
+        Ok((0..=n).map(|k| self.from + k as f64 * self.step).collect())
+    }
+}
+
+impl SweepSpec {
+    /// The drum speeds of the sweep (`rpm`, then the `range`), checked with the seeds and the
+    /// concurrency; paths are from the file's root.
+    pub fn speeds(&self) -> std::result::Result<Vec<f64>, FieldError> {
+        let mut rpm = self.rpm.clone();
+        if let Some(r) = &self.range {
+            rpm.extend(r.speeds().under("range")?);
+        }
+        if rpm.is_empty() {
+            return Err(FieldError::new(
+                "rpm",
+                "empty sweep: give drum speeds in `rpm` or a `range`",
+            ));
+        }
+        for r in &rpm {
+            positive("rpm", *r).map_err(|e| e.context("drum speeds"))?;
+        }
+        not_empty("seeds", &self.seeds, "seed")?;
+        at_least_one("concurrent", self.concurrent as u64)?;
+        Ok(rpm)
+    }
+}
+
 impl StoredPoint for SweepResult {
     fn signature(&self) -> &str {
         &self.signature
@@ -121,43 +163,7 @@ impl Sweep {
     /// Loads and checks a sweep file.
     pub fn load(path: &Path, overrides: &[Override]) -> Result<Self> {
         let (spec, doc): (SweepSpec, Document) = document::load(path, overrides, &[])?;
-        let mut rpm = spec.rpm.clone();
-        if let Some(r) = &spec.range {
-            if !(r.step.is_finite() && r.step > 0.0) {
-                return Err(doc
-                    .error("range.step", format!("must be positive, got {}", r.step))
-                    .into());
-            }
-            if !(r.from.is_finite() && r.to.is_finite()) || r.to < r.from {
-                return Err(doc
-                    .error(
-                        "range",
-                        format!(
-                            "empty sweep range: from {} to {} rpm holds no speed",
-                            r.from, r.to
-                        ),
-                    )
-                    .into());
-            }
-            let n = ((r.to - r.from) / r.step + 1e-9).floor() as usize;
-            rpm.extend((0..=n).map(|k| r.from + k as f64 * r.step));
-        }
-        if rpm.is_empty() {
-            return Err(doc
-                .error("rpm", "empty sweep: give drum speeds in `rpm` or a `range`")
-                .into());
-        }
-        if let Some(bad) = rpm.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
-            return Err(doc
-                .error("rpm", format!("drum speeds must be positive, got {bad}"))
-                .into());
-        }
-        if spec.seeds.is_empty() {
-            return Err(doc.error("seeds", "at least one seed").into());
-        }
-        if spec.concurrent == 0 {
-            return Err(doc.error("concurrent", "at least 1").into());
-        }
+        let rpm = doc.check(spec.speeds())?;
         let sheller = doc.dir().join(&spec.sheller);
         if !sheller.exists() {
             return Err(InputError::field(

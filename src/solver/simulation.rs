@@ -7,6 +7,7 @@ use super::phase_clock::{Phase, PhaseClock};
 use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
 use crate::boundary::contacts::{BoundaryPass, Drift};
 use crate::boundary::{Body, BodyLoad, BoundaryContacts, MeshClearance, Surface};
+use crate::field_check::{at_least_one, within, Checked, Interval};
 use crate::machine::Machine;
 use crate::model::hertz_mindlin::hertz_normal_energy;
 use crate::model::{InteractionTable, Material};
@@ -42,18 +43,10 @@ pub struct StepControl {
 }
 
 impl StepControl {
-    /// Checks the values a user gave; returns the offending field and the reason.
-    pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        if !(self.fraction.is_finite() && self.fraction > 0.0 && self.fraction <= 1.0) {
-            return Err((
-                "fraction",
-                format!("must lie in (0, 1], got {}", self.fraction),
-            ));
-        }
-        if self.every == 0 {
-            return Err(("every", "must be at least 1".into()));
-        }
-        Ok(())
+    /// Checks the values a user gave.
+    pub fn validate(&self) -> Checked {
+        within("fraction", self.fraction, Interval::OpenClosed(0.0, 1.0))?;
+        at_least_one("every", self.every.into())
     }
 }
 
