@@ -19,7 +19,7 @@
 //!   [`doe`] (designed experiments);
 //! - output: [`io`] (documents and overrides, CSV, VTK, progress), [`plot`] (PNG charts).
 
-// Validation writes `!(x > 0.0)` on purpose: unlike `x <= 0.0` it also rejects NaN.
+// Range checks write `!(x > 0.0)` on purpose: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod bonds;

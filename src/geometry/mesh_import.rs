@@ -3,6 +3,7 @@
 //! vertices), degenerate triangles dropped with a warning, and non-finite or empty meshes
 //! refused.
 
+use crate::field_check;
 use crate::Vec3;
 use rustc_hash::FxHashMap;
 use std::path::{Path, PathBuf};
@@ -86,12 +87,10 @@ pub enum MeshError {
 /// Reads `path` (`.stl` binary or ASCII, or `.obj`) and scales its coordinates by `scale`
 /// (e.g. 0.001 for a CAD export in millimetres).
 pub fn load_mesh(path: &Path, scale: f64) -> Result<ImportedMesh, MeshError> {
-    if !(scale.is_finite() && scale > 0.0) {
-        return Err(MeshError::Scale {
-            path: path.to_path_buf(),
-            scale,
-        });
-    }
+    field_check::positive("scale", scale).map_err(|_| MeshError::Scale {
+        path: path.to_path_buf(),
+        scale,
+    })?;
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
