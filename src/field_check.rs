@@ -19,7 +19,8 @@ pub struct FieldError {
 }
 
 impl FieldError {
-    /// An error about `field`.
+    /// An error about `field`; an empty `field` is the checked struct as a whole (its
+    /// caller's prefix becomes the path).
     pub fn new(field: impl Into<String>, reason: impl Into<String>) -> Self {
         FieldError {
             field: field.into(),

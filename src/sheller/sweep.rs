@@ -7,9 +7,7 @@
 use super::run::{can_resume, resume_sheller, run_sheller};
 use crate::error::{Error, InputError, Result};
 use crate::experiments::study::point_signature;
-use crate::field_check::{
-    at_least_one, finite, not_below, not_empty, positive, FieldError, Nested,
-};
+use crate::field_check::{at_least_one, not_empty, positive, FieldError, Nested};
 use crate::io::document::{self, Document, Override};
 use crate::io::point_store::{self, PointLock, StoredPoint};
 use crate::io::progress::ProgressMode;
@@ -105,13 +103,16 @@ impl RpmRange {
     /// The speeds from `from` to `to` in steps of `step`, rpm; paths are relative to the range.
     pub fn speeds(&self) -> std::result::Result<Vec<f64>, FieldError> {
         positive("step", self.step)?;
-        finite("from", self.from)?;
-        not_below("to", self.to, "from", self.from).map_err(|e| {
-            e.context(format_args!(
-                "empty sweep range: from {} to {} rpm holds no speed",
-                self.from, self.to
-            ))
-        })?;
+        if !(self.from.is_finite() && self.to.is_finite()) || self.to < self.from {
+            // About the range as a whole: the caller's prefix is the field.
+            return Err(FieldError::new(
+                "",
+                format!(
+                    "empty sweep range: from {} to {} rpm holds no speed",
+                    self.from, self.to
+                ),
+            ));
+        }
         let n = ((self.to - self.from) / self.step + 1e-9).floor() as usize;
         Ok((0..=n).map(|k| self.from + k as f64 * self.step).collect())
     }
