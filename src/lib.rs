@@ -2,6 +2,8 @@
 //!
 //! Layers, bottom up:
 //!
+//! - input checks: [`field_check`] (the rules every `validate` applies and their typed field
+//!   error);
 //! - physics of one contact or bond: [`model`] (materials, the interaction table, Hertz–Mindlin,
 //!   rolling resistance, the bond law);
 //! - state: [`particles`] (the store), [`bonds`] (bond store, creation, step limits),
@@ -17,7 +19,7 @@
 //!   [`doe`] (designed experiments);
 //! - output: [`io`] (documents and overrides, CSV, VTK, progress), [`plot`] (PNG charts).
 
-// Validation writes `!(x > 0.0)` on purpose: unlike `x <= 0.0` it also rejects NaN.
+// Range checks write `!(x > 0.0)` on purpose: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod bonds;
@@ -26,6 +28,7 @@ pub mod checkpoint;
 pub mod doe;
 pub mod error;
 pub mod experiments;
+pub mod field_check;
 pub mod geometry;
 pub mod guards;
 pub mod io;
