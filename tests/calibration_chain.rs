@@ -107,7 +107,14 @@ fn the_ascent_moves_toward_the_target() {
     // One coded unit of the base factor per step.
     for (k, p) in a.points.iter().enumerate() {
         assert!((p[0] - k as f64).abs() < 1e-12, "{p:?}");
+        // D2 moves with its partner C2, whose coefficient it takes.
+        assert!((p[7] - p[6]).abs() < 1e-12, "{p:?}");
     }
+    assert!(
+        a.points.last().is_some_and(|p| p[6] > 0.0),
+        "{:?}",
+        a.points
+    );
     assert!(loads.windows(2).all(|w| w[1] > w[0]), "{loads:?}");
     let nearest = (0..loads.len())
         .min_by(|&i, &j| {

@@ -4,7 +4,7 @@
 //! shell's bond strength, the release of both kernels after failure, and bad pod input.
 
 use arachis::experiments::compression_config::compress;
-use arachis::experiments::study::compress_oriented;
+use arachis::experiments::response::compress_oriented;
 use arachis::io::document::Override;
 use std::path::{Path, PathBuf};
 

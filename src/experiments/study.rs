@@ -7,7 +7,6 @@
 //! [`PodResponse`] (a known function in tests).
 
 use super::compression_config::CompressionConfig;
-pub use super::response::compress_oriented;
 use super::response::{CompressionTest, PodResponse};
 use crate::doe::{
     analyze_factors, box_behnken, fractional_factorial, full_factorial, plackett_burman, report,

@@ -23,7 +23,14 @@ pub const STRENGTH_PASSES: usize = 2;
 pub const STIFFNESS_TOLERANCE: f64 = 0.01;
 
 /// The displacement at which the unbreakable pod carries the target load, m.
-const ELASTIC_DISPLACEMENT: &str = "0.0012";
+const ELASTIC_DISPLACEMENT: f64 = 1.2e-3;
+
+/// The strength factor that makes the shell bonds unbreakable in the stiffness stage.
+const UNBREAKABLE: f64 = 1e9;
+
+/// The least slope of log F against log scale a secant step assumes (a flat stretch would
+/// otherwise send the scale off by decades).
+const LEAST_SLOPE: f64 = 0.05;
 
 /// What range finding found: the scales of the paper's shell bonds.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,7 +76,7 @@ fn run(chain: &Chain, response: &dyn PodResponse, set: &[String], name: &str) ->
     chain.measure(response, set, &chain.out.join("0_range").join(name))
 }
 
-/// The stiffness scale at which an unbreakable pod pressed 1.2 mm carries the target. The
+/// The stiffness scale at which an unbreakable pod pressed [`ELASTIC_DISPLACEMENT`] carries the target. The
 /// pod's force is not proportional to the bond stiffness (its Hertz contacts with the plates
 /// and between its spheres are in series and in parallel with the bonds), so the scale is
 /// found by secant steps on log F against log scale.
@@ -77,21 +84,23 @@ fn find_stiffness(chain: &Chain, response: &dyn PodResponse) -> Result<f64> {
     let [kn0, kt0, sc0, tc0] = PAPER_SHELL_BONDS;
     let target = chain.target;
     let elastic = |scale: f64, pass: usize| -> Result<f64> {
-        let mut set = shell_bonds(scale * kn0, scale * kt0, 1e9 * sc0, 1e9 * tc0);
+        let (sc, tc) = (UNBREAKABLE * sc0, UNBREAKABLE * tc0);
+        let mut set = shell_bonds(scale * kn0, scale * kt0, sc, tc);
         set.push(format!("test.max_displacement={ELASTIC_DISPLACEMENT}"));
         Ok(run(chain, response, &set, &format!("stiffness_{pass}"))?.load)
     };
     let f_el = elastic(1.0, 0)?;
-    chain.say(&format!("   paper's stiffness: {f_el:.3} N at 1.2 mm"));
+    let mm = ELASTIC_DISPLACEMENT * 1e3;
+    chain.say(&format!("   paper's stiffness: {f_el:.3} N at {mm} mm"));
     let (mut s_prev, mut f_prev) = (1.0, f_el);
     let mut sk = target / f_el;
     for pass in 1..=STIFFNESS_PASSES {
         let f = elastic(sk, pass)?;
-        chain.say(&format!("   stiffness ×{sk:.4}: {f:.3} N at 1.2 mm"));
+        chain.say(&format!("   stiffness ×{sk:.4}: {f:.3} N at {mm} mm"));
         if (f / target - 1.0).abs() < STIFFNESS_TOLERANCE {
             break;
         }
-        let slope = ((f / f_prev).ln() / (sk / s_prev).ln()).max(0.05);
+        let slope = ((f / f_prev).ln() / (sk / s_prev).ln()).max(LEAST_SLOPE);
         (s_prev, f_prev) = (sk, f);
         sk *= (target / f).powf(1.0 / slope);
     }
