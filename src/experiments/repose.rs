@@ -147,7 +147,54 @@ pub fn run_repose(
         MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
     let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "the repose test")?;
     let (shell, kernel) = (ids[0], ids[1]);
-    // The pod count from the sample mass: the mean pod at the reference resolution.
+    let (pods, sample_pods) = pod_count(&c, &doc)?;
+    let factory = PodFactory::new(pour(&c, pods), &c.pod, shell, kernel)
+        .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
+    let t0 = &factory.templates()[0];
+    let factors = c
+        .coarse_graining
+        .factors(&c.pod, t0, c.seed)
+        .map_err(|e| Error::Input(doc.error("coarse_graining", e.to_string())))?;
+    factors.apply(&mut materials, "shell", "kernel");
+    for it in &mut materials.interactions {
+        it.rolling = RollingModel::ElasticPlastic {
+            damping: c.rolling_damping,
+        };
+    }
+    let dt = pod_step(t0, &materials, shell, kernel, c.bond_step_fraction);
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let lift_end = write_tube(&c, &doc, out)?;
+    let scenario = write_scenario(&c, &doc, &materials, dt, lift_end + c.settle_time, out)?;
+    let (s, sdoc) = Scenario::load(&scenario, &[])?;
+    let mut runner = Runner::new(s.prepare(&sdoc)?, out)?;
+    runner.state.label = "repose".into();
+    runner.state.feeder = Some(factory);
+    let run = runner.run_with(mode, &mut |_| Ok(crate::run::Flow::Continue))?;
+    let sim = runner.sim();
+    let mass: f64 = sim.particles.mass.iter().sum();
+    let (angle, quadrants, peak, profile) =
+        pile_angle(&sim.particles.position, &sim.particles.radius);
+    let prof = out.join("profile.csv");
+    std::fs::write(&prof, profile).map_err(|e| Error::io(&prof, e))?;
+    let mut report = ReposeReport {
+        pods,
+        sample_pods,
+        mass,
+        angle,
+        quadrants,
+        peak,
+        wall_seconds: run.wall_seconds,
+        files: vec![prof],
+    };
+    let summary = out.join("summary.txt");
+    std::fs::write(&summary, summary_text(&c, &report, dt)).map_err(|e| Error::io(&summary, e))?;
+    report.files.push(summary);
+    Ok(report)
+}
+
+/// The pods to pour (`pods` if given) and the pods in the sample mass (the mean pod at the
+/// reference resolution), each checked against this machine's size limit.
+fn pod_count(c: &ReposeConfig, doc: &Document) -> Result<(usize, usize)> {
     let mut reference = c.pod;
     reference.shell.sphere_radius = c.coarse_graining.reference_shell_radius;
     reference.kernels.sphere_radius = c.coarse_graining.reference_kernel_radius;
@@ -167,9 +214,14 @@ pub fn run_repose(
         pods as f64 * c.pod.sphere_estimate(&mean_dims),
         "sample_mass",
     )?;
-    // Pods poured into the tube: a box inscribed in it, from 5 mm above the plate up.
+    Ok((pods, sample_pods))
+}
+
+/// The pour: `pods` pods at once into a box inscribed in the tube, from 5 mm above the plate
+/// up to the pour height.
+fn pour(c: &ReposeConfig, pods: usize) -> FeedSpec {
     let half = 0.5 * c.inner_diameter / std::f64::consts::SQRT_2 - 1e-3;
-    let feed = FeedSpec {
+    FeedSpec {
         count: pods,
         min: Vec3::new(-half, 5e-3, -half),
         max: Vec3::new(
@@ -183,23 +235,12 @@ pub fn run_repose(
         velocity: Vec3::zeros(),
         sizes: c.sizes,
         seed: c.seed,
-    };
-    let factory = PodFactory::new(feed, &c.pod, shell, kernel)
-        .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
-    let t0 = &factory.templates()[0];
-    let factors = c
-        .coarse_graining
-        .factors(&c.pod, t0, c.seed)
-        .map_err(|e| Error::Input(doc.error("coarse_graining", e.to_string())))?;
-    factors.apply(&mut materials, "shell", "kernel");
-    for it in &mut materials.interactions {
-        it.rolling = RollingModel::ElasticPlastic {
-            damping: c.rolling_damping,
-        };
     }
-    let dt = pod_step(t0, &materials, shell, kernel, c.bond_step_fraction);
-    // The tube (a mesh part lifted by a position profile) and the plate.
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+}
+
+/// Writes the tube (`tube.stl`) and the machine that lifts it (`machine.ron`, a position
+/// profile); returns the time the lift ends, s.
+fn write_tube(c: &ReposeConfig, doc: &Document, out: &Path) -> Result<f64> {
     let tube = out.join("tube.stl");
     MeshBuilder::cylinder_y(
         (0.0, 0.0),
@@ -220,7 +261,19 @@ pub fn run_repose(
         c.lift_height
     );
     std::fs::write(&machine, mtext).map_err(|e| Error::io(&machine, e))?;
-    let duration = lift_end + c.settle_time;
+    Ok(lift_end)
+}
+
+/// Writes the scenario (`scenario.ron`): the materials, the machine, the plate, step `dt` and
+/// `duration` (s); returns its path.
+fn write_scenario(
+    c: &ReposeConfig,
+    doc: &Document,
+    materials: &MaterialSet,
+    dt: f64,
+    duration: f64,
+    out: &Path,
+) -> Result<PathBuf> {
     let scenario = out.join("scenario.ron");
     let stext = format!(
         "// Written by the repose test from {}; the pods enter through the pod factory.\n\
@@ -235,39 +288,7 @@ pub fn run_repose(
         c.snapshot_every,
     );
     std::fs::write(&scenario, stext).map_err(|e| Error::io(&scenario, e))?;
-    let (s, sdoc) = Scenario::load(&scenario, &[])?;
-    let mut runner = Runner::new(s.prepare(&sdoc)?, out)?;
-    runner.state.label = "repose".into();
-    runner.state.feeder = Some(factory);
-    let run = runner.run_with(mode, &mut |_| Ok(crate::run::Flow::Continue))?;
-    let sim = runner.sim();
-    let mass: f64 = sim.particles.mass.iter().sum();
-    let (angle, quadrants, peak, profile) =
-        pile_angle(&sim.particles.position, &sim.particles.radius);
-    let mut files = Vec::new();
-    let prof = out.join("profile.csv");
-    std::fs::write(&prof, profile).map_err(|e| Error::io(&prof, e))?;
-    files.push(prof);
-    let report = ReposeReport {
-        pods,
-        sample_pods,
-        mass,
-        angle,
-        quadrants,
-        peak,
-        wall_seconds: run.wall_seconds,
-        files,
-    };
-    let summary = out.join("summary.txt");
-    std::fs::write(&summary, summary_text(&c, &report, dt)).map_err(|e| Error::io(&summary, e))?;
-    Ok(ReposeReport {
-        files: {
-            let mut f = report.files.clone();
-            f.push(summary);
-            f
-        },
-        ..report
-    })
+    Ok(scenario)
 }
 
 /// The summary of one run.
