@@ -319,30 +319,15 @@ impl ParticleSet {
                 velocity,
                 seed: own,
                 ..
-            } => {
-                let mut rng = ChaCha8Rng::seed_from_u64(own.unwrap_or(seed));
-                let (lo, hi) = region.bounds();
-                let first = |k: usize| ((lo[k] - origin[k]) / spacing).ceil() as i64 - 1;
-                let last = |k: usize| ((hi[k] - origin[k]) / spacing).floor() as i64 + 1;
-                let mut out = Vec::new();
-                for iz in first(2)..=last(2) {
-                    for iy in first(1)..=last(1) {
-                        for ix in first(0)..=last(0) {
-                            let p = origin + Vec3::new(ix as f64, iy as f64, iz as f64) * *spacing;
-                            if region.contains(&p, 0.0) {
-                                out.push(Placed {
-                                    position: p,
-                                    radius: radius.sample(&mut rng),
-                                    velocity: *velocity,
-                                    omega: Vec3::zeros(),
-                                    material: material.clone(),
-                                });
-                            }
-                        }
-                    }
-                }
-                Ok(out)
-            }
+            } => Ok(lattice_sites(
+                region,
+                *spacing,
+                origin,
+                radius,
+                *velocity,
+                material,
+                own.unwrap_or(seed),
+            )),
             ParticleSet::Random {
                 material,
                 region,
@@ -351,67 +336,122 @@ impl ParticleSet {
                 velocity,
                 seed: own,
                 ..
-            } => {
-                let mut rng = ChaCha8Rng::seed_from_u64(own.unwrap_or(seed));
-                let cell = 2.0 * radius.max();
-                let key = |p: &Vec3| {
-                    (
-                        (p.x / cell).floor() as i64,
-                        (p.y / cell).floor() as i64,
-                        (p.z / cell).floor() as i64,
-                    )
-                };
-                let mut grid: FxHashMap<(i64, i64, i64), Vec<usize>> = FxHashMap::default();
-                let mut out: Vec<Placed> = Vec::with_capacity(*count);
-                for k in 0..*count {
-                    let r = radius.sample(&mut rng);
-                    let mut placed = false;
-                    for _ in 0..MAX_ATTEMPTS {
-                        let p = region.sample(r, &mut rng);
-                        let (cx, cy, cz) = key(&p);
-                        let mut free = true;
-                        'search: for dx in -1..=1 {
-                            for dy in -1..=1 {
-                                for dz in -1..=1 {
-                                    if let Some(list) = grid.get(&(cx + dx, cy + dy, cz + dz)) {
-                                        for &q in list {
-                                            let o = &out[q];
-                                            if (o.position - p).norm() < o.radius + r {
-                                                free = false;
-                                                break 'search;
-                                            }
-                                        }
-                                    }
-                                }
-                            }
-                        }
-                        if free {
-                            grid.entry((cx, cy, cz)).or_default().push(out.len());
-                            out.push(Placed {
-                                position: p,
-                                radius: r,
-                                velocity: *velocity,
-                                omega: Vec3::zeros(),
-                                material: material.clone(),
-                            });
-                            placed = true;
-                            break;
-                        }
-                    }
-                    if !placed {
-                        return Err((
-                            "count".into(),
-                            format!(
-                                "could place only {k} of {count} non-overlapping spheres in the region \
-                                 (solid fraction {:.2}); enlarge the region or lower the count",
-                                out.iter().map(|p| 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3)).sum::<f64>()
-                                    / region.volume()
-                            ),
-                        ));
-                    }
+            } => random_spheres(
+                region,
+                *count,
+                radius,
+                *velocity,
+                material,
+                own.unwrap_or(seed),
+            ),
+        }
+    }
+}
+
+/// The sites of a cubic lattice of pitch `spacing` (m) through `origin` that lie in `region`,
+/// radii drawn from `radius` with `seed`, in z, y, x order.
+fn lattice_sites(
+    region: &Region,
+    spacing: f64,
+    origin: &Vec3,
+    radius: &SizeDistribution,
+    velocity: Vec3,
+    material: &str,
+    seed: u64,
+) -> Vec<Placed> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (lo, hi) = region.bounds();
+    let first = |k: usize| ((lo[k] - origin[k]) / spacing).ceil() as i64 - 1;
+    let last = |k: usize| ((hi[k] - origin[k]) / spacing).floor() as i64 + 1;
+    let mut out = Vec::new();
+    for iz in first(2)..=last(2) {
+        for iy in first(1)..=last(1) {
+            for ix in first(0)..=last(0) {
+                let p = origin + Vec3::new(ix as f64, iy as f64, iz as f64) * spacing;
+                if region.contains(&p, 0.0) {
+                    out.push(Placed {
+                        position: p,
+                        radius: radius.sample(&mut rng),
+                        velocity,
+                        omega: Vec3::zeros(),
+                        material: material.to_string(),
+                    });
                 }
-                Ok(out)
             }
         }
     }
+    out
+}
+
+/// `count` non-overlapping spheres at random places in `region` (each tried up to
+/// [`MAX_ATTEMPTS`] times), radii from `radius`, drawn with `seed`.
+fn random_spheres(
+    region: &Region,
+    count: usize,
+    radius: &SizeDistribution,
+    velocity: Vec3,
+    material: &str,
+    seed: u64,
+) -> Result<Vec<Placed>, (String, String)> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let cell = 2.0 * radius.max();
+    let key = |p: &Vec3| {
+        (
+            (p.x / cell).floor() as i64,
+            (p.y / cell).floor() as i64,
+            (p.z / cell).floor() as i64,
+        )
+    };
+    let mut grid: FxHashMap<(i64, i64, i64), Vec<usize>> = FxHashMap::default();
+    let mut out: Vec<Placed> = Vec::with_capacity(count);
+    for k in 0..count {
+        let r = radius.sample(&mut rng);
+        let mut placed = false;
+        for _ in 0..MAX_ATTEMPTS {
+            let p = region.sample(r, &mut rng);
+            let (cx, cy, cz) = key(&p);
+            let mut free = true;
+            'search: for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        if let Some(list) = grid.get(&(cx + dx, cy + dy, cz + dz)) {
+                            for &q in list {
+                                let o = &out[q];
+                                if (o.position - p).norm() < o.radius + r {
+                                    free = false;
+                                    break 'search;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            if free {
+                grid.entry((cx, cy, cz)).or_default().push(out.len());
+                out.push(Placed {
+                    position: p,
+                    radius: r,
+                    velocity,
+                    omega: Vec3::zeros(),
+                    material: material.to_string(),
+                });
+                placed = true;
+                break;
+            }
+        }
+        if !placed {
+            return Err((
+                "count".into(),
+                format!(
+                    "could place only {k} of {count} non-overlapping spheres in the region \
+                     (solid fraction {:.2}); enlarge the region or lower the count",
+                    out.iter()
+                        .map(|p| 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3))
+                        .sum::<f64>()
+                        / region.volume()
+                ),
+            ));
+        }
+    }
+    Ok(out)
 }
