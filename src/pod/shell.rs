@@ -54,7 +54,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{in_range, positive, PodError};
 use super::lattice::{axis_plane_spacing, PlacedLattice};
-use super::surface::{outward_normal, PodSurface};
+use super::surface::{outward_normal, Aabb, PodSurface};
 use crate::Vec3;
 use rustc_hash::FxHashMap;
 
@@ -268,30 +268,46 @@ impl ShellLayer {
         surface: &(impl PodSurface + ?Sized),
         rotation: nalgebra::Rotation3<f64>,
     ) -> Vec<Vec3> {
-        let r = self.sphere_radius;
-        let spacing = 2.0 * r;
-        let plane = axis_plane_spacing(spacing);
-        let bounds = surface.bounds();
-        let centre = bounds.centre();
-        let half = 0.5 * bounds.extents();
-        let (lo_depth, hi_depth) = self.centre_depths;
+        let fit = LatticeFit::new(surface, self.sphere_radius, self.centre_depths, rotation);
+        let placed = fit.lattice(fit.best_offset());
+        let bounds = fit.band.bounds;
+        let kept: Vec<Vec3> = placed
+            .sites(bounds.min, bounds.max)
+            .into_par_iter()
+            .filter(|p| fit.band.accept(p))
+            .collect();
+        remove_pimples(kept, &placed, |p| fit.normal(p))
+    }
+}
 
-        // Coarse cells, each classified by one exact distance at its centre.
-        let cell = 2.0 * spacing;
+/// Coarse cells over the pod's bounds, each marked when it can hold a centre of the band:
+/// one exact distance at a cell's centre bounds the whole cell (module doc, "Cost").
+struct BandCells<'s, S: PodSurface + ?Sized> {
+    surface: &'s S,
+    /// The pod's bounds, m.
+    bounds: Aabb,
+    /// Cell edge, m.
+    cell: f64,
+    /// Cells along x, y, z.
+    n: [usize; 3],
+    /// Per cell, x fastest: `true` when the cell can reach the band.
+    candidate: Vec<bool>,
+    /// Depth range of sphere centres below the outer surface, m.
+    depths: (f64, f64),
+}
+
+impl<'s, S: PodSurface + ?Sized> BandCells<'s, S> {
+    /// Cells of edge `cell` (m) over the bounds of `surface`, for centre depths `depths` (m).
+    fn new(surface: &'s S, cell: f64, depths: (f64, f64)) -> Self {
+        let bounds = surface.bounds();
         let dims = bounds.extents() / cell;
         let n = [
             dims.x.ceil().max(1.0) as usize,
             dims.y.ceil().max(1.0) as usize,
             dims.z.ceil().max(1.0) as usize,
         ];
+        let (lo_depth, hi_depth) = depths;
         let reach = 0.5 * 3f64.sqrt() * cell;
-        let cell_of = |p: &Vec3| -> usize {
-            let c = (p - bounds.min) / cell;
-            let ix = (c.x.floor().max(0.0) as usize).min(n[0] - 1);
-            let iy = (c.y.floor().max(0.0) as usize).min(n[1] - 1);
-            let iz = (c.z.floor().max(0.0) as usize).min(n[2] - 1);
-            (iz * n[1] + iy) * n[0] + ix
-        };
         let candidate: Vec<bool> = (0..n[0] * n[1] * n[2])
             .into_par_iter()
             .map(|idx| {
@@ -304,74 +320,150 @@ impl ShellLayer {
                 depth + reach >= lo_depth && depth - reach <= hi_depth
             })
             .collect();
-        let accept = |p: &Vec3| {
-            candidate[cell_of(p)] && {
-                let depth = -surface.outer_distance(p);
-                depth >= lo_depth && depth <= hi_depth
-            }
-        };
-        let normal = |p: &Vec3| outward_normal(surface, p, 0.01 * r);
-        let lattice = |offset: Vec3| PlacedLattice {
-            spacing,
-            offset,
-            rotation,
-        };
-        let neighbours = lattice(centre).neighbour_offsets();
-        let seated = |p: &Vec3| {
-            accept(p) && {
-                let around = neighbours.iter().map(|d| p + d).filter(|q| accept(q));
-                !proud(p, &normal(p), around, plane)
-            }
-        };
+        BandCells {
+            surface,
+            bounds,
+            cell,
+            n,
+            candidate,
+            depths,
+        }
+    }
 
-        // The lattice offset: of the 64 shifts by multiples of half the plane spacing, the one
-        // whose kept spheres come closest to all six faces of the bounds. For each face only
-        // the sites in a slab a few planes deep are looked at, outermost first, until one is
-        // kept; a candidate is dropped as soon as it is no better than the best so far.
-        let slab = lo_depth + 3.0 * plane;
+    /// `true` when the cell holding `p` (m) can reach the band.
+    fn may_hold(&self, p: &Vec3) -> bool {
+        let n = self.n;
+        let c = (p - self.bounds.min) / self.cell;
+        let ix = (c.x.floor().max(0.0) as usize).min(n[0] - 1);
+        let iy = (c.y.floor().max(0.0) as usize).min(n[1] - 1);
+        let iz = (c.z.floor().max(0.0) as usize).min(n[2] - 1);
+        self.candidate[(iz * n[1] + iy) * n[0] + ix]
+    }
+
+    /// `true` when a sphere centred at `p` (m) lies wholly in the shell layer.
+    fn accept(&self, p: &Vec3) -> bool {
+        self.may_hold(p) && {
+            let depth = -self.surface.outer_distance(p);
+            depth >= self.depths.0 && depth <= self.depths.1
+        }
+    }
+}
+
+/// Placing the lattice in the layer: its spacing and orientation, and the band it is
+/// clipped to.
+struct LatticeFit<'s, S: PodSurface + ?Sized> {
+    band: BandCells<'s, S>,
+    /// Sphere radius r, m.
+    radius: f64,
+    /// Nearest-neighbour distance 2r, m.
+    spacing: f64,
+    /// Plane spacing along a cube axis, m.
+    plane: f64,
+    rotation: nalgebra::Rotation3<f64>,
+    /// Offsets of a site's twelve neighbours, m.
+    neighbours: [Vec3; 12],
+}
+
+impl<'s, S: PodSurface + ?Sized> LatticeFit<'s, S> {
+    /// The fit for spheres of radius `r` (m) centred `depths` (m) below `surface`, cube axes
+    /// turned by `rotation`.
+    fn new(surface: &'s S, r: f64, depths: (f64, f64), rotation: nalgebra::Rotation3<f64>) -> Self {
+        let spacing = 2.0 * r;
+        let band = BandCells::new(surface, 2.0 * spacing, depths);
+        let mut fit = LatticeFit {
+            band,
+            radius: r,
+            spacing,
+            plane: axis_plane_spacing(spacing),
+            rotation,
+            neighbours: [Vec3::zeros(); 12],
+        };
+        fit.neighbours = fit.lattice(fit.band.bounds.centre()).neighbour_offsets();
+        fit
+    }
+
+    /// The lattice through `offset` (m).
+    fn lattice(&self, offset: Vec3) -> PlacedLattice {
+        PlacedLattice {
+            spacing: self.spacing,
+            offset,
+            rotation: self.rotation,
+        }
+    }
+
+    /// Outward surface normal at `p` (m).
+    fn normal(&self, p: &Vec3) -> Vec3 {
+        outward_normal(self.band.surface, p, 0.01 * self.radius)
+    }
+
+    /// `true` when a sphere at `p` (m) would be kept and is not [`proud`] of its kept
+    /// neighbours.
+    fn seated(&self, p: &Vec3) -> bool {
+        self.band.accept(p) && {
+            let around = self
+                .neighbours
+                .iter()
+                .map(|d| p + d)
+                .filter(|q| self.band.accept(q));
+            !proud(p, &self.normal(p), around, self.plane)
+        }
+    }
+
+    /// The lattice offset, m: of the 64 shifts by multiples of half the plane spacing, the one
+    /// whose kept spheres come closest to all six faces of the bounds (the first of equals).
+    fn best_offset(&self) -> Vec3 {
+        let centre = self.band.bounds.centre();
         let mut best = (f64::INFINITY, centre);
         for code in 0..64usize {
             let (a, b, c) = (code % 4, (code / 4) % 4, code / 16);
-            let shift = Vec3::new(a as f64, b as f64, c as f64) * (0.5 * plane);
-            let offset = centre + rotation * shift;
-            let mut worst: f64 = 0.0;
-            'faces: for k in 0..3 {
-                for sign in [-1.0, 1.0] {
-                    let (mut lo, mut hi) = (bounds.min, bounds.max);
-                    if sign > 0.0 {
-                        lo[k] = hi[k] - slab;
-                    } else {
-                        hi[k] = lo[k] + slab;
-                    }
-                    let mut sites: Vec<(f64, Vec3)> = lattice(offset)
-                        .sites(lo, hi)
-                        .into_iter()
-                        .filter(|p| candidate[cell_of(p)])
-                        .map(|p| (sign * (p[k] - centre[k]), p))
-                        .collect();
-                    sites.sort_by(|x, y| y.0.total_cmp(&x.0));
-                    let reach = sites
-                        .iter()
-                        .find(|(_, p)| seated(p))
-                        .map_or(half[k] - slab, |(h, _)| *h)
-                        + r;
-                    worst = worst.max(half[k] - reach);
-                    if worst >= best.0 {
-                        break 'faces;
-                    }
-                }
-            }
+            let shift = Vec3::new(a as f64, b as f64, c as f64) * (0.5 * self.plane);
+            let offset = centre + self.rotation * shift;
+            let worst = self.worst_face_gap(offset, best.0);
             if worst < best.0 {
                 best = (worst, offset);
             }
         }
-        let placed = lattice(best.1);
-        let kept: Vec<Vec3> = placed
-            .sites(bounds.min, bounds.max)
-            .into_par_iter()
-            .filter(|p| accept(p))
-            .collect();
-        remove_pimples(kept, &placed, normal)
+        best.1
+    }
+
+    /// The largest gap, m, between a face of the bounds and the kept spheres of the lattice
+    /// through `offset` (m). For each face only the sites in a slab a few planes deep are
+    /// looked at, outermost first, until one is kept; the search stops as soon as the gap
+    /// reaches `give_up` (m), the best so far.
+    fn worst_face_gap(&self, offset: Vec3, give_up: f64) -> f64 {
+        let bounds = self.band.bounds;
+        let centre = bounds.centre();
+        let half = 0.5 * bounds.extents();
+        let slab = self.band.depths.0 + 3.0 * self.plane;
+        let mut worst: f64 = 0.0;
+        for k in 0..3 {
+            for sign in [-1.0, 1.0] {
+                let (mut lo, mut hi) = (bounds.min, bounds.max);
+                if sign > 0.0 {
+                    lo[k] = hi[k] - slab;
+                } else {
+                    hi[k] = lo[k] + slab;
+                }
+                let mut sites: Vec<(f64, Vec3)> = self
+                    .lattice(offset)
+                    .sites(lo, hi)
+                    .into_iter()
+                    .filter(|p| self.band.may_hold(p))
+                    .map(|p| (sign * (p[k] - centre[k]), p))
+                    .collect();
+                sites.sort_by(|x, y| y.0.total_cmp(&x.0));
+                let reach = sites
+                    .iter()
+                    .find(|(_, p)| self.seated(p))
+                    .map_or(half[k] - slab, |(h, _)| *h)
+                    + self.radius;
+                worst = worst.max(half[k] - reach);
+                if worst >= give_up {
+                    return worst;
+                }
+            }
+        }
+        worst
     }
 }
 
