@@ -372,6 +372,28 @@ fn build_bonds(
     params: &PodParams,
     suture_plane: (Vec3, Vec3),
 ) -> Vec<TemplateBond> {
+    let rule = BondRule {
+        shell_tolerance: match params.shell.form {
+            ShellForm::Lattice => params.shell.contact_tolerance,
+            ShellForm::Sheet => SHEET_BOND_REACH,
+        },
+        kernel_gap: params.kernels.bond_gap,
+        suture_plane,
+        suture_strength: params.shell.suture_strength,
+    };
+    let mut bonds = Vec::new();
+    for list in part_members(spheres) {
+        if list.is_empty() {
+            continue;
+        }
+        bonds.extend(rule.part_bonds(spheres, &list));
+    }
+    bonds.sort_by_key(|b| (b.i, b.j));
+    bonds
+}
+
+/// The indices of each part's spheres, in order, part 0 (the shell) first.
+fn part_members(spheres: &[TemplateSphere]) -> Vec<Vec<u32>> {
     let parts = spheres
         .iter()
         .map(|s| s.part as usize)
@@ -381,25 +403,55 @@ fn build_bonds(
     for (i, s) in spheres.iter().enumerate() {
         members[s.part as usize].push(i as u32);
     }
-    let tol = match params.shell.form {
-        ShellForm::Lattice => params.shell.contact_tolerance,
-        ShellForm::Sheet => SHEET_BOND_REACH,
-    };
-    let kgap = params.kernels.bond_gap;
-    let (origin, normal) = suture_plane;
-    let side = |p: &Vec3| (p - origin).dot(&normal) >= 0.0;
-    let reach = |a: &TemplateSphere, b: &TemplateSphere| -> f64 {
+    members
+}
+
+/// Which pairs of a part are bonded, and how strongly.
+struct BondRule {
+    /// Relative contact tolerance of shell pairs.
+    shell_tolerance: f64,
+    /// Kernel bond gap, in the smaller radius.
+    kernel_gap: f64,
+    /// The suture plane: a point and the unit normal, m.
+    suture_plane: (Vec3, Vec3),
+    /// Strength factor of shell bonds crossing the suture plane.
+    suture_strength: f64,
+}
+
+impl BondRule {
+    /// Largest centre distance, m, at which `a` and `b` (of one part) are bonded.
+    fn reach(&self, a: &TemplateSphere, b: &TemplateSphere) -> f64 {
         if a.layer == Layer::Shell {
-            (a.radius + b.radius) * (1.0 + tol)
+            (a.radius + b.radius) * (1.0 + self.shell_tolerance)
         } else {
-            a.radius + b.radius + kgap * a.radius.min(b.radius)
+            a.radius + b.radius + self.kernel_gap * a.radius.min(b.radius)
         }
-    };
-    let mut bonds = Vec::new();
-    for list in &members {
-        if list.is_empty() {
-            continue;
+    }
+
+    /// `true` on the normal's side of the suture plane.
+    fn side(&self, p: &Vec3) -> bool {
+        let (origin, normal) = self.suture_plane;
+        (p - origin).dot(&normal) >= 0.0
+    }
+
+    /// The bond between `i` and `j` (i < j), if they are close enough.
+    fn bond(&self, spheres: &[TemplateSphere], i: u32, j: u32) -> Option<TemplateBond> {
+        let (a, b) = (&spheres[i as usize], &spheres[j as usize]);
+        if (a.position - b.position).norm() > self.reach(a, b) {
+            return None;
         }
+        let suture = a.layer == Layer::Shell && self.side(&a.position) != self.side(&b.position);
+        Some(TemplateBond {
+            i,
+            j,
+            strength_factor: if suture { self.suture_strength } else { 1.0 },
+            suture,
+        })
+    }
+
+    /// The bonds among the spheres `list` (one part, not empty), sorted by (i, j): a cell grid
+    /// one largest bond distance wide, so only the 27 cells around a sphere are searched.
+    fn part_bonds(&self, spheres: &[TemplateSphere], list: &[u32]) -> Vec<TemplateBond> {
         let rmax = list
             .iter()
             .map(|&i| spheres[i as usize].radius)
@@ -408,7 +460,7 @@ fn build_bonds(
             radius: rmax,
             ..spheres[list[0] as usize]
         };
-        let cell = reach(&probe, &probe);
+        let cell = self.reach(&probe, &probe);
         let key = |p: &Vec3| -> (i64, i64, i64) {
             (
                 (p.x / cell).floor() as i64,
@@ -425,8 +477,7 @@ fn build_bonds(
         let found: Vec<Vec<TemplateBond>> = list
             .par_iter()
             .map(|&i| {
-                let a = &spheres[i as usize];
-                let (cx, cy, cz) = key(&a.position);
+                let (cx, cy, cz) = key(&spheres[i as usize].position);
                 let mut mine = Vec::new();
                 for dz in -1..=1 {
                     for dy in -1..=1 {
@@ -434,27 +485,8 @@ fn build_bonds(
                             let Some(cands) = grid.get(&(cx + dx, cy + dy, cz + dz)) else {
                                 continue;
                             };
-                            for &j in cands {
-                                if j <= i {
-                                    continue;
-                                }
-                                let b = &spheres[j as usize];
-                                if (a.position - b.position).norm() > reach(a, b) {
-                                    continue;
-                                }
-                                let suture = a.layer == Layer::Shell
-                                    && side(&a.position) != side(&b.position);
-                                mine.push(TemplateBond {
-                                    i,
-                                    j,
-                                    strength_factor: if suture {
-                                        params.shell.suture_strength
-                                    } else {
-                                        1.0
-                                    },
-                                    suture,
-                                });
-                            }
+                            let later = cands.iter().filter(|&&j| j > i);
+                            mine.extend(later.filter_map(|&j| self.bond(spheres, i, j)));
                         }
                     }
                 }
@@ -462,8 +494,6 @@ fn build_bonds(
                 mine
             })
             .collect();
-        bonds.extend(found.into_iter().flatten());
+        found.into_iter().flatten().collect()
     }
-    bonds.sort_by_key(|b| (b.i, b.j));
-    bonds
 }
