@@ -3,7 +3,7 @@
 //! overlapping what is already there. Every experiment that needs many pods uses it.
 
 use super::size::{PodDims, SizeDistribution};
-use super::template::PodTemplate;
+use super::template::{PodTemplate, TemplateSphere};
 use super::{PodError, PodParams};
 use crate::bonds::creation::new_bond;
 use crate::particles::{Layer, Sphere};
@@ -147,79 +147,16 @@ impl PodFactory {
         for _ in 0..ATTEMPTS {
             let q = random_rotation(&mut self.rng);
             let local = t.instance(q, Vec3::zeros(), Vec3::repeat(1.0));
-            let (lo, hi) = local.iter().fold(
-                (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
-                |(lo, hi), s| {
-                    (
-                        lo.inf(&(s.position - Vec3::repeat(s.radius))),
-                        hi.sup(&(s.position + Vec3::repeat(s.radius))),
-                    )
-                },
-            );
-            let (bmin, bmax) = (self.spec.min - lo, self.spec.max - hi);
-            if (0..3).any(|a| bmax[a] < bmin[a]) {
+            let (lo, hi) = envelope(&local);
+            let Some(shift) = random_shift(&mut self.rng, &self.spec, lo, hi) else {
                 return false;
-            }
-            let shift = Vec3::from_fn(|a, _| {
-                if bmax[a] > bmin[a] {
-                    self.rng.random_range(bmin[a]..bmax[a])
-                } else {
-                    bmin[a]
-                }
-            });
-            // Only particles within the pod's box (grown by the largest radius) can touch it.
-            let reach = sim.particles.max_radius();
-            let (blo, bhi) = (
-                lo + shift - Vec3::repeat(reach),
-                hi + shift + Vec3::repeat(reach),
-            );
-            let near: Vec<usize> = (0..sim.particles.len())
-                .filter(|&i| {
-                    let y = sim.particles.position[i];
-                    (0..3).all(|a| y[a] >= blo[a] && y[a] <= bhi[a])
-                })
-                .collect();
-            let free = local.iter().all(|s| {
-                let x = s.position + shift;
-                near.iter().all(|&i| {
-                    (x - sim.particles.position[i]).norm() >= s.radius + sim.particles.radius[i]
-                })
-            });
-            if !free {
+            };
+            if !is_free(sim, &local, (lo + shift, hi + shift), shift) {
                 continue;
             }
             let first = sim.particles.len();
             let id = k as u32;
-            for s in &local {
-                let material = if s.layer == Layer::Shell {
-                    self.shell_material
-                } else {
-                    self.kernel_material
-                };
-                let mut sp = Sphere::new(s.position + shift, s.radius, material);
-                sp.velocity = self.spec.velocity;
-                sp.cluster = id;
-                sp.layer = s.layer;
-                sp.part = s.part;
-                let density = sim.materials[material as usize].density;
-                sim.particles.push(&sp, density);
-            }
-            let bonds: Vec<_> = t
-                .bonds
-                .iter()
-                .filter_map(|b| {
-                    new_bond(
-                        &sim.particles,
-                        &sim.table,
-                        first + b.i as usize,
-                        first + b.j as usize,
-                        1.0,
-                        b.strength_factor,
-                    )
-                })
-                .collect();
-            sim.bonds.extend(bonds);
-            sim.invalidate();
+            self.insert(sim, id, &local, shift);
             self.fed.push(FedPod {
                 id,
                 dims: t.dims,
@@ -232,6 +169,95 @@ impl PodFactory {
         }
         false
     }
+
+    /// Adds the spheres `local` (pod frame, rotated) moved by `shift` (m) as pod `id`, with
+    /// the template's bonds.
+    fn insert(&self, sim: &mut Simulation, id: u32, local: &[TemplateSphere], shift: Vec3) {
+        let first = sim.particles.len();
+        for s in local {
+            let material = if s.layer == Layer::Shell {
+                self.shell_material
+            } else {
+                self.kernel_material
+            };
+            let mut sp = Sphere::new(s.position + shift, s.radius, material);
+            sp.velocity = self.spec.velocity;
+            sp.cluster = id;
+            sp.layer = s.layer;
+            sp.part = s.part;
+            let density = sim.materials[material as usize].density;
+            sim.particles.push(&sp, density);
+        }
+        let bonds: Vec<_> = self.templates[id as usize]
+            .bonds
+            .iter()
+            .filter_map(|b| {
+                new_bond(
+                    &sim.particles,
+                    &sim.table,
+                    first + b.i as usize,
+                    first + b.j as usize,
+                    1.0,
+                    b.strength_factor,
+                )
+            })
+            .collect();
+        sim.bonds.extend(bonds);
+        sim.invalidate();
+    }
+}
+
+/// The box holding `spheres` (radii included): lower and upper corner, m.
+fn envelope(spheres: &[TemplateSphere]) -> (Vec3, Vec3) {
+    spheres.iter().fold(
+        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), s| {
+            (
+                lo.inf(&(s.position - Vec3::repeat(s.radius))),
+                hi.sup(&(s.position + Vec3::repeat(s.radius))),
+            )
+        },
+    )
+}
+
+/// A uniformly random shift, m, that moves the box `lo`–`hi` (m) inside the insertion box of
+/// `spec`; `None` when it does not fit.
+fn random_shift(rng: &mut ChaCha8Rng, spec: &FeedSpec, lo: Vec3, hi: Vec3) -> Option<Vec3> {
+    let (bmin, bmax) = (spec.min - lo, spec.max - hi);
+    if (0..3).any(|a| bmax[a] < bmin[a]) {
+        return None;
+    }
+    Some(Vec3::from_fn(|a, _| {
+        if bmax[a] > bmin[a] {
+            rng.random_range(bmin[a]..bmax[a])
+        } else {
+            bmin[a]
+        }
+    }))
+}
+
+/// `true` when none of the spheres `local` moved by `shift` (m) overlaps a particle of `sim`;
+/// `(lo, hi)` is their moved box, m. Only particles within that box grown by the largest
+/// radius can touch them.
+fn is_free(
+    sim: &Simulation,
+    local: &[TemplateSphere],
+    (lo, hi): (Vec3, Vec3),
+    shift: Vec3,
+) -> bool {
+    let reach = sim.particles.max_radius();
+    let (blo, bhi) = (lo - Vec3::repeat(reach), hi + Vec3::repeat(reach));
+    let near: Vec<usize> = (0..sim.particles.len())
+        .filter(|&i| {
+            let y = sim.particles.position[i];
+            (0..3).all(|a| y[a] >= blo[a] && y[a] <= bhi[a])
+        })
+        .collect();
+    local.iter().all(|s| {
+        let x = s.position + shift;
+        near.iter()
+            .all(|&i| (x - sim.particles.position[i]).norm() >= s.radius + sim.particles.radius[i])
+    })
 }
 
 /// A uniformly random rotation (Shoemake's method).
