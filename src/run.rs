@@ -354,6 +354,8 @@ impl Runner {
         ))
     }
 
+    /// The step loop of [`Runner::run_with`]: steps to the end, writing the outputs when due,
+    /// until a guard trips, a stop is requested or `after_step` ends the run.
     fn run_steps(
         &mut self,
         mode: ProgressMode,
@@ -366,71 +368,25 @@ impl Runner {
             self.state.sim.steps,
         );
         if self.state.sim.steps == 0 {
-            self.state.sim.step_forces_only();
-            self.record()?;
-            if self.state.snapshot_every > 0 {
-                self.snapshot()?;
-            }
+            self.write_start()?;
         }
         let start_step = self.state.sim.steps;
         let mut ended_early = false;
         while self.state.sim.steps < self.state.total_steps {
-            if let Some(f) = &mut self.state.feeder {
-                f.feed(&mut self.state.sim);
-            }
-            self.state.sim.step_deferred();
-            let mut trip = guards::check(&self.state.sim, &self.state.guards);
-            if trip.is_some() && self.state.sim.kick_pending() {
-                // With the kick deferred, the health is that of the step before: judge the
-                // step's own end.
-                self.state.sim.complete_kick();
-                trip = guards::check(&self.state.sim, &self.state.guards);
-            }
-            if let Some(trip) = trip {
-                self.series.flush()?;
-                let report = guards::write_diagnostic(
-                    &self.state.sim,
-                    &trip,
-                    &self.out,
-                    self.last_checkpoint.as_deref(),
-                )?;
+            if let Some(trip) = self.advance() {
+                let error = self.guard_failure(&trip)?;
                 progress.finish();
-                return Err(Error::Run(format!(
-                    "{} at step {} (t = {:.6e} s); diagnostic in {}",
-                    trip.reason,
-                    self.state.sim.steps,
-                    self.state.sim.time,
-                    report.display()
-                )));
+                return Err(error);
             }
             let flow = after_step(&mut self.state.sim)?;
             let k = self.state.sim.steps;
             ended_early = flow == Flow::End && k < self.state.total_steps;
             let last = k == self.state.total_steps || ended_early;
-            if k.is_multiple_of(self.state.series_every) || last {
-                self.record()?;
-            }
-            if self.state.snapshot_every > 0
-                && (k.is_multiple_of(self.state.snapshot_every) || last)
-            {
-                self.snapshot()?;
-            }
-            if !last && self.checkpoint_due() {
-                self.checkpoint()?;
-            }
-            if self
-                .stop
-                .as_ref()
-                .is_some_and(|f| f.load(Ordering::Relaxed))
-            {
-                let path = self.checkpoint()?;
+            self.write_step_outputs(k, last)?;
+            if self.stop_requested() {
+                let error = self.interruption(k)?;
                 progress.finish();
-                return Err(Error::Interrupted(format!(
-                    "stopped at step {k} (t = {:.6e} s); checkpoint {}; continue with `arachis resume {}`",
-                    self.state.sim.time,
-                    path.display(),
-                    self.out.display()
-                )));
+                return Err(error);
             }
             if k.is_multiple_of(64) || last {
                 progress.update(k, self.state.sim.particles.len());
@@ -439,12 +395,7 @@ impl Runner {
                 break;
             }
         }
-        self.series.flush()?;
-        write_bond_records(&self.state.sim, &self.out)?;
-        if let (Some(w), Some(m)) = (&mut self.parts, &self.state.sim.machine) {
-            w.flush()?;
-            write_summary(&self.out, m, self.state.sim.time)?;
-        }
+        self.write_end()?;
         progress.finish();
         let wall = progress.elapsed();
         let steps = self.state.sim.steps - start_step;
@@ -457,6 +408,96 @@ impl Runner {
                 / wall.max(1e-9),
             ended_early,
         })
+    }
+
+    /// The records of step 0: forces of the initial state, the first series record and
+    /// snapshot.
+    fn write_start(&mut self) -> Result<()> {
+        self.state.sim.step_forces_only();
+        self.record()?;
+        if self.state.snapshot_every > 0 {
+            self.snapshot()?;
+        }
+        Ok(())
+    }
+
+    /// Feeds due pods and takes one step; the guard trip at the step's end, if any.
+    fn advance(&mut self) -> Option<guards::Trip> {
+        if let Some(f) = &mut self.state.feeder {
+            f.feed(&mut self.state.sim);
+        }
+        self.state.sim.step_deferred();
+        let trip = guards::check(&self.state.sim, &self.state.guards);
+        if trip.is_some() && self.state.sim.kick_pending() {
+            // With the kick deferred, the health is that of the step before: judge the
+            // step's own end.
+            self.state.sim.complete_kick();
+            return guards::check(&self.state.sim, &self.state.guards);
+        }
+        trip
+    }
+
+    /// Flushes the series and writes the diagnostic of `trip`; the error that ends the run.
+    fn guard_failure(&mut self, trip: &guards::Trip) -> Result<Error> {
+        self.series.flush()?;
+        let report = guards::write_diagnostic(
+            &self.state.sim,
+            trip,
+            &self.out,
+            self.last_checkpoint.as_deref(),
+        )?;
+        Ok(Error::Run(format!(
+            "{} at step {} (t = {:.6e} s); diagnostic in {}",
+            trip.reason,
+            self.state.sim.steps,
+            self.state.sim.time,
+            report.display()
+        )))
+    }
+
+    /// The series record, snapshot and checkpoint due after step `k`; `last` for the run's
+    /// last step (always recorded, never checkpointed: the end records follow).
+    fn write_step_outputs(&mut self, k: u64, last: bool) -> Result<()> {
+        if k.is_multiple_of(self.state.series_every) || last {
+            self.record()?;
+        }
+        if self.state.snapshot_every > 0 && (k.is_multiple_of(self.state.snapshot_every) || last) {
+            self.snapshot()?;
+        }
+        if !last && self.checkpoint_due() {
+            self.checkpoint()?;
+        }
+        Ok(())
+    }
+
+    /// Whether a stop was requested ([`Runner::stop_on`]).
+    fn stop_requested(&self) -> bool {
+        self.stop
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+    }
+
+    /// Checkpoints after step `k` on a stop request; the error that ends the run, saying how
+    /// to continue.
+    fn interruption(&mut self, k: u64) -> Result<Error> {
+        let path = self.checkpoint()?;
+        Ok(Error::Interrupted(format!(
+            "stopped at step {k} (t = {:.6e} s); checkpoint {}; continue with `arachis resume {}`",
+            self.state.sim.time,
+            path.display(),
+            self.out.display()
+        )))
+    }
+
+    /// The end records: the series flushed, the bond records and the machine's parts summary.
+    fn write_end(&mut self) -> Result<()> {
+        self.series.flush()?;
+        write_bond_records(&self.state.sim, &self.out)?;
+        if let (Some(w), Some(m)) = (&mut self.parts, &self.state.sim.machine) {
+            w.flush()?;
+            write_summary(&self.out, m, self.state.sim.time)?;
+        }
+        Ok(())
     }
 }
 
