@@ -421,25 +421,7 @@ fn finish(
         .map(|id| pod_result(sim, id, |i| region(c, &sim.particles.position[i])))
         .collect();
     let (shelling_rate, breakage_rate) = rates(&pods);
-    let (mut torque, mut power, mut speed) = (0.0, 0.0, 0.0);
-    if let Some(m) = &sim.machine {
-        if let Some((_, meter)) = m.meters().get(c.drum_part) {
-            let mean = meter.window.mean();
-            torque = mean[6];
-            speed = mean[7] * 60.0 / std::f64::consts::TAU;
-            power = -mean[8];
-        }
-    }
-    let mass: f64 = runner.state.feeder.as_ref().map_or(0.0, |f| {
-        f.fed
-            .iter()
-            .map(|fp| {
-                (fp.first..fp.first + fp.count)
-                    .map(|i| sim.particles.mass[i])
-                    .sum::<f64>()
-            })
-            .sum()
-    });
+    let (torque, power, speed) = drum_means(sim, c.drum_part);
     let feed_time = (c.feed.interval * (c.feed.count as f64 / c.feed.per_insertion.max(1) as f64))
         .max(c.feed.interval);
     let report = ShellerReport {
@@ -449,7 +431,7 @@ fn finish(
         drum_torque: torque,
         drum_power: power,
         drum_rpm: speed,
-        throughput_kg_h: mass / feed_time * 3600.0,
+        throughput_kg_h: fed_mass(runner) / feed_time * 3600.0,
         pods,
         run,
         ended,
@@ -457,15 +439,55 @@ fn finish(
         shortened: sim.shortened,
         files: Vec::new(),
     };
-    // Tables.
+    let pods_csv = out.join("pods.csv");
+    std::fs::write(&pods_csv, pods_table(&report.pods)).map_err(|e| Error::io(&pods_csv, e))?;
+    files.push(pods_csv);
+    let summary = out.join("summary.txt");
+    std::fs::write(&summary, summary_text(prep, &report)).map_err(|e| Error::io(&summary, e))?;
+    files.push(summary);
+    files.extend(drum_chart(sim, c.drum_part, out)?);
+    Ok(ShellerReport { files, ..report })
+}
+
+/// The drum's torque (N·m), power to the pods (W) and speed (rpm), means over the meter's
+/// window; zeros without a machine or meter.
+fn drum_means(sim: &Simulation, drum_part: usize) -> (f64, f64, f64) {
+    let Some(m) = &sim.machine else {
+        return (0.0, 0.0, 0.0);
+    };
+    let meters = m.meters();
+    let Some((_, meter)) = meters.get(drum_part) else {
+        return (0.0, 0.0, 0.0);
+    };
+    let mean = meter.window.mean();
+    (mean[6], -mean[8], mean[7] * 60.0 / std::f64::consts::TAU)
+}
+
+/// Mass of the pods fed, kg, at the run's end.
+fn fed_mass(runner: &Runner) -> f64 {
+    let sim = runner.sim();
+    runner.state.feeder.as_ref().map_or(0.0, |f| {
+        f.fed
+            .iter()
+            .map(|fp| {
+                (fp.first..fp.first + fp.count)
+                    .map(|i| sim.particles.mass[i])
+                    .sum::<f64>()
+            })
+            .sum()
+    })
+}
+
+/// `pods.csv`: one row per pod, its outcome, counts and regions.
+fn pods_table(pods: &[PodResult]) -> String {
     let mut csv = String::from("pod,outcome,kernels,kernels_released,kernels_broken,shell_bonds_broken,kernel_bonds_broken,kernel_regions,shell_regions\n");
-    for r in &report.pods {
-        let fmt = |v: &Vec<(String, usize)>| {
-            v.iter()
-                .map(|(k, n)| format!("{k}:{n}"))
-                .collect::<Vec<_>>()
-                .join(" ")
-        };
+    let regions = |v: &Vec<(String, usize)>| {
+        v.iter()
+            .map(|(k, n)| format!("{k}:{n}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    for r in pods {
         let _ = writeln!(
             csv,
             "{},{:?},{},{},{},{},{},{},{}",
@@ -476,54 +498,54 @@ fn finish(
             r.kernels_broken,
             r.shell_bonds_broken,
             r.kernel_bonds_broken,
-            fmt(&r.kernel_regions),
-            fmt(&r.shell_regions)
+            regions(&r.kernel_regions),
+            regions(&r.shell_regions)
         );
     }
-    let pods_csv = out.join("pods.csv");
-    std::fs::write(&pods_csv, csv).map_err(|e| Error::io(&pods_csv, e))?;
-    files.push(pods_csv);
-    let summary = out.join("summary.txt");
-    std::fs::write(&summary, summary_text(prep, &report)).map_err(|e| Error::io(&summary, e))?;
-    files.push(summary);
-    // Drum torque and power over time, from parts.csv.
-    if let Ok(text) = std::fs::read_to_string(out.join("parts.csv")) {
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-        let name = sim
-            .machine
-            .as_ref()
-            .and_then(|m| m.part_names().get(c.drum_part).map(|s| s.to_string()))
-            .unwrap_or_else(|| "drum".into());
-        let col = |q: &str| header.iter().position(|h| *h == format!("{name}_{q}"));
-        if let (Some(ct), Some(cp), Some(cs)) = (col("torque"), col("power"), col("speed")) {
-            let rows: Vec<Vec<f64>> = lines
-                .map(|l| {
-                    l.split(',')
-                        .map(|v| v.parse().unwrap_or(f64::NAN))
-                        .collect()
-                })
-                .collect();
-            let pick = |k: usize, f: f64| rows.iter().map(|r| (r[0], r[k] * f)).collect::<Vec<_>>();
-            let png = out.join("drum_torque_power.png");
-            line_chart(
-                &png,
-                "Drum: torque of the pods about the axis, power to the pods, speed",
-                "time (s)",
-                "N·m, kW×10, rpm/100",
-                &[
-                    Series::new("torque (N·m)", pick(ct, -1.0)),
-                    Series::new("power (kW × 10)", pick(cp, -1e-2)),
-                    Series::new(
-                        "speed (rpm / 100)",
-                        pick(cs, 60.0 / std::f64::consts::TAU / 100.0),
-                    ),
-                ],
-            )?;
-            files.push(png);
-        }
-    }
-    Ok(ShellerReport { files, ..report })
+    csv
+}
+
+/// `drum_torque_power.png`: the drum's torque, power and speed over time, from `parts.csv`;
+/// its path, or `None` without that file or the drum's columns.
+fn drum_chart(sim: &Simulation, drum_part: usize, out: &Path) -> Result<Option<PathBuf>> {
+    let Ok(text) = std::fs::read_to_string(out.join("parts.csv")) else {
+        return Ok(None);
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let name = sim
+        .machine
+        .as_ref()
+        .and_then(|m| m.part_names().get(drum_part).map(|s| s.to_string()))
+        .unwrap_or_else(|| "drum".into());
+    let col = |q: &str| header.iter().position(|h| *h == format!("{name}_{q}"));
+    let (Some(ct), Some(cp), Some(cs)) = (col("torque"), col("power"), col("speed")) else {
+        return Ok(None);
+    };
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let pick = |k: usize, f: f64| rows.iter().map(|r| (r[0], r[k] * f)).collect::<Vec<_>>();
+    let png = out.join("drum_torque_power.png");
+    line_chart(
+        &png,
+        "Drum: torque of the pods about the axis, power to the pods, speed",
+        "time (s)",
+        "N·m, kW×10, rpm/100",
+        &[
+            Series::new("torque (N·m)", pick(ct, -1.0)),
+            Series::new("power (kW × 10)", pick(cp, -1e-2)),
+            Series::new(
+                "speed (rpm / 100)",
+                pick(cs, 60.0 / std::f64::consts::TAU / 100.0),
+            ),
+        ],
+    )?;
+    Ok(Some(png))
 }
 
 /// The summary table printed and written to `summary.txt`.
