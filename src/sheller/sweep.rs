@@ -337,114 +337,149 @@ impl Sweep {
             .collect();
         let mut speeds: Vec<f64> = self.points.iter().map(|p| p.rpm).collect();
         speeds.dedup();
-        let mut csv = String::from("rpm,seed,fed,shelling_rate,breakage_rate,shell_bonds_broken_per_pod,drum_power_W,drum_rpm_mean,wall_seconds\n");
-        for r in results.iter().flatten() {
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{},{},{},{},{}",
-                r.rpm,
-                r.seed,
-                r.fed,
-                r.shelling_rate,
-                r.breakage_rate,
-                r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN),
-                r.drum_power,
-                r.drum_rpm_mean,
-                r.wall_seconds
-            );
-        }
-        let mut md = String::from(
-            "| drum rpm | seeds | shelling rate (%) | kernel breakage (%) | broken shell bonds per pod | drum power to pods (W) |\n|---|---|---|---|---|---|\n",
-        );
-        let mut rows = Vec::new();
-        for &s in &speeds {
-            let here: Vec<&SweepResult> = results.iter().flatten().filter(|r| r.rpm == s).collect();
-            let stat = |f: &dyn Fn(&SweepResult) -> f64| {
-                mean_std(&here.iter().map(|r| f(r)).collect::<Vec<_>>())
-            };
-            // Mean ± std of shelling %, breakage %, drum power and broken shell bonds per pod.
-            let stats = [
-                stat(&|r| 100.0 * r.shelling_rate),
-                stat(&|r| 100.0 * r.breakage_rate),
-                stat(&|r| r.drum_power),
-                stat(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN)),
-            ];
-            let [sh, bk, pw, dm] = stats;
-            let _ = writeln!(
-                md,
-                "| {s} | {} | {} | {} | {} | {} |",
-                here.len(),
-                fmt_ms(sh),
-                fmt_ms(bk),
-                fmt_ms(dm),
-                fmt_ms(pw)
-            );
-            rows.push((s, here, stats));
-        }
+        let rows: Vec<SpeedRow> = speeds.iter().map(|&s| SpeedRow::new(s, &results)).collect();
         let missing: Vec<usize> = (0..self.points.len())
             .filter(|&k| results[k].is_none())
             .collect();
-        if !missing.is_empty() {
-            let _ = writeln!(md, "\nmissing points (not run or failed): {missing:?}");
-        }
+        let csv = sweep_csv(&results);
+        let md = sweep_md(&rows, &missing);
         let mut files = Vec::new();
         for (name, text) in [("sweep.csv", &csv), ("sweep.md", &md)] {
             let p = out.join(name);
             std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
             files.push(p);
         }
-        let have: Vec<_> = rows.iter().filter(|r| !r.1.is_empty()).collect();
+        let have: Vec<&SpeedRow> = rows.iter().filter(|r| !r.points.is_empty()).collect();
         if !have.is_empty() {
-            let mean = |pick: usize| -> Vec<(f64, f64)> {
-                have.iter().map(|r| (r.0, r.2[pick].0)).collect()
-            };
-            let each = |f: &dyn Fn(&SweepResult) -> f64| -> Vec<(f64, f64)> {
-                have.iter()
-                    .flat_map(|r| r.1.iter().map(|x| (r.0, f(x))))
-                    .collect()
-            };
-            let png = out.join("sweep_rates.png");
-            chart(
-                &png,
-                "Shelling and kernel breakage against drum speed (points: seeds; lines: means)",
-                "drum speed (rpm)",
-                "%",
-                &[
-                    Series::new("shelling, each seed", each(&|r| 100.0 * r.shelling_rate)),
-                    Series::new("breakage, each seed", each(&|r| 100.0 * r.breakage_rate)),
-                ],
-                &[
-                    Series::new("shelling rate (mean)", mean(0)),
-                    Series::new("kernel breakage rate (mean)", mean(1)),
-                ],
-            )?;
-            files.push(png);
-            let png = out.join("sweep_power.png");
-            chart(
-                &png,
-                "Drum power to the pods against drum speed",
-                "drum speed (rpm)",
-                "W",
-                &[Series::new("each seed", each(&|r| r.drum_power))],
-                &[Series::new("mean", mean(2))],
-            )?;
-            files.push(png);
-            let png = out.join("sweep_shell_damage.png");
-            chart(
-                &png,
-                "Broken shell bonds per pod against drum speed",
-                "drum speed (rpm)",
-                "broken shell bonds per pod",
-                &[Series::new(
-                    "each seed",
-                    each(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN)),
-                )],
-                &[Series::new("mean", mean(3))],
-            )?;
-            files.push(png);
+            files.extend(sweep_charts(&have, out)?);
         }
         Ok((md, files))
     }
+}
+
+/// The points of one drum speed and the mean ± std of their shelling rate (%), kernel
+/// breakage rate (%), drum power (W) and broken shell bonds per pod, in that order.
+struct SpeedRow<'a> {
+    /// Drum speed, rpm.
+    rpm: f64,
+    points: Vec<&'a SweepResult>,
+    stats: [(f64, f64); 4],
+}
+
+impl<'a> SpeedRow<'a> {
+    /// The row of speed `rpm` among the stored `results`.
+    fn new(rpm: f64, results: &'a [Option<SweepResult>]) -> Self {
+        let points: Vec<&SweepResult> = results.iter().flatten().filter(|r| r.rpm == rpm).collect();
+        let stat = |f: &dyn Fn(&SweepResult) -> f64| {
+            mean_std(&points.iter().map(|r| f(r)).collect::<Vec<_>>())
+        };
+        let stats = [
+            stat(&|r| 100.0 * r.shelling_rate),
+            stat(&|r| 100.0 * r.breakage_rate),
+            stat(&|r| r.drum_power),
+            stat(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN)),
+        ];
+        SpeedRow { rpm, points, stats }
+    }
+}
+
+/// `sweep.csv`: one row per stored point.
+fn sweep_csv(results: &[Option<SweepResult>]) -> String {
+    let mut csv = String::from("rpm,seed,fed,shelling_rate,breakage_rate,shell_bonds_broken_per_pod,drum_power_W,drum_rpm_mean,wall_seconds\n");
+    for r in results.iter().flatten() {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{},{}",
+            r.rpm,
+            r.seed,
+            r.fed,
+            r.shelling_rate,
+            r.breakage_rate,
+            r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN),
+            r.drum_power,
+            r.drum_rpm_mean,
+            r.wall_seconds
+        );
+    }
+    csv
+}
+
+/// `sweep.md`: one table row per speed, then the `missing` points, if any.
+fn sweep_md(rows: &[SpeedRow], missing: &[usize]) -> String {
+    let mut md = String::from(
+        "| drum rpm | seeds | shelling rate (%) | kernel breakage (%) | broken shell bonds per pod | drum power to pods (W) |\n|---|---|---|---|---|---|\n",
+    );
+    for row in rows {
+        let [sh, bk, pw, dm] = row.stats;
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            row.rpm,
+            row.points.len(),
+            fmt_ms(sh),
+            fmt_ms(bk),
+            fmt_ms(dm),
+            fmt_ms(pw)
+        );
+    }
+    if !missing.is_empty() {
+        let _ = writeln!(md, "\nmissing points (not run or failed): {missing:?}");
+    }
+    md
+}
+
+/// The sweep's plots against drum speed, points per seed and lines through the means:
+/// rates, drum power, shell damage. `have` are the speeds with points.
+fn sweep_charts(have: &[&SpeedRow], out: &Path) -> Result<Vec<PathBuf>> {
+    let mean = |pick: usize| -> Vec<(f64, f64)> {
+        have.iter().map(|r| (r.rpm, r.stats[pick].0)).collect()
+    };
+    let each = |f: &dyn Fn(&SweepResult) -> f64| -> Vec<(f64, f64)> {
+        have.iter()
+            .flat_map(|r| r.points.iter().map(|x| (r.rpm, f(x))))
+            .collect()
+    };
+    let mut files = Vec::new();
+    let png = out.join("sweep_rates.png");
+    chart(
+        &png,
+        "Shelling and kernel breakage against drum speed (points: seeds; lines: means)",
+        "drum speed (rpm)",
+        "%",
+        &[
+            Series::new("shelling, each seed", each(&|r| 100.0 * r.shelling_rate)),
+            Series::new("breakage, each seed", each(&|r| 100.0 * r.breakage_rate)),
+        ],
+        &[
+            Series::new("shelling rate (mean)", mean(0)),
+            Series::new("kernel breakage rate (mean)", mean(1)),
+        ],
+    )?;
+    files.push(png);
+    let png = out.join("sweep_power.png");
+    chart(
+        &png,
+        "Drum power to the pods against drum speed",
+        "drum speed (rpm)",
+        "W",
+        &[Series::new("each seed", each(&|r| r.drum_power))],
+        &[Series::new("mean", mean(2))],
+    )?;
+    files.push(png);
+    let png = out.join("sweep_shell_damage.png");
+    chart(
+        &png,
+        "Broken shell bonds per pod against drum speed",
+        "drum speed (rpm)",
+        "broken shell bonds per pod",
+        &[Series::new(
+            "each seed",
+            each(&|r| r.shell_bonds_broken_per_pod.unwrap_or(f64::NAN)),
+        )],
+        &[Series::new("mean", mean(3))],
+    )?;
+    files.push(png);
+    Ok(files)
 }
 
 /// Broken shell bonds per pod from a point's `pods.csv` (column `shell_bonds_broken`).
