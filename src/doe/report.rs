@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::format::{p_value, sig, trimmed};
 use super::plots::{contour_plot, pareto_chart, predicted_vs_actual};
-use super::{analyze_csv, Analysis, AnovaRow, DoeError, Goal, Levels, ModelKind, Term};
+use super::{analyze_csv, Analysis, AnovaRow, DoeError, Goal, Levels, ModelKind, Optimum, Term};
 
 /// Most contour plots drawn: all pairs of the four factors with the largest main-effect |t|.
 const CONTOUR_FACTORS: usize = 4;
@@ -24,22 +24,30 @@ fn remark(row: &AnovaRow) -> &'static str {
     }
 }
 
+/// The cells of an ANOVA row as the reports print them: source, sum of squares, df, mean
+/// square, F value, p-value and remark (empty where a value does not apply).
+fn anova_cells(r: &AnovaRow) -> [String; 7] {
+    [
+        r.source.clone(),
+        sig(r.ss, 6),
+        r.df.to_string(),
+        opt(r.ms, |v| sig(v, 6)),
+        opt(r.f, |v| sig(v, 5)),
+        opt(r.p, p_value),
+        remark(r).to_string(),
+    ]
+}
+
 /// The ANOVA table as Markdown.
 fn anova_markdown(a: &Analysis) -> String {
     let mut s = String::from(
         "| Source | Sum of squares | df | Mean square | F value | p-value | |\n|---|---:|---:|---:|---:|---:|---|\n",
     );
     for r in a.anova.rows() {
+        let [source, ss, df, ms, f, p, remark] = anova_cells(r);
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} |",
-            r.source,
-            sig(r.ss, 6),
-            r.df,
-            opt(r.ms, |v| sig(v, 6)),
-            opt(r.f, |v| sig(v, 5)),
-            opt(r.p, p_value),
-            remark(r)
+            "| {source} | {ss} | {df} | {ms} | {f} | {p} | {remark} |"
         );
     }
     s
@@ -78,7 +86,30 @@ pub fn markdown(a: &Analysis) -> String {
         names.join(", "),
         if a.real_units { "real units" } else { "coded levels as given" }
     );
-    s.push_str("## Factors\n\n| Factor | Low (−1) | High (+1) |\n|---|---:|---:|\n");
+    s.push_str(&factors_markdown(a));
+    s.push_str(&runs_markdown(a, &names));
+    s.push_str("\n## ANOVA (partial sums of squares)\n\n");
+    s.push_str(&anova_markdown(a));
+    s.push_str("\n## Fit statistics\n\n");
+    s.push_str(&stats_markdown(a));
+    s.push_str(&coefficients_markdown(a));
+    let _ = writeln!(
+        s,
+        "\n## Equations\n\nCoded factors:\n\n    {}\n",
+        a.coded_equation
+    );
+    if a.real_units {
+        let _ = writeln!(s, "Real factors:\n\n    {}\n", a.real_equation);
+    }
+    if let Some((goal, sols)) = &a.optimum {
+        s.push_str(&optimum_markdown(a, &names, *goal, sols));
+    }
+    s
+}
+
+/// The factors' section: each factor's real low and high levels.
+fn factors_markdown(a: &Analysis) -> String {
+    let mut s = String::from("## Factors\n\n| Factor | Low (−1) | High (+1) |\n|---|---:|---:|\n");
     for f in &a.factors {
         let _ = writeln!(
             s,
@@ -88,8 +119,14 @@ pub fn markdown(a: &Analysis) -> String {
             trimmed(f.high, 6)
         );
     }
-    s.push_str("\n## Design and responses\n\n| Run |");
-    for n in &names {
+    s
+}
+
+/// The design section: each run's levels of the factors `names`, its response, prediction,
+/// residual and leverage.
+fn runs_markdown(a: &Analysis, names: &[&str]) -> String {
+    let mut s = String::from("\n## Design and responses\n\n| Run |");
+    for n in names {
         let _ = write!(s, " {n} |");
     }
     let _ = writeln!(s, " {} | Predicted | Residual | Leverage |", a.response);
@@ -109,11 +146,13 @@ pub fn markdown(a: &Analysis) -> String {
             a.fit.leverages[i]
         );
     }
-    s.push_str("\n## ANOVA (partial sums of squares)\n\n");
-    s.push_str(&anova_markdown(a));
-    s.push_str("\n## Fit statistics\n\n");
-    s.push_str(&stats_markdown(a));
-    s.push_str("\n## Coefficients (coded factors)\n\n| Term | Estimate | Std. error | 95 % CI low | 95 % CI high | t | p-value |\n|---|---:|---:|---:|---:|---:|---:|\n");
+    s
+}
+
+/// The coefficients' section: estimates in coded factors with their errors, intervals and
+/// tests.
+fn coefficients_markdown(a: &Analysis) -> String {
+    let mut s = String::from("\n## Coefficients (coded factors)\n\n| Term | Estimate | Std. error | 95 % CI low | 95 % CI high | t | p-value |\n|---|---:|---:|---:|---:|---:|---:|\n");
     for c in &a.fit.coefficients {
         let _ = writeln!(
             s,
@@ -127,38 +166,35 @@ pub fn markdown(a: &Analysis) -> String {
             p_value(c.p)
         );
     }
-    let _ = writeln!(
-        s,
-        "\n## Equations\n\nCoded factors:\n\n    {}\n",
-        a.coded_equation
-    );
-    if a.real_units {
-        let _ = writeln!(s, "Real factors:\n\n    {}\n", a.real_equation);
+    s
+}
+
+/// The optimisation section: the best five of `sols` for `goal`, in coded (and real) levels
+/// of the factors `names`.
+fn optimum_markdown(a: &Analysis, names: &[&str], goal: Goal, sols: &[Optimum]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "## Optimisation ({goal:?}, desirability)\n");
+    s.push_str("| # |");
+    for n in names {
+        if a.real_units {
+            let _ = write!(s, " {n} (coded) | {n} |");
+        } else {
+            let _ = write!(s, " {n} |");
+        }
     }
-    if let Some((goal, sols)) = &a.optimum {
-        let _ = writeln!(s, "## Optimisation ({goal:?}, desirability)\n");
-        s.push_str("| # |");
-        for n in &names {
+    let _ = writeln!(s, " Predicted {} | Desirability |", a.response);
+    let per_factor = if a.real_units { 2 } else { 1 };
+    s.push_str(&"|---".repeat(per_factor * names.len() + 3));
+    s.push_str("|\n");
+    for (i, o) in sols.iter().take(5).enumerate() {
+        let _ = write!(s, "| {} |", i + 1);
+        for (c, r) in o.coded.iter().zip(&o.real) {
+            let _ = write!(s, " {c:.4} |");
             if a.real_units {
-                let _ = write!(s, " {n} (coded) | {n} |");
-            } else {
-                let _ = write!(s, " {n} |");
+                let _ = write!(s, " {} |", sig(*r, 6));
             }
         }
-        let _ = writeln!(s, " Predicted {} | Desirability |", a.response);
-        let per_factor = if a.real_units { 2 } else { 1 };
-        s.push_str(&"|---".repeat(per_factor * names.len() + 3));
-        s.push_str("|\n");
-        for (i, o) in sols.iter().take(5).enumerate() {
-            let _ = write!(s, "| {} |", i + 1);
-            for (c, r) in o.coded.iter().zip(&o.real) {
-                let _ = write!(s, " {c:.4} |");
-                if a.real_units {
-                    let _ = write!(s, " {} |", sig(*r, 6));
-                }
-            }
-            let _ = writeln!(s, " {} | {:.4} |", sig(o.predicted, 6), o.desirability);
-        }
+        let _ = writeln!(s, " {} | {:.4} |", sig(o.predicted, 6), o.desirability);
     }
     s
 }
@@ -214,16 +250,10 @@ pub fn terminal_summary(a: &Analysis) -> String {
         "p"
     );
     for r in a.anova.rows() {
+        let [source, ss, df, ms, f, p, remark] = anova_cells(r);
         let _ = writeln!(
             s,
-            "{:<14}{:>14}{:>5}{:>14}{:>11}{:>10}  {}",
-            r.source,
-            sig(r.ss, 6),
-            r.df,
-            opt(r.ms, |v| sig(v, 6)),
-            opt(r.f, |v| sig(v, 5)),
-            opt(r.p, p_value),
-            remark(r)
+            "{source:<14}{ss:>14}{df:>5}{ms:>14}{f:>11}{p:>10}  {remark}"
         );
     }
     let st = &a.anova.stats;
