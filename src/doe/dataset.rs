@@ -47,73 +47,13 @@ impl Dataset {
         let (_, header) = lines
             .next()
             .ok_or_else(|| DoeError::EmptyFile { path: p() })?;
-        let names: Vec<String> = split(header).into_iter().map(String::from).collect();
-        if names.len() < 2 {
-            return Err(DoeError::BadTable {
-                path: p(),
-                reason: "the header needs at least one factor column and a response column".into(),
-            });
-        }
-        for (i, n) in names.iter().enumerate() {
-            if names[..i].contains(n) {
-                return Err(DoeError::DuplicateColumn {
-                    path: p(),
-                    name: n.clone(),
-                });
-            }
-        }
-        let r = match response {
-            None => names.len() - 1,
-            Some(name) => {
-                names
-                    .iter()
-                    .position(|n| n == name)
-                    .ok_or_else(|| DoeError::UnknownColumn {
-                        path: p(),
-                        name: name.to_string(),
-                        available: names.join(", "),
-                    })?
-            }
-        };
+        let (names, r) = header_columns(header, path, response)?;
         let mut x = Vec::new();
         let mut y = Vec::new();
         for (line, l) in lines {
-            let cells = split(l);
-            if cells.len() != names.len() {
-                return Err(DoeError::RaggedRow {
-                    path: p(),
-                    line,
-                    expected: names.len(),
-                    found: cells.len(),
-                });
-            }
-            let mut row = Vec::with_capacity(names.len() - 1);
-            for (c, cell) in cells.iter().enumerate() {
-                let value = number(cell).map_err(|empty| {
-                    if empty {
-                        DoeError::MissingValue {
-                            path: p(),
-                            line,
-                            column: c + 1,
-                            name: names[c].clone(),
-                        }
-                    } else {
-                        DoeError::NotANumber {
-                            path: p(),
-                            line,
-                            column: c + 1,
-                            name: names[c].clone(),
-                            text: cell.to_string(),
-                        }
-                    }
-                })?;
-                if c == r {
-                    y.push(value);
-                } else {
-                    row.push(value);
-                }
-            }
+            let (row, value) = data_row(l, line, &names, r, path)?;
             x.push(row);
+            y.push(value);
         }
         if y.is_empty() {
             return Err(DoeError::BadTable {
@@ -136,6 +76,94 @@ impl Dataset {
             y,
         })
     }
+}
+
+/// The column names of the `header` line and the index of the response column (`response`,
+/// or the last).
+fn header_columns(
+    header: &str,
+    path: &Path,
+    response: Option<&str>,
+) -> Result<(Vec<String>, usize), DoeError> {
+    let p = || path.to_path_buf();
+    let names: Vec<String> = split(header).into_iter().map(String::from).collect();
+    if names.len() < 2 {
+        return Err(DoeError::BadTable {
+            path: p(),
+            reason: "the header needs at least one factor column and a response column".into(),
+        });
+    }
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            return Err(DoeError::DuplicateColumn {
+                path: p(),
+                name: n.clone(),
+            });
+        }
+    }
+    let r = match response {
+        None => names.len() - 1,
+        Some(name) => {
+            names
+                .iter()
+                .position(|n| n == name)
+                .ok_or_else(|| DoeError::UnknownColumn {
+                    path: p(),
+                    name: name.to_string(),
+                    available: names.join(", "),
+                })?
+        }
+    };
+    Ok((names, r))
+}
+
+/// The factor values and the response (column `r` of `names`) of the data line `l`, line
+/// number `line` (1-based, for errors).
+fn data_row(
+    l: &str,
+    line: usize,
+    names: &[String],
+    r: usize,
+    path: &Path,
+) -> Result<(Vec<f64>, f64), DoeError> {
+    let p = || path.to_path_buf();
+    let cells = split(l);
+    if cells.len() != names.len() {
+        return Err(DoeError::RaggedRow {
+            path: p(),
+            line,
+            expected: names.len(),
+            found: cells.len(),
+        });
+    }
+    let mut row = Vec::with_capacity(names.len() - 1);
+    let mut response = f64::NAN;
+    for (c, cell) in cells.iter().enumerate() {
+        let value = number(cell).map_err(|empty| {
+            if empty {
+                DoeError::MissingValue {
+                    path: p(),
+                    line,
+                    column: c + 1,
+                    name: names[c].clone(),
+                }
+            } else {
+                DoeError::NotANumber {
+                    path: p(),
+                    line,
+                    column: c + 1,
+                    name: names[c].clone(),
+                    text: cell.to_string(),
+                }
+            }
+        })?;
+        if c == r {
+            response = value;
+        } else {
+            row.push(value);
+        }
+    }
+    Ok((row, response))
 }
 
 /// Split a CSV line on commas, trimming cells and removing surrounding double quotes.
