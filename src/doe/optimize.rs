@@ -128,23 +128,7 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
             "the grid search handles 1 to {MAX_FACTORS} factors with terms, not {dims}"
         )));
     }
-    let m = ((GRID_BUDGET as f64).powf(1.0 / dims as f64).floor() as usize).clamp(2, 101);
-    let level = |i: usize| -1.0 + 2.0 * i as f64 / (m - 1) as f64;
-    let total = m.pow(dims as u32);
-    let mut scored: Vec<(Score, Vec<f64>)> = (0..total)
-        .map(|mut idx| {
-            let x: Vec<f64> = (0..dims)
-                .map(|_| {
-                    let l = level(idx % m);
-                    idx /= m;
-                    l
-                })
-                .collect();
-            (loss(&x), x)
-        })
-        .collect();
-    scored.sort_by(|a, b| a.0.cmp(&b.0));
-    let step = 2.0 / (m - 1) as f64;
+    let (scored, step) = grid_search(dims, &loss);
     let mut found: Vec<Optimum> = Vec::new();
     for (_, start) in scored.into_iter().take(STARTS) {
         let x = full(&nelder_mead(&loss, &start, step));
@@ -164,7 +148,35 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
             coded: x,
         });
     }
-    // Rank on a 1e-6 resolution so that equally good solutions go by distance from the centre.
+    sort_by_rank(&mut found, score);
+    Ok(found)
+}
+
+/// Every point of a regular grid over the `dims` active coded factors, as many as
+/// [`GRID_BUDGET`] allows, scored by `loss`, best first; and the grid step (coded units).
+fn grid_search(dims: usize, loss: &impl Fn(&[f64]) -> Score) -> (Vec<(Score, Vec<f64>)>, f64) {
+    let m = ((GRID_BUDGET as f64).powf(1.0 / dims as f64).floor() as usize).clamp(2, 101);
+    let level = |i: usize| -1.0 + 2.0 * i as f64 / (m - 1) as f64;
+    let total = m.pow(dims as u32);
+    let mut scored: Vec<(Score, Vec<f64>)> = (0..total)
+        .map(|mut idx| {
+            let x: Vec<f64> = (0..dims)
+                .map(|_| {
+                    let l = level(idx % m);
+                    idx /= m;
+                    l
+                })
+                .collect();
+            (loss(&x), x)
+        })
+        .collect();
+    scored.sort_by(|a, b| a.0.cmp(&b.0));
+    (scored, 2.0 / (m - 1) as f64)
+}
+
+/// Sorts `found` by the `score` of its predicted responses, on a 1e-6 resolution so that
+/// equally good solutions go by distance from the centre.
+fn sort_by_rank(found: &mut [Optimum], score: impl Fn(f64) -> Score) {
     let rank = |o: &Optimum| {
         let Score(d, further) = score(o.predicted);
         let norm: f64 = o.coded.iter().map(|v| v * v).sum();
@@ -176,7 +188,6 @@ pub fn optimize(fit: &Fit, factors: &[Factor], goal: Goal) -> Result<Vec<Optimum
             .then(ra.1.total_cmp(&rb.1))
             .then(ra.2.total_cmp(&rb.2))
     });
-    Ok(found)
 }
 
 /// A lexicographic objective value (smaller is better).
