@@ -142,21 +142,7 @@ pub fn anova(fit: &Fit) -> Anova {
     let df_e = fit.df_residual;
     let mse = fit.mse();
 
-    let x = fit.model.matrix(&fit.runs);
-    let yv = DVector::from_column_slice(&fit.y);
-    let full = DVector::from_column_slice(&fit.fitted);
-    let mut terms = Vec::new();
-    for (j, term) in fit.model.terms.iter().enumerate() {
-        if *term == Term::Intercept {
-            continue;
-        }
-        // SSE(reduced) − SSE(full) = ‖ŷ_full − ŷ_reduced‖² (the full residual is orthogonal to
-        // both fits' column spaces), which avoids cancelling two large sums.
-        let reduced = x.clone().remove_column(j);
-        let ls = LeastSquares::solve(&reduced, &yv);
-        let ss = (&full - &reduced * &ls.beta).norm_squared();
-        terms.push(tested(&fit.coefficients[j].label, ss, 1, mse, df_e));
-    }
+    let terms = term_rows(fit, mse, df_e);
     // SS_model = ‖ŷ − ȳ‖² (equal to SST − SSE for a model with intercept, without cancellation).
     let ss_model: f64 = fit.fitted.iter().map(|v| (v - mean).powi(2)).sum();
     let model = tested("Model", ss_model, p - 1, mse, df_e);
@@ -182,6 +168,44 @@ pub fn anova(fit: &Fit) -> Anova {
         p: None,
     };
 
+    Anova {
+        model,
+        terms,
+        residual,
+        lack_of_fit,
+        pure_error,
+        cor_total,
+        stats: fit_statistics(fit, mean, sst, ss_model),
+    }
+}
+
+/// The row of each term but the intercept, its partial SS tested against the residual mean
+/// square `mse` on `df_e` degrees of freedom.
+fn term_rows(fit: &Fit, mse: f64, df_e: usize) -> Vec<AnovaRow> {
+    let x = fit.model.matrix(&fit.runs);
+    let yv = DVector::from_column_slice(&fit.y);
+    let full = DVector::from_column_slice(&fit.fitted);
+    let mut terms = Vec::new();
+    for (j, term) in fit.model.terms.iter().enumerate() {
+        if *term == Term::Intercept {
+            continue;
+        }
+        // SSE(reduced) − SSE(full) = ‖ŷ_full − ŷ_reduced‖² (the full residual is orthogonal to
+        // both fits' column spaces), which avoids cancelling two large sums.
+        let reduced = x.clone().remove_column(j);
+        let ls = LeastSquares::solve(&reduced, &yv);
+        let ss = (&full - &reduced * &ls.beta).norm_squared();
+        terms.push(tested(&fit.coefficients[j].label, ss, 1, mse, df_e));
+    }
+    terms
+}
+
+/// The fit statistics of `fit`, given the response's `mean`, total SS `sst` and model SS
+/// `ss_model` (response units²).
+fn fit_statistics(fit: &Fit, mean: f64, sst: f64, ss_model: f64) -> FitStatistics {
+    let n = fit.y.len();
+    let p = fit.model.terms.len();
+    let mse = fit.mse();
     let press = fit
         .residuals
         .iter()
@@ -195,7 +219,7 @@ pub fn anova(fit: &Fit) -> Anova {
             (lo.min(v), hi.max(v))
         });
     let std_dev = mse.sqrt();
-    let stats = FitStatistics {
+    FitStatistics {
         std_dev,
         mean,
         cv_percent: 100.0 * std_dev / mean,
@@ -204,15 +228,6 @@ pub fn anova(fit: &Fit) -> Anova {
         press,
         pred_r2: press.map(|pr| 1.0 - pr / sst),
         adeq_precision: (hi - lo) / (p as f64 * mse / n as f64).sqrt(),
-    };
-    Anova {
-        model,
-        terms,
-        residual,
-        lack_of_fit,
-        pure_error,
-        cor_total,
-        stats,
     }
 }
 
