@@ -5,6 +5,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::font::{ensure_font, FAMILY};
+use super::frame::{draw_axes, draw_legend};
 use super::range::padded;
 use super::{PlotError, Series, SIZE};
 
@@ -91,14 +92,7 @@ fn draw_xy(
         .y_label_area_size(90)
         .build_cartesian_2d(xr, yr)
         .map_err(&err)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style((FAMILY, 18))
-        .axis_desc_style((FAMILY, 20))
-        .draw()
-        .map_err(&err)?;
+    draw_axes(&mut chart, x_label, y_label, true, path)?;
     let finite = |s: &Series| -> Vec<(f64, f64)> {
         s.points
             .iter()
@@ -123,14 +117,7 @@ fn draw_xy(
             .label(s.name.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .label_font((FAMILY, 18))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(&err)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, path)?;
     root.present().map_err(&err)?;
     Ok(())
 }

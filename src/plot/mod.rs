@@ -7,6 +7,7 @@ mod bar;
 mod contour;
 mod error;
 mod font;
+mod frame;
 mod label;
 mod line;
 mod range;
