@@ -3,9 +3,11 @@
 
 use std::path::Path;
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::font::{ensure_font, FAMILY};
+use super::frame::{draw_axes, XyChart};
 use super::{trimmed, PlotError, SIZE};
 
 /// Values on a grid: `z[j][i]` is the value at (`x[i]`, `y[j]`); `x` and `y` increase.
@@ -127,29 +129,7 @@ pub fn contour_chart(
             "the grid needs at least 2 × 2 values in matching rows",
         ));
     }
-    let (zmin, zmax) = grid
-        .z
-        .iter()
-        .flatten()
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-    if zmin > zmax {
-        return Err(empty("no finite value"));
-    }
-    let step = nice_step(
-        (zmax - zmin).max(1e-12 * zmax.abs().max(1.0)),
-        levels.max(2),
-    );
-    let base = (zmin / step).floor() * step;
-    let bands = (((zmax - base) / step).ceil() as usize).max(1);
-    let edge = |k: usize| base + step * k as f64;
-    let band_colour = |k: usize| colour((k as f64 + 0.5) / bands as f64);
-    let band = |z: f64| {
-        let k = ((z - base) / step).floor().clamp(0.0, bands as f64 - 1.0);
-        band_colour(k as usize)
-    };
+    let bands = Bands::new(grid, levels).ok_or_else(|| empty("no finite value"))?;
     let err = PlotError::draw(path);
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(&err)?;
@@ -163,28 +143,88 @@ pub fn contour_chart(
         .y_label_area_size(90)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(&err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style((FAMILY, 18))
-        .axis_desc_style((FAMILY, 20))
-        .draw()
-        .map_err(&err)?;
+    draw_axes(&mut chart, x_label, y_label, false, path)?;
     let cells = (0..grid.y.len() - 1).flat_map(|j| {
         (0..grid.x.len() - 1).map(move |i| {
             let z =
                 0.25 * (grid.z[j][i] + grid.z[j][i + 1] + grid.z[j + 1][i] + grid.z[j + 1][i + 1]);
             Rectangle::new(
                 [(grid.x[i], grid.y[j]), (grid.x[i + 1], grid.y[j + 1])],
-                band(z).filled(),
+                bands.colour_of(z).filled(),
             )
         })
     });
     chart.draw_series(cells).map_err(&err)?;
-    for k in 1..bands {
-        let c = edge(k);
+    draw_contour_lines(&mut chart, grid, &bands, path)?;
+    draw_colour_bar(&bar, &bands, z_label, path)?;
+    root.present().map_err(&err)?;
+    Ok(())
+}
+
+/// Colour bands of equal, round width over the grid's finite values.
+#[derive(Clone, Copy)]
+struct Bands {
+    /// Lower edge of the first band, z units.
+    base: f64,
+    /// Band width, z units.
+    step: f64,
+    /// Number of bands, at least 1.
+    count: usize,
+}
+
+impl Bands {
+    /// About `levels` bands over the finite values of `grid`; `None` without any.
+    fn new(grid: &Grid2d, levels: usize) -> Option<Self> {
+        let (zmin, zmax) = grid
+            .z
+            .iter()
+            .flatten()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+        if zmin > zmax {
+            return None;
+        }
+        let step = nice_step(
+            (zmax - zmin).max(1e-12 * zmax.abs().max(1.0)),
+            levels.max(2),
+        );
+        let base = (zmin / step).floor() * step;
+        let count = (((zmax - base) / step).ceil() as usize).max(1);
+        Some(Bands { base, step, count })
+    }
+
+    /// Lower edge of band `k`, z units (`k = count` is the top).
+    fn edge(&self, k: usize) -> f64 {
+        self.base + self.step * k as f64
+    }
+
+    /// Colour of band `k`.
+    fn colour(&self, k: usize) -> RGBColor {
+        colour((k as f64 + 0.5) / self.count as f64)
+    }
+
+    /// Colour of the band holding `z` (the first or last band beyond them).
+    fn colour_of(&self, z: f64) -> RGBColor {
+        let k = ((z - self.base) / self.step)
+            .floor()
+            .clamp(0.0, self.count as f64 - 1.0);
+        self.colour(k as usize)
+    }
+}
+
+/// Draws the contour lines at the inner band edges, each labelled with its value at its
+/// middle segment; errors name `path`.
+fn draw_contour_lines(
+    chart: &mut XyChart,
+    grid: &Grid2d,
+    bands: &Bands,
+    path: &Path,
+) -> Result<(), PlotError> {
+    let err = PlotError::draw(path);
+    for k in 1..bands.count {
+        let c = bands.edge(k);
         let segs = segments(grid, c);
         chart
             .draw_series(
@@ -204,12 +244,23 @@ pub fn contour_chart(
                 .map_err(&err)?;
         }
     }
-    let mut scale = ChartBuilder::on(&bar)
+    Ok(())
+}
+
+/// Draws the colour bar of `bands` titled `z_label` on `area`; errors name `path`.
+fn draw_colour_bar(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    bands: &Bands,
+    z_label: &str,
+    path: &Path,
+) -> Result<(), PlotError> {
+    let err = PlotError::draw(path);
+    let mut scale = ChartBuilder::on(area)
         .margin_top(70)
         .margin_bottom(80)
         .margin_right(20)
         .y_label_area_size(100)
-        .build_cartesian_2d(0.0..1.0, base..edge(bands))
+        .build_cartesian_2d(0.0..1.0, bands.base..bands.edge(bands.count))
         .map_err(&err)?;
     scale
         .configure_mesh()
@@ -221,13 +272,12 @@ pub fn contour_chart(
         .draw()
         .map_err(&err)?;
     scale
-        .draw_series((0..bands).map(|k| {
+        .draw_series((0..bands.count).map(|k| {
             Rectangle::new(
-                [(0.0, edge(k)), (1.0, edge(k + 1))],
-                band_colour(k).filled(),
+                [(0.0, bands.edge(k)), (1.0, bands.edge(k + 1))],
+                bands.colour(k).filled(),
             )
         }))
         .map_err(&err)?;
-    root.present().map_err(&err)?;
     Ok(())
 }
