@@ -2,9 +2,12 @@
 
 use std::path::Path;
 
+use plotters::coord::ranged1d::SegmentedCoord;
+use plotters::coord::types::{RangedCoordf64, RangedCoordi32};
 use plotters::prelude::*;
 
 use super::font::{ensure_font, FAMILY};
+use super::frame::draw_legend;
 use super::{PlotError, SIZE};
 
 /// One bar: its category label, length (x units) and fill colour (RGB).
@@ -27,6 +30,14 @@ pub struct ReferenceLine {
     pub value: f64,
 }
 
+/// The bar chart's coordinates: linear x, one segment per bar on y (bar `i` from the top at
+/// segment `n − 1 − i`).
+type BarChart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<RangedCoordf64, SegmentedCoord<RangedCoordi32>>,
+>;
+
 /// One PNG of horizontal bars, the first bar at the top, with vertical reference lines and a
 /// legend of `legend` (name, colour) entries for the bar colours.
 pub fn bar_chart_horizontal(
@@ -44,7 +55,6 @@ pub fn bar_chart_horizontal(
             what: "no bars".to_string(),
         });
     }
-    let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
     let x_min = bars.iter().map(|b| finite(b.value)).fold(0.0, f64::min);
     let x_max = bars
         .iter()
@@ -86,6 +96,25 @@ pub fn bar_chart_horizontal(
         .axis_desc_style((FAMILY, 20))
         .draw()
         .map_err(&err)?;
+    draw_bars(&mut chart, bars, path)?;
+    draw_keys(&mut chart, legend, references, path)?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight, path)?;
+    root.present().map_err(&err)?;
+    Ok(())
+}
+
+/// A bar length or reference position to draw: 0 for a value that is not finite.
+fn finite(v: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        0.0
+    }
+}
+
+/// Draws `bars`, the first at the top; errors name `path`.
+fn draw_bars(chart: &mut BarChart, bars: &[Bar], path: &Path) -> Result<(), PlotError> {
+    let n = bars.len() as i32;
     chart
         .draw_series(bars.iter().enumerate().map(|(i, b)| {
             let y = n - 1 - i as i32;
@@ -100,7 +129,19 @@ pub fn bar_chart_horizontal(
             rect.set_margin(4, 4, 0, 0);
             rect
         }))
-        .map_err(&err)?;
+        .map_err(PlotError::draw(path))?;
+    Ok(())
+}
+
+/// The legend's entries: a swatch per `legend` colour, then the `references` drawn across the
+/// bars; errors name `path`.
+fn draw_keys(
+    chart: &mut BarChart,
+    legend: &[(String, (u8, u8, u8))],
+    references: &[ReferenceLine],
+    path: &Path,
+) -> Result<(), PlotError> {
+    let err = PlotError::draw(path);
     for (name, (r, g, b)) in legend {
         let c = RGBColor(*r, *g, *b);
         chart
@@ -122,14 +163,5 @@ pub fn bar_chart_horizontal(
             .label(r.label.as_str())
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .label_font((FAMILY, 18))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(&err)?;
-    root.present().map_err(&err)?;
     Ok(())
 }
