@@ -5,7 +5,8 @@
 use super::{Prepared, Scenario};
 use crate::error::InputError;
 use crate::io::document::Document;
-use crate::machine::{load_machine, Machine, PartInput};
+use crate::machine::{load_machine, LoadedMachine, Machine, MachineSpec, PartInput};
+use crate::model::Interaction;
 
 /// Prepares `scenario` with the machine file `path` (relative to the scenario file).
 pub fn prepare_with_machine(
@@ -25,6 +26,23 @@ pub fn prepare_with_machine(
     let mut merged = scenario.clone();
     merged.machine = None;
     merged.machine_overrides.clear();
+    merge_materials(&mut merged, spec, mdoc)?;
+    let added = machine_interactions(&merged, spec, mdoc)?;
+    let materials_of_parts = part_materials(&merged, spec, mdoc)?;
+    merged.interactions.extend(added);
+    let mut prep = merged.prepare_without_machine(doc)?;
+    check_part_interactions(&prep, &merged, spec, &materials_of_parts, mdoc)?;
+    prep.sim
+        .attach_machine(machine_of(&loaded, &materials_of_parts));
+    Ok(prep)
+}
+
+/// Adds the machine's materials to `merged`; one of the same name must have the same values.
+fn merge_materials(
+    merged: &mut Scenario,
+    spec: &MachineSpec,
+    mdoc: &Document,
+) -> Result<(), InputError> {
     for (k, m) in spec.materials.iter().enumerate() {
         match merged.materials.iter().find(|o| o.name == m.name) {
             Some(o) if o != m => {
@@ -40,6 +58,16 @@ pub fn prepare_with_machine(
             None => merged.materials.push(m.clone()),
         }
     }
+    Ok(())
+}
+
+/// The machine's interactions, each between known materials of `merged` and defined once
+/// (scenario and machine together).
+fn machine_interactions(
+    merged: &Scenario,
+    spec: &MachineSpec,
+    mdoc: &Document,
+) -> Result<Vec<Interaction>, InputError> {
     let index = |name: &str| merged.materials.iter().position(|m| m.name == name);
     let mut added = Vec::new();
     for (k, it) in spec.interactions.iter().enumerate() {
@@ -60,17 +88,16 @@ pub fn prepare_with_machine(
             let (a, b) = (a.unwrap(), b.unwrap());
             (a.min(b), a.max(b))
         };
-        let clash =
-            merged
-                .interactions
-                .iter()
-                .chain(&added)
-                .any(|o: &crate::model::Interaction| {
-                    match (index(&o.materials.0), index(&o.materials.1)) {
-                        (Some(x), Some(y)) => (x.min(y), x.max(y)) == key,
-                        _ => false,
-                    }
-                });
+        let clash = merged
+            .interactions
+            .iter()
+            .chain(&added)
+            .any(
+                |o: &Interaction| match (index(&o.materials.0), index(&o.materials.1)) {
+                    (Some(x), Some(y)) => (x.min(y), x.max(y)) == key,
+                    _ => false,
+                },
+            );
         if clash {
             return Err(mdoc.error(
                 &format!("interactions.{k}.materials"),
@@ -82,6 +109,16 @@ pub fn prepare_with_machine(
         }
         added.push(it.clone());
     }
+    Ok(added)
+}
+
+/// The material index in `merged` of each machine part.
+fn part_materials(
+    merged: &Scenario,
+    spec: &MachineSpec,
+    mdoc: &Document,
+) -> Result<Vec<u16>, InputError> {
+    let index = |name: &str| merged.materials.iter().position(|m| m.name == name);
     let mut materials_of_parts = Vec::new();
     for (k, p) in spec.parts.iter().enumerate() {
         let m = index(&p.material).ok_or_else(|| {
@@ -92,13 +129,21 @@ pub fn prepare_with_machine(
         })?;
         materials_of_parts.push(m as u16);
     }
-    merged.interactions.extend(added);
-    let mut prep = merged.prepare_without_machine(doc)?;
-    // Every particle material must interact with every part material.
+    Ok(materials_of_parts)
+}
+
+/// Every particle material of `prep` must interact with every part material.
+fn check_part_interactions(
+    prep: &Prepared,
+    merged: &Scenario,
+    spec: &MachineSpec,
+    materials_of_parts: &[u16],
+    mdoc: &Document,
+) -> Result<(), InputError> {
     let mut present: Vec<u16> = prep.sim.particles.material.clone();
     present.sort_unstable();
     present.dedup();
-    for (k, (p, &pm)) in spec.parts.iter().zip(&materials_of_parts).enumerate() {
+    for (k, (p, &pm)) in spec.parts.iter().zip(materials_of_parts).enumerate() {
         for &m in &present {
             if !prep.sim.table.pair(m as usize, pm as usize).defined {
                 return Err(mdoc.error(
@@ -111,11 +156,18 @@ pub fn prepare_with_machine(
             }
         }
     }
-    let parts = spec
+    Ok(())
+}
+
+/// The machine of `loaded`, its parts of the materials `materials_of_parts`, with the mesh
+/// import warnings.
+fn machine_of(loaded: &LoadedMachine, materials_of_parts: &[u16]) -> Machine {
+    let parts = loaded
+        .spec
         .parts
         .iter()
         .zip(&loaded.meshes)
-        .zip(&materials_of_parts)
+        .zip(materials_of_parts)
         .map(|((p, mesh), &material)| PartInput {
             name: p.name.clone(),
             mesh: mesh.mesh.clone(),
@@ -125,13 +177,12 @@ pub fn prepare_with_machine(
             drive: p.drive.clone(),
         })
         .collect();
-    let mut machine = Machine::new(parts, spec.window);
+    let mut machine = Machine::new(parts, loaded.spec.window);
     machine.add_warnings(
         loaded
             .meshes
             .iter()
             .flat_map(|m| m.warnings.iter().cloned()),
     );
-    prep.sim.attach_machine(machine);
-    Ok(prep)
+    machine
 }
