@@ -216,29 +216,29 @@ impl ResolutionSpec {
         out
     }
 
+    /// Writes `resolution.csv` (per radius), `resolution_loads.csv` (per point) and
+    /// `resolution.png`; returns the files.
     fn write(
         &self,
         out: &Path,
         summaries: &[RadiusSummary],
         points: &[Option<PointResult>],
     ) -> Result<Vec<PathBuf>> {
-        let mut table = String::from(
-            "shell_radius_mm,orientations_run,sharp_drops,mean_critical_load_N,sd_N,\
-             deviation_from_reference,mean_peak_force_N,peak_deviation_from_reference\n",
-        );
-        for s in summaries {
-            table.push_str(&format!(
-                "{},{},{},{:.6},{:.6},{:.4},{:.6},{:.4}\n",
-                s.radius * 1e3,
-                s.runs,
-                s.loads.len(),
-                s.mean,
-                s.sd,
-                s.deviation,
-                s.mean_peak,
-                s.peak_deviation
-            ));
+        let mut files = Vec::new();
+        for (name, text) in [
+            ("resolution.csv", summary_table(summaries)),
+            ("resolution_loads.csv", self.loads_table(points)),
+        ] {
+            let p = out.join(name);
+            std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
+            files.push(p);
         }
+        files.push(self.write_chart(out, summaries, points)?);
+        Ok(files)
+    }
+
+    /// `resolution_loads.csv`: each point's lattice rotation, load and whether it dropped.
+    fn loads_table(&self, points: &[Option<PointResult>]) -> String {
         let mut loads = String::from(
             "shell_radius_mm,orientation,rotation_x_deg,rotation_y_deg,rotation_z_deg,\
              critical_load_N,sharp_drop\n",
@@ -254,12 +254,17 @@ impl ResolutionSpec {
                 ));
             }
         }
-        let mut files = Vec::new();
-        for (name, text) in [("resolution.csv", table), ("resolution_loads.csv", loads)] {
-            let p = out.join(name);
-            std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
-            files.push(p);
-        }
+        loads
+    }
+
+    /// `resolution.png`: critical loads and peak forces against the sphere radius, their
+    /// means and the ±10 % band about the reference; returns its path.
+    fn write_chart(
+        &self,
+        out: &Path,
+        summaries: &[RadiusSummary],
+        points: &[Option<PointResult>],
+    ) -> Result<PathBuf> {
         let mm = |s: &RadiusSummary| s.radius * 1e3;
         let each = Series::new(
             "critical load (sharp drop), one lattice orientation",
@@ -308,7 +313,29 @@ impl ResolutionSpec {
                 band(0.9, "reference −10 %"),
             ],
         )?;
-        files.push(png);
-        Ok(files)
+        Ok(png)
     }
+}
+
+/// `resolution.csv`: per radius, the runs, sharp drops, mean and spread of the critical load
+/// and the deviations from the reference.
+fn summary_table(summaries: &[RadiusSummary]) -> String {
+    let mut table = String::from(
+        "shell_radius_mm,orientations_run,sharp_drops,mean_critical_load_N,sd_N,\
+         deviation_from_reference,mean_peak_force_N,peak_deviation_from_reference\n",
+    );
+    for s in summaries {
+        table.push_str(&format!(
+            "{},{},{},{:.6},{:.6},{:.4},{:.6},{:.4}\n",
+            s.radius * 1e3,
+            s.runs,
+            s.loads.len(),
+            s.mean,
+            s.sd,
+            s.deviation,
+            s.mean_peak,
+            s.peak_deviation
+        ));
+    }
+    table
 }
