@@ -383,6 +383,78 @@ fn tri_edge(t: &[u32; 3], e: usize) -> [u32; 2] {
     [p.min(q), p.max(q)]
 }
 
+/// The edges of a mesh and the faces along each.
+struct EdgeTable {
+    /// Sorted unique vertex pairs.
+    edges: Vec<[u32; 2]>,
+    /// Edge `k`'s faces are `faces[face_offsets[k]..face_offsets[k + 1]]`.
+    face_offsets: Vec<u32>,
+    /// A face and the unit direction in its plane from the edge towards its third vertex.
+    faces: Vec<(u32, Vec3)>,
+}
+
+/// The edge table of the triangles `tris` over `verts` (m).
+fn edge_table(verts: &[Vec3], tris: &[[u32; 3]]) -> EdgeTable {
+    let mut all: Vec<([u32; 2], u32)> = Vec::with_capacity(tris.len() * 3);
+    for (k, t) in tris.iter().enumerate() {
+        for e in 0..3 {
+            all.push((tri_edge(t, e), k as u32));
+        }
+    }
+    all.sort_unstable();
+    let mut edges: Vec<[u32; 2]> = Vec::new();
+    let mut edge_face_offsets = vec![0u32];
+    let mut edge_faces = Vec::new();
+    for (pair, face) in &all {
+        if edges.last() != Some(pair) {
+            if !edges.is_empty() {
+                edge_face_offsets.push(edge_faces.len() as u32);
+            }
+            edges.push(*pair);
+        }
+        let t = tris[*face as usize];
+        let third = t.iter().copied().find(|v| !pair.contains(v)).unwrap();
+        let (p, q, o) = (
+            verts[pair[0] as usize],
+            verts[pair[1] as usize],
+            verts[third as usize],
+        );
+        let e = (q - p).normalize();
+        let u = (o - p) - e * (o - p).dot(&e);
+        edge_faces.push((*face, u.normalize()));
+    }
+    edge_face_offsets.push(edge_faces.len() as u32);
+    EdgeTable {
+        edges,
+        face_offsets: edge_face_offsets,
+        faces: edge_faces,
+    }
+}
+
+/// For each vertex of `verts` (m), the unit directions of its `edges`:
+/// `dirs[offsets[v]..offsets[v + 1]]`.
+fn vertex_directions(verts: &[Vec3], edges: &[[u32; 2]]) -> (Vec<u32>, Vec<Vec3>) {
+    let mut count = vec![0u32; verts.len() + 1];
+    for e in edges {
+        count[e[0] as usize + 1] += 1;
+        count[e[1] as usize + 1] += 1;
+    }
+    for k in 0..verts.len() {
+        count[k + 1] += count[k];
+    }
+    let mut fill = count.clone();
+    let mut vertex_dirs = vec![Vec3::zeros(); *count.last().unwrap() as usize];
+    for e in edges {
+        let (a, b) = (verts[e[0] as usize], verts[e[1] as usize]);
+        let d = (b - a).normalize();
+        vertex_dirs[fill[e[0] as usize] as usize] = d;
+        fill[e[0] as usize] += 1;
+        vertex_dirs[fill[e[1] as usize] as usize] = -d;
+        fill[e[1] as usize] += 1;
+    }
+    (count, vertex_dirs)
+}
+
 impl MeshSurface {
     /// Builds the surface of `mesh` (local frame = the mesh's coordinates) at the identity pose.
     /// The mesh must be welded and free of degenerate triangles (as [`super::load_mesh`]
@@ -399,60 +471,17 @@ impl MeshSurface {
                 (b - a).cross(&(c - a)).normalize()
             })
             .collect();
-        // Edges: sorted unique vertex pairs.
-        let mut all: Vec<([u32; 2], u32)> = Vec::with_capacity(tris.len() * 3);
-        for (k, t) in tris.iter().enumerate() {
-            for e in 0..3 {
-                all.push((tri_edge(t, e), k as u32));
-            }
-        }
-        all.sort_unstable();
-        let mut edges: Vec<[u32; 2]> = Vec::new();
-        let mut edge_face_offsets = vec![0u32];
-        let mut edge_faces = Vec::new();
-        for (pair, face) in &all {
-            if edges.last() != Some(pair) {
-                if !edges.is_empty() {
-                    edge_face_offsets.push(edge_faces.len() as u32);
-                }
-                edges.push(*pair);
-            }
-            let t = tris[*face as usize];
-            let third = t.iter().copied().find(|v| !pair.contains(v)).unwrap();
-            let (p, q, o) = (
-                verts[pair[0] as usize],
-                verts[pair[1] as usize],
-                verts[third as usize],
-            );
-            let e = (q - p).normalize();
-            let u = (o - p) - e * (o - p).dot(&e);
-            edge_faces.push((*face, u.normalize()));
-        }
-        edge_face_offsets.push(edge_faces.len() as u32);
+        let EdgeTable {
+            edges,
+            face_offsets: edge_face_offsets,
+            faces: edge_faces,
+        } = edge_table(verts, tris);
         let edge_id = |pair: [u32; 2]| edges.binary_search(&pair).unwrap() as u32;
         let tri_edges = tris
             .iter()
             .map(|t| [0, 1, 2].map(|e| edge_id(tri_edge(t, e))))
             .collect();
-        // Vertex → directions of its edges.
-        let mut count = vec![0u32; verts.len() + 1];
-        for e in &edges {
-            count[e[0] as usize + 1] += 1;
-            count[e[1] as usize + 1] += 1;
-        }
-        for k in 0..verts.len() {
-            count[k + 1] += count[k];
-        }
-        let mut fill = count.clone();
-        let mut vertex_dirs = vec![Vec3::zeros(); *count.last().unwrap() as usize];
-        for e in &edges {
-            let (a, b) = (verts[e[0] as usize], verts[e[1] as usize]);
-            let d = (b - a).normalize();
-            vertex_dirs[fill[e[0] as usize] as usize] = d;
-            fill[e[0] as usize] += 1;
-            vertex_dirs[fill[e[1] as usize] as usize] = -d;
-            fill[e[1] as usize] += 1;
-        }
+        let (count, vertex_dirs) = vertex_directions(verts, &edges);
         let aabb = trimesh.local_aabb();
         let reach = verts.iter().map(|v| v.norm()).fold(0.0, f64::max);
         let mut s = MeshSurface {
