@@ -58,7 +58,40 @@ struct Rolled {
     spheres: usize,
 }
 
+/// Rolls the wheel of `c` down the incline with rolling friction `mu_r` on steel.
 fn roll(c: &Cli, mu_r: f64) -> Rolled {
+    let (mats, table) = materials(c, mu_r);
+    let th = c.angle.to_radians();
+    let normal = Vec3::new(-th.sin(), 0.0, th.cos());
+    let p = ring(c, normal);
+    let (mass, inertia) = mass_and_inertia(&p);
+    let g = Vec3::new(0.0, 0.0, -9.81);
+    let m_min = p.mass.iter().cloned().fold(f64::INFINITY, f64::min);
+    let kn_a = 7.81e10 * std::f64::consts::PI * c.radius * c.radius;
+    let dt = 0.1 * 2.0 * (m_min / kn_a).sqrt();
+    let spheres = p.len();
+    let mut sim = Simulation::new(mats, table, p, vec![incline(normal)], g, dt, None);
+    // Neighbours sit a hair more than 2r apart (the ring's count is rounded down): bond
+    // what lies within 1 % of touching, which reaches no second neighbour.
+    let bonds = sim.create_bonds(
+        &BondCreation {
+            time: 0.0,
+            contact_radius_factor: 1.01,
+        },
+        1,
+    );
+    assert_eq!(bonds, spheres, "the ring must close: one bond per sphere");
+    Rolled {
+        accel: slope_acceleration(&mut sim, c, mass),
+        mass,
+        inertia,
+        spheres,
+    }
+}
+
+/// The shell and steel materials and their interactions: unbreakable bonds between shell
+/// spheres, rolling friction `mu_r` on steel.
+fn materials(c: &Cli, mu_r: f64) -> (Vec<Material>, InteractionTable) {
     let shell = Material {
         name: "shell".into(),
         density: 1400.0,
@@ -102,12 +135,14 @@ fn roll(c: &Cli, mu_r: f64) -> Rolled {
     };
     let mats = vec![shell, steel];
     let table = InteractionTable::new(&mats, &[((0, 0), &bonded), ((0, 1), &on_steel)]);
-    // Touching spheres around the ring, the lowest one resting on the incline.
+    (mats, table)
+}
+
+/// Touching spheres around the ring, the lowest one resting on the incline of unit `normal`.
+fn ring(c: &Cli, normal: Vec3) -> Particles {
     let (r, rc) = (c.radius, c.ring);
     let count = (std::f64::consts::PI / (r / rc).asin()).floor() as usize;
     let mut p = Particles::default();
-    let th = c.angle.to_radians();
-    let normal = Vec3::new(-th.sin(), 0.0, th.cos());
     let centre = normal * (rc + r * (1.0 - 1e-4));
     for k in 0..count {
         let phi = 2.0 * std::f64::consts::PI * k as f64 / count as f64;
@@ -115,12 +150,17 @@ fn roll(c: &Cli, mu_r: f64) -> Rolled {
         s.cluster = 0;
         p.push(&s, 1400.0);
     }
+    p
+}
+
+/// The wheel's mass (kg) and moment of inertia about its axis (y) through its centre of mass
+/// (kg·m²).
+fn mass_and_inertia(p: &Particles) -> (f64, f64) {
     let (mass, com) = {
         let m: f64 = p.mass.iter().sum();
         let x: Vec3 = p.position.iter().zip(&p.mass).map(|(x, m)| x * *m).sum();
         (m, x / m)
     };
-    // About the wheel's axis (y).
     let inertia = p
         .position
         .iter()
@@ -130,7 +170,12 @@ fn roll(c: &Cli, mu_r: f64) -> Rolled {
             i + m * (d.x * d.x + d.z * d.z)
         })
         .sum::<f64>();
-    let incline = Body {
+    (mass, inertia)
+}
+
+/// The steel incline through the origin, of unit `normal`.
+fn incline(normal: Vec3) -> Body {
+    Body {
         name: "incline".into(),
         material: 1,
         surface: Surface::Planes(vec![HalfSpace {
@@ -141,23 +186,13 @@ fn roll(c: &Cli, mu_r: f64) -> Rolled {
         reference: Vec3::zeros(),
         velocity: Vec3::zeros(),
         omega: Vec3::zeros(),
-    };
-    let g = Vec3::new(0.0, 0.0, -9.81);
-    let m_min = p.mass.iter().cloned().fold(f64::INFINITY, f64::min);
-    let kn_a = 7.81e10 * std::f64::consts::PI * r * r;
-    let dt = 0.1 * 2.0 * (m_min / kn_a).sqrt();
-    let spheres = p.len();
-    let mut sim = Simulation::new(mats, table, p, vec![incline], g, dt, None);
-    // Neighbours sit a hair more than 2r apart (the ring's count is rounded down): bond
-    // what lies within 1 % of touching, which reaches no second neighbour.
-    let bonds = sim.create_bonds(
-        &BondCreation {
-            time: 0.0,
-            contact_radius_factor: 1.01,
-        },
-        1,
-    );
-    assert_eq!(bonds, spheres, "the ring must close: one bond per sphere");
+    }
+}
+
+/// Rolls `sim` for the time of `c`; the acceleration down the slope (m/s²), a least-squares
+/// fit of the wheel's velocity (total `mass`, kg) over the second half.
+fn slope_acceleration(sim: &mut Simulation, c: &Cli, mass: f64) -> f64 {
+    let th = c.angle.to_radians();
     // Down the slope: −x tilted by θ.
     let down = Vec3::new(-th.cos(), 0.0, -th.sin());
     let mut samples = Vec::new();
@@ -181,12 +216,7 @@ fn roll(c: &Cli, mu_r: f64) -> Rolled {
     let (num, den) = samples.iter().fold((0.0, 0.0), |(a, b), (t, v)| {
         (a + (t - mt) * (v - mv), b + (t - mt).powi(2))
     });
-    Rolled {
-        accel: num / den,
-        mass,
-        inertia,
-        spheres,
-    }
+    num / den
 }
 
 fn main() {
