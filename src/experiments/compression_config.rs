@@ -2,7 +2,9 @@
 //! the pod, its material file, the test settings and the outputs — the force–displacement
 //! curve (CSV, PNG), VTK snapshots of the pod with its bonds, and a summary.
 
-use super::compression::{critical_point, run, CompressionResult, CompressionSpec, PodInstance};
+use super::compression::{
+    critical_point, run, CompressionResult, CompressionSpec, CurvePoint, PodInstance,
+};
 use crate::error::{Error, Result};
 use crate::field_check::{FieldError, Nested};
 use crate::io::document::{self, Document, Override};
@@ -159,6 +161,61 @@ pub struct CompressionReport {
     pub files: Vec<PathBuf>,
 }
 
+/// Writes `compression.csv`: the curve, raw and smoothed, with the broken bonds.
+fn write_curve(out: &Path, curve: &[CurvePoint], smooth: &[f64]) -> Result<PathBuf> {
+    let mut csv = String::from(
+        "displacement_mm,force_N,force_smoothed_N,broken_shell_bonds,broken_kernel_bonds\n",
+    );
+    for (p, f) in curve.iter().zip(smooth) {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{}",
+            p.displacement * 1e3,
+            p.force,
+            f,
+            p.broken_shell,
+            p.broken_kernel
+        );
+    }
+    let path = out.join("compression.csv");
+    std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
+    Ok(path)
+}
+
+/// Writes `compression.png`: force against displacement, raw and smoothed, with the critical
+/// point `crit` (an index into `smooth`) when there is one.
+fn write_chart(
+    out: &Path,
+    curve: &[CurvePoint],
+    smooth: &[CurvePoint],
+    crit: Option<usize>,
+) -> Result<PathBuf> {
+    let png = out.join("compression.png");
+    let mm = |c: &[CurvePoint]| -> Vec<(f64, f64)> {
+        c.iter().map(|p| (p.displacement * 1e3, p.force)).collect()
+    };
+    let mut series = vec![
+        Series::new("force", mm(curve)),
+        Series::new(format!("smoothed (±{SMOOTH_MM} mm)"), mm(smooth)),
+    ];
+    if let Some(k) = crit {
+        let (d, f) = (smooth[k].displacement * 1e3, smooth[k].force);
+        series.push(Series::new(
+            format!("critical load {f:.3} N at {d:.3} mm"),
+            vec![(d, 0.0), (d, f)],
+        ));
+    }
+    line_chart(
+        &png,
+        "Pod compression between steel plates",
+        "displacement (mm)",
+        "force (N)",
+        &series,
+    )
+    .map_err(|e| Error::Run(e.to_string()))?;
+    Ok(png)
+}
+
 /// Half-width of the smoothing window, mm of displacement.
 const SMOOTH_MM: f64 = 0.01;
 
@@ -196,61 +253,13 @@ impl PreparedCompression {
             .curve
             .iter()
             .zip(&smooth)
-            .map(|(p, f)| super::compression::CurvePoint { force: *f, ..*p })
+            .map(|(p, f)| CurvePoint { force: *f, ..*p })
             .collect();
         let crit = critical_point(&smooth_curve, spec.drop_fraction);
-        let mut files = Vec::new();
-        let mut csv = String::from(
-            "displacement_mm,force_N,force_smoothed_N,broken_shell_bonds,broken_kernel_bonds\n",
-        );
-        for (p, f) in result.curve.iter().zip(&smooth) {
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{}",
-                p.displacement * 1e3,
-                p.force,
-                f,
-                p.broken_shell,
-                p.broken_kernel
-            );
-        }
-        let path = out.join("compression.csv");
-        std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
-        files.push(path);
-        let png = out.join("compression.png");
-        let mut series = vec![
-            Series::new(
-                "force",
-                result
-                    .curve
-                    .iter()
-                    .map(|p| (p.displacement * 1e3, p.force))
-                    .collect(),
-            ),
-            Series::new(
-                format!("smoothed (±{SMOOTH_MM} mm)"),
-                smooth_curve
-                    .iter()
-                    .map(|p| (p.displacement * 1e3, p.force))
-                    .collect(),
-            ),
+        let files = vec![
+            write_curve(out, &result.curve, &smooth)?,
+            write_chart(out, &result.curve, &smooth_curve, crit)?,
         ];
-        if let Some(k) = crit {
-            let (d, f) = (smooth_curve[k].displacement * 1e3, smooth_curve[k].force);
-            series.push(Series::new(
-                format!("critical load {f:.3} N at {d:.3} mm"),
-                vec![(d, 0.0), (d, f)],
-            ));
-        }
-        line_chart(
-            &png,
-            "Pod compression between steel plates",
-            "displacement (mm)",
-            "force (N)",
-            &series,
-        )
-        .map_err(|e| Error::Run(e.to_string()))?;
-        files.push(png);
         let report = CompressionReport {
             critical_load: crit.map(|k| smooth_curve[k].force),
             failure_displacement: crit.map(|k| smooth_curve[k].displacement),

@@ -19,8 +19,6 @@ use crate::field_check::{
 use crate::io::document::{self, Document, Override};
 use crate::io::point_store::{self, StoredPoint};
 use crate::io::ron_paths::resolve_names;
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -466,21 +464,6 @@ impl ExperimentTexts {
     }
 }
 
-fn progress_bar(len: usize, done: usize, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let b = ProgressBar::new(len as u64);
-    b.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} points, ETA {eta} {msg}")
-            .expect("static template")
-            .progress_chars("=> "),
-    );
-    b.set_prefix("study");
-    b.set_position(done as u64);
-    b
-}
-
 /// Runs the points `todo`, `concurrent` at once; the failures, sorted by point.
 fn run_points(
     plan: &Plan,
@@ -489,28 +472,11 @@ fn run_points(
     quiet: bool,
     response: &dyn PodResponse,
 ) -> Result<Vec<(usize, String)>> {
-    let bar = progress_bar(plan.design.len(), plan.design.len() - todo.len(), quiet);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(
-            plan.study
-                .concurrent
-                .min(rayon::current_num_threads().max(1)),
-        )
-        .build()
-        .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
-    let mut failures: Vec<(usize, String)> = pool.install(|| {
-        todo.par_iter()
-            .with_max_len(1)
-            .filter_map(|&k| {
-                let failure = plan.run_point(out, k, response);
-                bar.inc(1);
-                failure
-            })
-            .collect()
-    });
-    bar.finish();
-    failures.sort();
-    Ok(failures)
+    let total = plan.design.len();
+    let bar = point_store::points_bar("study", total, total - todo.len(), quiet);
+    point_store::run_concurrently(todo, plan.study.concurrent, &bar, |k| {
+        plan.run_point(out, k, response).map(|(_, m)| m)
+    })
 }
 
 /// Writes the data table (`data.csv`: real levels and response) and the run table

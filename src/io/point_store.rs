@@ -5,6 +5,8 @@
 //! leaves `error.txt`; a point being run holds an advisory lock.
 
 use crate::error::{Error, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
 use serde::{de::DeserializeOwned, Serialize};
 use std::path::Path;
 
@@ -68,4 +70,48 @@ impl PointLock {
             Err(std::fs::TryLockError::Error(e)) => Err(Error::io(&path, e)),
         }
     }
+}
+
+/// A bar over `total` points with `done` already stored, named `prefix` (hidden when `quiet`).
+pub fn points_bar(prefix: &'static str, total: usize, done: usize, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::new(total as u64);
+    b.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} points, ETA {eta} {msg}")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    b.set_prefix(prefix);
+    b.set_position(done as u64);
+    b
+}
+
+/// Runs `run` on each point of `todo`, `concurrent` at a time (no more than the current pool
+/// has threads), one point per task, ticking `bar`; returns the failures (point, message)
+/// sorted by point.
+pub fn run_concurrently(
+    todo: &[usize],
+    concurrent: usize,
+    bar: &ProgressBar,
+    run: impl Fn(usize) -> Option<String> + Sync,
+) -> Result<Vec<(usize, String)>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(concurrent.min(rayon::current_num_threads().max(1)))
+        .build()
+        .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
+    let mut failures: Vec<(usize, String)> = pool.install(|| {
+        todo.par_iter()
+            .with_max_len(1)
+            .filter_map(|&k| {
+                let failure = run(k).map(|m| (k, m));
+                bar.inc(1);
+                failure
+            })
+            .collect()
+    });
+    bar.finish();
+    failures.sort();
+    Ok(failures)
 }

@@ -331,6 +331,55 @@ impl ShellerConfig {
         }
     }
 
+    /// Refuses an end rule that names a region the machine does not have.
+    fn check_end_regions(&self, doc: &Document, zones: &[Zone]) -> Result<()> {
+        let Some(e) = &self.end else {
+            return Ok(());
+        };
+        let known = super::run::region_names(zones);
+        for (field, names) in [("end.chamber", &e.chamber), ("end.inlet", &e.inlet)] {
+            if let Some(bad) = names.iter().find(|n| !known.contains(n)) {
+                return Err(Error::Input(doc.error(
+                    field,
+                    format!(
+                        "no region '{bad}' in this machine; its regions: {}",
+                        known.join(", ")
+                    ),
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The run's scenario file: the (coarse-grained) materials, the machine file, step `dt`
+    /// (s), skin and outputs; the pods enter through the factory, not the file.
+    fn scenario_text(
+        &self,
+        doc: &Document,
+        materials: &MaterialSet,
+        machine: &Path,
+        dt: f64,
+    ) -> String {
+        format!(
+            "// Written by the sheller from {}; the pods enter through the pod factory.\n\
+             Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"{}\",\n    \
+             step: {dt:e},\n    duration: {:e},\n    skin: {:e},\n    \
+             output: (series_every: {:e}, snapshot_every: {:e}),\n    checkpoint: {},\n    guards: {},\n    \
+             step_control: {},\n)\n",
+            doc.path.display(),
+            ron::to_string(&materials.materials).expect("serialisable"),
+            ron::to_string(&materials.interactions).expect("serialisable"),
+            machine.display(),
+            self.duration,
+            self.skin_fraction * self.pod.shell.sphere_radius.min(self.pod.kernels.sphere_radius),
+            self.output.series_every,
+            self.output.snapshot_every,
+            ron::to_string(&self.checkpoint).expect("serialisable"),
+            ron::to_string(&self.guards).expect("serialisable"),
+            ron::to_string(&self.step_control).expect("serialisable"),
+        )
+    }
+
     /// Builds the pods, applies coarse-graining, picks the step and writes the scenario.
     pub fn prepare(
         self,
@@ -364,20 +413,7 @@ impl ShellerConfig {
         let mut machine_overrides = Override::under(overrides, "machine");
         let loaded = MachineSpec::load(&machine, &machine_overrides)?;
         loaded.0.validate(&loaded.1)?;
-        if let Some(e) = &self.end {
-            let known = super::run::region_names(&loaded.0.zones);
-            for (field, names) in [("end.chamber", &e.chamber), ("end.inlet", &e.inlet)] {
-                if let Some(bad) = names.iter().find(|n| !known.contains(n)) {
-                    return Err(Error::Input(doc.error(
-                        field,
-                        format!(
-                            "no region '{bad}' in this machine; its regions: {}",
-                            known.join(", ")
-                        ),
-                    )));
-                }
-            }
-        }
+        self.check_end_regions(doc, &loaded.0.zones)?;
         if let Some(rpm) = self.drum_rpm {
             let (axis, centre) = self.drum_axis(doc, &machine, &loaded)?;
             machine_overrides.push(Override {
@@ -403,24 +439,7 @@ impl ShellerConfig {
             .fold(f64::INFINITY, f64::min);
         // The scenario: materials (coarse-grained), the machine, step and outputs.
         std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-        let scenario = format!(
-            "// Written by the sheller from {}; the pods enter through the pod factory.\n\
-             Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"{}\",\n    \
-             step: {dt:e},\n    duration: {:e},\n    skin: {:e},\n    \
-             output: (series_every: {:e}, snapshot_every: {:e}),\n    checkpoint: {},\n    guards: {},\n    \
-             step_control: {},\n)\n",
-            doc.path.display(),
-            ron::to_string(&materials.materials).expect("serialisable"),
-            ron::to_string(&materials.interactions).expect("serialisable"),
-            machine.display(),
-            self.duration,
-            self.skin_fraction * self.pod.shell.sphere_radius.min(self.pod.kernels.sphere_radius),
-            self.output.series_every,
-            self.output.snapshot_every,
-            ron::to_string(&self.checkpoint).expect("serialisable"),
-            ron::to_string(&self.guards).expect("serialisable"),
-            ron::to_string(&self.step_control).expect("serialisable"),
-        );
+        let scenario = self.scenario_text(doc, &materials, &machine, dt);
         let spath = out.join("scenario.ron");
         std::fs::write(&spath, scenario).map_err(|e| Error::io(&spath, e))?;
         let mut config = self;

@@ -12,8 +12,6 @@ use crate::io::document::{self, Document, Override};
 use crate::io::point_store::{self, PointLock, StoredPoint};
 use crate::io::progress::ProgressMode;
 use crate::plot::{chart, Series};
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -299,40 +297,13 @@ impl Sweep {
         let todo: Vec<usize> = (0..self.points.len())
             .filter(|&k| self.stored(out, k).is_none())
             .collect();
-        let bar = if quiet {
-            ProgressBar::hidden()
-        } else {
-            let b = ProgressBar::new(self.points.len() as u64);
-            b.set_style(
-                ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} points, ETA {eta}")
-                    .expect("static template")
-                    .progress_chars("=> "),
-            );
-            b.set_prefix("sweep");
-            b.set_position((self.points.len() - todo.len()) as u64);
-            b
-        };
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(
-                self.spec
-                    .concurrent
-                    .min(rayon::current_num_threads().max(1)),
-            )
-            .build()
-            .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
-        let mut failures: Vec<(usize, String)> = pool.install(|| {
-            todo.par_iter()
-                .with_max_len(1)
-                .filter_map(|&k| {
-                    let r = self.run_point(out, k, ProgressMode::Lines);
-                    bar.inc(1);
-                    r.err().map(|e| (k, e.to_string()))
-                })
-                .collect()
-        });
-        bar.finish();
-        failures.sort();
-        Ok(failures)
+        let total = self.points.len();
+        let bar = point_store::points_bar("sweep", total, total - todo.len(), quiet);
+        point_store::run_concurrently(&todo, self.spec.concurrent, &bar, |k| {
+            self.run_point(out, k, ProgressMode::Lines)
+                .err()
+                .map(|e| e.to_string())
+        })
     }
 
     /// Merges the stored points into `sweep.csv`, `sweep.md` and PNG plots; returns the
