@@ -15,9 +15,10 @@
 //!   [`guards`] (runaway guards), [`checkpoint`] (whole-state checkpoints), [`run`] (a run with
 //!   its outputs), [`error`] (located errors);
 //! - the product: [`pod`] (the layered pod and its factory), [`experiments`] (compression,
-//!   release, repose, studies), [`sheller`] (the AT60 sheller, its outcome, sweeps, Slurm),
+//!   release, repose, studies and their point runs, the calibration chain), [`sheller`] (the AT60 sheller, its outcome, sweeps, Slurm),
 //!   [`doe`] (designed experiments);
-//! - output: [`io`] (documents and overrides, CSV, VTK, progress), [`plot`] (PNG charts).
+//! - output: [`io`] (documents and overrides, the point store, CSV, VTK, progress, closed
+//!   pipes), [`plot`] (PNG charts).
 
 // Range checks write `!(x > 0.0)` on purpose: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
