@@ -543,6 +543,49 @@ impl Simulation {
         let n = self.particles.len();
         self.particles.force.resize(n, Vec3::zeros());
         self.particles.torque.resize(n, Vec3::zeros());
+        if self.track_energy {
+            self.energy.start(n);
+        }
+        let moved2 = self.boundary_loads(step);
+        self.lap(Phase::Boundary);
+        if step {
+            // `update_neighbors` also rebuilds when there was no anchor to measure from.
+            let half = 0.5 * self.skin;
+            self.update_neighbors(moved2 > half * half);
+        }
+        self.lap(Phase::Neighbours);
+        let (force, torque) = (&mut self.particles.force, &mut self.particles.torque);
+        for l in &self.loads {
+            force[l.particle] += l.force;
+            torque[l.particle] += l.torque;
+        }
+        let pair_elastic = self.pair_loads();
+        self.lap(Phase::Pairs);
+        if self.bonds.strips.len() != self.bonds.len() {
+            self.bonds.schedule(&self.pairs.labels);
+        }
+        add_bond_loads(&mut self.bonds, &mut self.particles, self.dt, self.time);
+        self.lap(Phase::Bonds);
+        if defer {
+            self.kick_pending = true;
+        } else {
+            let body = self.body_forces(step);
+            self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
+        }
+        if self.track_energy {
+            let loads = &self.body_loads;
+            self.energy
+                .finish(&self.particles, loads, pair_elastic, self.dt, step);
+        }
+        self.forces_valid = true;
+        self.lap(Phase::Kick);
+    }
+
+    /// The wall and part contacts (with the drift of a step, and a pending closing kick,
+    /// folded into the same pass when `step`); returns the largest squared displacement since
+    /// the neighbour list was built, m².
+    fn boundary_loads(&mut self, step: bool) -> f64 {
+        let n = self.particles.len();
         let anchor = &self.pairs.anchor;
         let anchored = anchor.len() == n;
         let pass = BoundaryPass {
@@ -558,9 +601,6 @@ impl Simulation {
             }),
             pair_degree: &self.pairs.degree,
         };
-        if self.track_energy {
-            self.energy.start(n);
-        }
         let (loads, moved2, speed2) = self.boundary.evaluate(
             &pass,
             &mut self.particles,
@@ -572,18 +612,12 @@ impl Simulation {
             self.kick_pending = false;
             self.health.max_speed2 = speed2;
         }
-        self.lap(Phase::Boundary);
-        if step {
-            // `update_neighbors` also rebuilds when there was no anchor to measure from.
-            let half = 0.5 * self.skin;
-            self.update_neighbors(moved2 > half * half);
-        }
-        self.lap(Phase::Neighbours);
-        let (force, torque) = (&mut self.particles.force, &mut self.particles.torque);
-        for l in &self.loads {
-            force[l.particle] += l.force;
-            torque[l.particle] += l.torque;
-        }
+        moved2
+    }
+
+    /// The particle–particle contacts; returns their elastic energy when energy is tracked
+    /// (J, else 0).
+    fn pair_loads(&mut self) -> f64 {
         let mut pair_elastic = 0.0;
         let (contacts, overlap) = if self.track_energy {
             let mut nc = NonConservative {
@@ -611,25 +645,7 @@ impl Simulation {
         };
         self.contacts = contacts;
         self.health.max_overlap = overlap;
-        self.lap(Phase::Pairs);
-        if self.bonds.strips.len() != self.bonds.len() {
-            self.bonds.schedule(&self.pairs.labels);
-        }
-        add_bond_loads(&mut self.bonds, &mut self.particles, self.dt, self.time);
-        self.lap(Phase::Bonds);
-        if defer {
-            self.kick_pending = true;
-        } else {
-            let body = self.body_forces(step);
-            self.health.max_speed2 = finish_forces_and_kick(&mut self.particles, &body);
-        }
-        if self.track_energy {
-            let loads = &self.body_loads;
-            self.energy
-                .finish(&self.particles, loads, pair_elastic, self.dt, step);
-        }
-        self.forces_valid = true;
-        self.lap(Phase::Kick);
+        pair_elastic
     }
 
     /// Charges the time since the last lap to `phase`, when phases are being timed.
