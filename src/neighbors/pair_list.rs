@@ -78,86 +78,34 @@ impl PairList {
         let cell = (2.0 * r_max + skin).max(1e-12);
         let grid = CellGrid::build_from(&self.cell_order, positions, cell);
         let old = std::mem::take(self);
-        let old_has_roll = !old.roll.is_empty();
 
         // Rows, built in fixed chunks of particles and concatenated in order.
         let chunks: Vec<ChunkRows> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
-                let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
-                let mut counts = Vec::with_capacity(hi - lo);
-                let mut partners = Vec::new();
-                let mut shear = Vec::new();
-                let mut roll = Vec::new();
-                let mut row: Vec<u32> = Vec::with_capacity(32);
-                for i in lo..hi {
-                    row.clear();
-                    let (pi, ri) = (positions[i], radii[i]);
-                    grid.for_each_candidate(i, |j| {
-                        let ju = j as usize;
-                        if ju > i {
-                            let cut = ri + radii[ju] + skin;
-                            if (positions[ju] - pi).norm_squared() < cut * cut && accept(i, ju) {
-                                row.push(j);
-                            }
-                        }
-                    });
-                    row.sort_unstable();
-                    counts.push(row.len() as u32);
-                    let old_row = if i + 1 < old.offsets.len() {
-                        old.row(i)
-                    } else {
-                        0..0
-                    };
-                    let old_partners = &old.partner[old_row.clone()];
-                    for &j in &row {
-                        let (s, r) = match old_partners.binary_search(&j) {
-                            Ok(k) => {
-                                let p = old_row.start + k;
-                                (
-                                    old.shear[p],
-                                    if old_has_roll {
-                                        old.roll[p]
-                                    } else {
-                                        Vec3::zeros()
-                                    },
-                                )
-                            }
-                            Err(_) => (Vec3::zeros(), Vec3::zeros()),
-                        };
-                        shear.push(s);
-                        if keep_roll {
-                            roll.push(r);
-                        }
-                    }
-                    partners.extend_from_slice(&row);
-                }
-                (counts, partners, shear, roll)
+                let rows = c * CHUNK..((c + 1) * CHUNK).min(n);
+                let search = RowSearch {
+                    grid: &grid,
+                    positions,
+                    radii,
+                    skin,
+                    accept: &accept,
+                };
+                search.rows(rows, &old, keep_roll)
             })
             .collect();
-
-        let total: usize = chunks.iter().map(|c| c.1.len()).sum();
-        let mut offsets = Vec::with_capacity(n + 1);
-        let mut owner = Vec::with_capacity(total);
-        let mut partner = Vec::with_capacity(total);
-        let mut shear = Vec::with_capacity(total);
-        let mut roll = Vec::with_capacity(if keep_roll { total } else { 0 });
-        offsets.push(0u32);
-        let mut i = 0u32;
-        for (counts, p, s, r) in chunks {
-            for c in counts {
-                let last = *offsets.last().unwrap();
-                offsets.push(last + c);
-                owner.extend(std::iter::repeat_n(i, c as usize));
-                i += 1;
-            }
-            partner.extend(p);
-            shear.extend(s);
-            roll.extend(r);
-        }
+        let PairArrays {
+            offsets,
+            owner,
+            partner,
+            shear,
+            roll,
+        } = concatenate(chunks, n, keep_roll);
 
         let labels = labels(positions, cell);
-        let strips = Strips::new(total, &labels, |k| (owner[k] as usize, partner[k] as usize));
+        let strips = Strips::new(partner.len(), &labels, |k| {
+            (owner[k] as usize, partner[k] as usize)
+        });
         let degree = degrees(n, &owner, &partner);
 
         *self = PairList {
@@ -213,6 +161,117 @@ fn degrees(n: usize, owner: &[u32], partner: &[u32]) -> Vec<u32> {
         d[j as usize] += 1;
     }
     d
+}
+
+/// What a chunk of rows searches: the cell grid over the positions, radii and skin (m), and
+/// the filter of pairs.
+struct RowSearch<'a, F> {
+    grid: &'a CellGrid,
+    positions: &'a [Vec3],
+    radii: &'a [f64],
+    skin: f64,
+    accept: &'a F,
+}
+
+impl<F: Fn(usize, usize) -> bool> RowSearch<'_, F> {
+    /// The rows of particles `rows`: each particle's partners j > i within the cut-off, in
+    /// order, with the shear (and rolling, with `keep_roll`) history `old` holds for them.
+    fn rows(&self, rows: std::ops::Range<usize>, old: &PairList, keep_roll: bool) -> ChunkRows {
+        let old_has_roll = !old.roll.is_empty();
+        let mut counts = Vec::with_capacity(rows.len());
+        let mut partners = Vec::new();
+        let mut shear = Vec::new();
+        let mut roll = Vec::new();
+        let mut row: Vec<u32> = Vec::with_capacity(32);
+        for i in rows {
+            self.partners_of(i, &mut row);
+            counts.push(row.len() as u32);
+            let old_row = if i + 1 < old.offsets.len() {
+                old.row(i)
+            } else {
+                0..0
+            };
+            let old_partners = &old.partner[old_row.clone()];
+            for &j in &row {
+                let (s, r) = match old_partners.binary_search(&j) {
+                    Ok(k) => {
+                        let p = old_row.start + k;
+                        (
+                            old.shear[p],
+                            if old_has_roll {
+                                old.roll[p]
+                            } else {
+                                Vec3::zeros()
+                            },
+                        )
+                    }
+                    Err(_) => (Vec3::zeros(), Vec3::zeros()),
+                };
+                shear.push(s);
+                if keep_roll {
+                    roll.push(r);
+                }
+            }
+            partners.extend_from_slice(&row);
+        }
+        (counts, partners, shear, roll)
+    }
+
+    /// Particle `i`'s partners j > i within the cut-off that `accept` lets through, sorted,
+    /// into `row`.
+    fn partners_of(&self, i: usize, row: &mut Vec<u32>) {
+        row.clear();
+        let (pi, ri) = (self.positions[i], self.radii[i]);
+        self.grid.for_each_candidate(i, |j| {
+            let ju = j as usize;
+            if ju > i {
+                let cut = ri + self.radii[ju] + self.skin;
+                if (self.positions[ju] - pi).norm_squared() < cut * cut && (self.accept)(i, ju) {
+                    row.push(j);
+                }
+            }
+        });
+        row.sort_unstable();
+    }
+}
+
+/// The pair arrays of a list, in particle order (the fields of [`PairList`] of the same names).
+struct PairArrays {
+    offsets: Vec<u32>,
+    owner: Vec<u32>,
+    partner: Vec<u32>,
+    shear: Vec<Vec3>,
+    roll: Vec<Vec3>,
+}
+
+/// The list's arrays from the chunks' rows, concatenated in particle order.
+fn concatenate(chunks: Vec<ChunkRows>, n: usize, keep_roll: bool) -> PairArrays {
+    let total: usize = chunks.iter().map(|c| c.1.len()).sum();
+    let mut offsets = Vec::with_capacity(n + 1);
+    let mut owner = Vec::with_capacity(total);
+    let mut partner = Vec::with_capacity(total);
+    let mut shear = Vec::with_capacity(total);
+    let mut roll = Vec::with_capacity(if keep_roll { total } else { 0 });
+    offsets.push(0u32);
+    let mut i = 0u32;
+    for (counts, p, s, r) in chunks {
+        for c in counts {
+            let last = *offsets.last().unwrap();
+            offsets.push(last + c);
+            owner.extend(std::iter::repeat_n(i, c as usize));
+            i += 1;
+        }
+        partner.extend(p);
+        shear.extend(s);
+        roll.extend(r);
+    }
+    PairArrays {
+        offsets,
+        owner,
+        partner,
+        shear,
+        roll,
+    }
 }
 
 #[cfg(test)]
