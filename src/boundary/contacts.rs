@@ -17,6 +17,7 @@ use super::{Body, BodyLoad, ClearanceView, Surface, SurfaceContact};
 use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
+use crate::neighbors::strips::SharedMut;
 use crate::particles::{Particles, NO_CLUSTER};
 use crate::solver::kick::{faster, BodyForces, MassProperties};
 use crate::Vec3;
@@ -64,6 +65,15 @@ pub struct ChunkContacts {
 }
 
 impl ChunkContacts {
+    /// Empties the chunk for a new pass over `bodies` bodies.
+    fn reset(&mut self, bodies: usize) {
+        self.offsets.clear();
+        self.list.clear();
+        self.loads.clear();
+        self.loads.resize(bodies, BodyLoad::default());
+        self.offsets.push(0);
+    }
+
     fn row(&self, k: usize) -> &[BoundaryContact] {
         if k + 1 < self.offsets.len() {
             &self.list[self.offsets[k] as usize..self.offsets[k + 1] as usize]
@@ -189,8 +199,8 @@ impl BoundaryContacts {
     ) -> (Vec<BodyLoad>, f64, f64) {
         let n = p.len();
         let track = pass.track_energy && nc_force.len() == n;
-        let nc_force = crate::neighbors::strips::SharedMut::new(nc_force);
-        let nc_torque = crate::neighbors::strips::SharedMut::new(nc_torque);
+        let nc_force = SharedMut::new(nc_force);
+        let nc_torque = SharedMut::new(nc_torque);
         let nb = pass.bodies.len();
         let n_chunks = n.div_ceil(CHUNK);
         let mut next = std::mem::take(&mut self.spare);
@@ -214,11 +224,7 @@ impl BoundaryContacts {
             .zip(p.omega.par_chunks_mut(CHUNK))
             .enumerate()
             .map(|(c, (((((new, fc), tc), xc), vc), wc))| {
-                new.offsets.clear();
-                new.list.clear();
-                new.loads.clear();
-                new.loads.resize(nb, BodyLoad::default());
-                new.offsets.push(0);
+                new.reset(nb);
                 let empty = ChunkContacts::default();
                 let old = old.get(c).unwrap_or(&empty);
                 let mut moved = 0.0f64;
@@ -233,15 +239,11 @@ impl BoundaryContacts {
                             inertia: inertia[i],
                             fixity: fixity[i],
                         };
-                        if let Some(close) = &d.close {
-                            speed2 = faster(speed2, close.close(&body, f, t, v, w));
-                        }
-                        body.kick(f, t, v, w, d.half_step);
-                        *x += *v * pass.dt;
-                        if let Some(a) = d.anchor {
-                            let moved2 = (*x - a[i]).norm_squared();
-                            moved = moved.max(moved2);
-                            meshes = !d.clearance.is_some_and(|c| c.clear(i, moved2));
+                        let moved2;
+                        (speed2, moved2) = d.advance(&body, pass.dt, i, speed2, (f, t), (x, v, w));
+                        if let Some(m2) = moved2 {
+                            moved = moved.max(m2);
+                            meshes = !d.clearance.is_some_and(|c| c.clear(i, m2));
                         }
                     }
                     *f = Vec3::zeros();
@@ -264,47 +266,8 @@ impl BoundaryContacts {
                         sharing: (pairs + history.len()).max(1) as f64,
                         in_pod: cluster[i] != NO_CLUSTER,
                     };
-                    let mut used = 0u64;
-                    for (b, body) in pass.bodies.iter().enumerate() {
-                        if !meshes && matches!(body.surface, Surface::Mesh(_)) {
-                            continue;
-                        }
-                        let one_sided = body.surface.one_sided();
-                        body.surface.for_each_contact(&sphere.x, r, |sc| {
-                            let earlier = take_history(history, b as u32, &sc.normal, &mut used);
-                            let passing = match earlier {
-                                Some(h) => h.passing,
-                                None => one_sided && sc.overlap > CROSSING_DEPTH * r,
-                            };
-                            let (shear, roll) = earlier
-                                .map_or((Vec3::zeros(), Vec3::zeros()), |h| (h.shear, h.roll));
-                            let mut contact = BoundaryContact {
-                                body: b as u32,
-                                normal: sc.normal,
-                                shear,
-                                roll,
-                                overlap: sc.overlap,
-                                passing,
-                            };
-                            if passing {
-                                new.list.push(contact);
-                                return;
-                            }
-                            let (fi, ti, load, nc) =
-                                contact_force(pass, &sphere, body, &sc, &mut contact);
-                            *f += fi;
-                            *t += ti;
-                            if track {
-                                // SAFETY: chunks own disjoint particle ranges; i is in this one.
-                                unsafe {
-                                    *nc_force.get(i) += nc.0;
-                                    *nc_torque.get(i) += nc.1;
-                                }
-                            }
-                            new.loads[b].add(&load);
-                            new.list.push(contact);
-                        });
-                    }
+                    let nc = track.then_some((&nc_force, &nc_torque));
+                    sphere_contacts(pass, &sphere, history, meshes, new, (f, t), nc, i);
                     new.offsets.push(new.list.len() as u32);
                 }
                 (moved, speed2)
@@ -313,14 +276,103 @@ impl BoundaryContacts {
                 || (0.0, 0.0),
                 |(m1, s1), (m2, s2)| (m1.max(m2), faster(s1, s2)),
             );
-        let mut loads = vec![BodyLoad::default(); nb];
-        for chunk in &next {
-            for (l, cl) in loads.iter_mut().zip(&chunk.loads) {
-                l.add(cl);
-            }
-        }
+        let loads = body_loads(&next, nb);
         self.spare = std::mem::replace(&mut self.chunks, next);
         (loads, moved, speed2)
+    }
+}
+
+/// The reaction on each of `bodies` bodies, summed over the chunks in chunk order.
+fn body_loads(chunks: &[ChunkContacts], bodies: usize) -> Vec<BodyLoad> {
+    let mut loads = vec![BodyLoad::default(); bodies];
+    for chunk in chunks {
+        for (l, cl) in loads.iter_mut().zip(&chunk.loads) {
+            l.add(cl);
+        }
+    }
+    loads
+}
+
+impl Drift<'_> {
+    /// Particle `i`'s share of the drift: the deferred closing kick of the last step (its
+    /// squared speed folded into `speed2`), the opening half kick, and the move over `dt`
+    /// (s). Returns `speed2` and the squared distance from the anchor (m², when measured).
+    #[inline(always)]
+    fn advance(
+        &self,
+        body: &MassProperties,
+        dt: f64,
+        i: usize,
+        speed2: f64,
+        (f, t): (&mut Vec3, &mut Vec3),
+        (x, v, w): (&mut Vec3, &mut Vec3, &mut Vec3),
+    ) -> (f64, Option<f64>) {
+        let mut speed2 = speed2;
+        if let Some(close) = &self.close {
+            speed2 = faster(speed2, close.close(body, f, t, v, w));
+        }
+        body.kick(f, t, v, w, self.half_step);
+        *x += *v * dt;
+        (speed2, self.anchor.map(|a| (*x - a[i]).norm_squared()))
+    }
+}
+
+/// The contacts of one sphere (particle `i`) with every body (meshes only when `meshes`),
+/// each taking its history from `history`: forces and torques added to `f` and `t`, the
+/// non-conservative parts to `nc` when energy is tracked, the reactions and contacts to
+/// the chunk's `new`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the kernel's inputs, kept apart for the hot loop
+fn sphere_contacts(
+    pass: &BoundaryPass,
+    sphere: &Sphere,
+    history: &[BoundaryContact],
+    meshes: bool,
+    new: &mut ChunkContacts,
+    (f, t): (&mut Vec3, &mut Vec3),
+    nc: Option<(&SharedMut<'_, Vec3>, &SharedMut<'_, Vec3>)>,
+    i: usize,
+) {
+    let r = sphere.r;
+    let mut used = 0u64;
+    for (b, body) in pass.bodies.iter().enumerate() {
+        if !meshes && matches!(body.surface, Surface::Mesh(_)) {
+            continue;
+        }
+        let one_sided = body.surface.one_sided();
+        body.surface.for_each_contact(&sphere.x, r, |sc| {
+            let earlier = take_history(history, b as u32, &sc.normal, &mut used);
+            let passing = match earlier {
+                Some(h) => h.passing,
+                None => one_sided && sc.overlap > CROSSING_DEPTH * r,
+            };
+            let (shear, roll) =
+                earlier.map_or((Vec3::zeros(), Vec3::zeros()), |h| (h.shear, h.roll));
+            let mut contact = BoundaryContact {
+                body: b as u32,
+                normal: sc.normal,
+                shear,
+                roll,
+                overlap: sc.overlap,
+                passing,
+            };
+            if passing {
+                new.list.push(contact);
+                return;
+            }
+            let (fi, ti, load, nc_load) = contact_force(pass, sphere, body, &sc, &mut contact);
+            *f += fi;
+            *t += ti;
+            if let Some((nc_force, nc_torque)) = nc {
+                // SAFETY: chunks own disjoint particle ranges; i is in this one.
+                unsafe {
+                    *nc_force.get(i) += nc_load.0;
+                    *nc_torque.get(i) += nc_load.1;
+                }
+            }
+            new.loads[b].add(&load);
+            new.list.push(contact);
+        });
     }
 }
 
