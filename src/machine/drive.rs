@@ -247,7 +247,7 @@ impl Drive {
                 )
             }
             Drive::Translation { velocity } => (UnitQuaternion::identity(), velocity * t),
-            Drive::Profile { points } => (UnitQuaternion::identity(), profile_at(points, t)),
+            Drive::Profile { points } => (UnitQuaternion::identity(), interpolate(points, t)),
             Drive::Oscillation {
                 direction,
                 amplitude,
@@ -341,20 +341,15 @@ pub fn rotation_angle(omega: f64, ramp: f64, start: f64, t: f64) -> f64 {
     }
 }
 
-fn profile_at(points: &[(f64, Vec3)], t: f64) -> Vec3 {
-    let k = points.partition_point(|(pt, _)| *pt <= t);
-    if k == 0 {
-        points[0].1
-    } else if k == points.len() {
-        points[k - 1].1
-    } else {
-        let (t0, d0) = points[k - 1];
-        let (t1, d1) = points[k];
-        d0 + (d1 - d0) * ((t - t0) / (t1 - t0))
-    }
-}
-
-fn interpolate(points: &[(f64, f64)], x: f64) -> f64 {
+/// The piecewise-linear function through `points` (sorted by their first element) at `x`,
+/// held at the end values outside them.
+fn interpolate<T>(points: &[(f64, T)], x: f64) -> T
+where
+    T: Copy
+        + std::ops::Add<Output = T>
+        + std::ops::Sub<Output = T>
+        + std::ops::Mul<f64, Output = T>,
+{
     let k = points.partition_point(|(px, _)| *px <= x);
     if k == 0 {
         points[0].1
@@ -385,8 +380,8 @@ mod tests {
     #[test]
     fn profile_interpolates_and_holds() {
         let pts = vec![(0.0, Vec3::zeros()), (1.0, Vec3::new(0.0, 0.0, -1e-3))];
-        assert_eq!(profile_at(&pts, -1.0), Vec3::zeros());
-        assert!((profile_at(&pts, 0.25).z + 0.25e-3).abs() < 1e-15);
-        assert_eq!(profile_at(&pts, 3.0).z, -1e-3);
+        assert_eq!(interpolate(&pts, -1.0), Vec3::zeros());
+        assert!((interpolate(&pts, 0.25).z + 0.25e-3).abs() < 1e-15);
+        assert_eq!(interpolate(&pts, 3.0).z, -1e-3);
     }
 }
