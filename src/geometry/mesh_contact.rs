@@ -654,43 +654,8 @@ impl MeshSurface {
         let mut n = 0;
         let px = pv(&xl);
         for t in near {
-            // The sphere must reach the triangle's plane (one dot product spares the
-            // projection for most of the triangles a cell lists).
-            let idx = self.mesh.indices()[t as usize];
-            let a = nv(self.mesh.vertices()[idx[0] as usize]);
-            let h = (xl - a).dot(&self.face_normal[t as usize]);
-            if h * h >= r2 {
+            let Some(c) = self.candidate(t, &xl, px, r2) else {
                 continue;
-            }
-            let tri = self.mesh.triangle(t);
-            let (proj, loc) = tri.project_local_point_and_get_location(px, false);
-            let p = nv(proj.point);
-            let d2 = (xl - p).norm_squared();
-            if d2 >= r2 {
-                continue;
-            }
-            if self.side != Side::Both {
-                let s = (xl - p).dot(&self.face_normal[t as usize]);
-                let keep = match self.side {
-                    Side::Front => s > 0.0,
-                    _ => s < 0.0,
-                };
-                if !keep {
-                    continue;
-                }
-            }
-            let feature = match loc {
-                TrianglePointLocation::OnVertex(i) => Feature::Vertex(idx[i as usize]),
-                TrianglePointLocation::OnEdge(e, _) => {
-                    Feature::Edge(self.tri_edges[t as usize][e as usize])
-                }
-                _ => Feature::Face(t),
-            };
-            let c = Candidate {
-                feature,
-                tri: t,
-                point: p,
-                dist2: d2,
             };
             if n < INLINE {
                 inline[n] = c;
@@ -719,21 +684,74 @@ impl MeshSurface {
             }
             list[taken] = c;
             taken += 1;
-            let d = c.dist2.sqrt();
-            let local_normal = if d > 0.0 {
-                (xl - c.point) / d
-            } else {
-                match self.side {
-                    Side::Back => -self.face_normal[c.tri as usize],
-                    _ => self.face_normal[c.tri as usize],
-                }
+            f(self.contact(&c, &xl, r));
+        }
+    }
+
+    /// The closest point of triangle `t` to the sphere at `xl` (local frame, `px` the same
+    /// point for parry) with squared radius `r2` (m²), if the sphere reaches it from a side
+    /// the mesh takes contacts on.
+    #[inline(always)]
+    fn candidate(&self, t: u32, xl: &Vec3, px: PVec, r2: f64) -> Option<Candidate> {
+        let xl = *xl;
+        // The sphere must reach the triangle's plane (one dot product spares the projection
+        // for most of the triangles a cell lists).
+        let idx = self.mesh.indices()[t as usize];
+        let a = nv(self.mesh.vertices()[idx[0] as usize]);
+        let h = (xl - a).dot(&self.face_normal[t as usize]);
+        if h * h >= r2 {
+            return None;
+        }
+        let tri = self.mesh.triangle(t);
+        let (proj, loc) = tri.project_local_point_and_get_location(px, false);
+        let p = nv(proj.point);
+        let d2 = (xl - p).norm_squared();
+        if d2 >= r2 {
+            return None;
+        }
+        if self.side != Side::Both {
+            let s = (xl - p).dot(&self.face_normal[t as usize]);
+            let keep = match self.side {
+                Side::Front => s > 0.0,
+                _ => s < 0.0,
             };
-            f(MeshContact {
-                point: self.rotation * c.point + self.translation,
-                normal: self.rotation * local_normal,
-                overlap: r - d,
-                feature: c.feature,
-            });
+            if !keep {
+                return None;
+            }
+        }
+        let feature = match loc {
+            TrianglePointLocation::OnVertex(i) => Feature::Vertex(idx[i as usize]),
+            TrianglePointLocation::OnEdge(e, _) => {
+                Feature::Edge(self.tri_edges[t as usize][e as usize])
+            }
+            _ => Feature::Face(t),
+        };
+        Some(Candidate {
+            feature,
+            tri: t,
+            point: p,
+            dist2: d2,
+        })
+    }
+
+    /// The contact of the sphere at `xl` (local frame) of radius `r` (m) with kept candidate
+    /// `c`, in the world frame.
+    #[inline(always)]
+    fn contact(&self, c: &Candidate, xl: &Vec3, r: f64) -> MeshContact {
+        let d = c.dist2.sqrt();
+        let local_normal = if d > 0.0 {
+            (xl - c.point) / d
+        } else {
+            match self.side {
+                Side::Back => -self.face_normal[c.tri as usize],
+                _ => self.face_normal[c.tri as usize],
+            }
+        };
+        MeshContact {
+            point: self.rotation * c.point + self.translation,
+            normal: self.rotation * local_normal,
+            overlap: r - d,
+            feature: c.feature,
         }
     }
 

@@ -263,15 +263,13 @@ impl ParticleSet {
                 ..
             } => {
                 let d = direction.normalize();
-                Ok((0..*count)
-                    .map(|k| Placed {
-                        position: start + d * (2.0 * radius * k as f64),
-                        radius: *radius,
-                        velocity: *velocity,
-                        omega: Vec3::zeros(),
-                        material: material.clone(),
-                    })
-                    .collect())
+                let at = |k: usize| start + d * (2.0 * radius * k as f64);
+                Ok(same_spheres(
+                    (0..*count).map(at),
+                    *radius,
+                    *velocity,
+                    material,
+                ))
             }
             ParticleSet::Block {
                 material,
@@ -281,22 +279,15 @@ impl ParticleSet {
                 velocity,
                 ..
             } => {
-                let mut out = Vec::with_capacity(counts.0 * counts.1 * counts.2);
-                for k in 0..counts.2 {
-                    for j in 0..counts.1 {
-                        for i in 0..counts.0 {
-                            out.push(Placed {
-                                position: corner
-                                    + Vec3::new(i as f64, j as f64, k as f64) * (2.0 * radius),
-                                radius: *radius,
-                                velocity: *velocity,
-                                omega: Vec3::zeros(),
-                                material: material.clone(),
-                            });
-                        }
-                    }
-                }
-                Ok(out)
+                let (nx, ny, nz) = *counts;
+                let sites = (0..nz).flat_map(|k| {
+                    (0..ny).flat_map(move |j| {
+                        (0..nx).map(move |i| {
+                            corner + Vec3::new(i as f64, j as f64, k as f64) * (2.0 * radius)
+                        })
+                    })
+                });
+                Ok(same_spheres(sites, *radius, *velocity, material))
             }
             ParticleSet::List {
                 material, spheres, ..
@@ -346,6 +337,24 @@ impl ParticleSet {
             ),
         }
     }
+}
+
+/// Spheres of one radius (m), velocity (m/s) and material at `positions`, in their order.
+fn same_spheres(
+    positions: impl Iterator<Item = Vec3>,
+    radius: f64,
+    velocity: Vec3,
+    material: &str,
+) -> Vec<Placed> {
+    positions
+        .map(|position| Placed {
+            position,
+            radius,
+            velocity,
+            omega: Vec3::zeros(),
+            material: material.to_string(),
+        })
+        .collect()
 }
 
 /// The sites of a cubic lattice of pitch `spacing` (m) through `origin` that lie in `region`,
