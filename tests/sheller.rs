@@ -448,6 +448,73 @@ fn drum_rpm_keeps_the_drums_own_axis_and_refuses_a_drum_that_cannot_turn() {
 }
 
 #[test]
+fn without_a_motor_drum_rpm_sets_the_drums_own_drive_as_through_a_belt() {
+    use arachis::machine::drive::Drive;
+    use arachis::sheller::config::ShellerConfig;
+    let drive_for = |extra: &[&str]| {
+        let mut o = vec!["feed.count=1", "feed.per_insertion=1", "motor=None"];
+        o.extend_from_slice(extra);
+        let ov = ov(&o);
+        let (c, doc) = ShellerConfig::load(&sheller_file(), &ov).unwrap();
+        let out = tmp("own_drive");
+        let prep = c.prepare(&doc, &ov, &out).unwrap();
+        let _ = std::fs::remove_dir_all(&out);
+        let last = prep.machine_overrides.last().unwrap().clone();
+        // The machine file takes the drive as its run will.
+        let at60 = Path::new(env!("CARGO_MANIFEST_DIR")).join("machines/at60.ron");
+        let (spec, _) = arachis::machine::spec::MachineSpec::load(&at60, &[last]).unwrap();
+        spec.parts[0].drive.clone()
+    };
+    // The AT60's own motor (375 rpm, its curve, 360 rpm at the start) at twice its speed.
+    let (spec, _) = arachis::machine::spec::MachineSpec::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("machines/at60.ron"),
+        &[],
+    )
+    .unwrap();
+    let Drive::Motor {
+        rpm: r0,
+        curve: Some(c0),
+        initial_rpm: i0,
+        axis: a0,
+        ..
+    } = spec.parts[0].drive.clone()
+    else {
+        panic!("the AT60 drum has a motor with a curve");
+    };
+    let Drive::Motor {
+        rpm,
+        curve: Some(curve),
+        initial_rpm,
+        axis,
+        ..
+    } = drive_for(&[&format!("drum_rpm={}", 2.0 * r0)])
+    else {
+        panic!("still a motor");
+    };
+    assert_eq!((rpm, initial_rpm, axis), (2.0 * r0, 2.0 * i0, a0));
+    assert_eq!(curve.len(), c0.len());
+    for ((w, t), (w0, t0)) in curve.iter().zip(&c0) {
+        assert!((w - 2.0 * w0).abs() <= 1e-12 * w0.abs(), "{w} vs {w0}");
+        assert!((t - 0.5 * t0).abs() <= 1e-12 * t0.abs(), "{t} vs {t0}");
+    }
+    // A prescribed rotation (turning backwards) takes the speed and keeps its sense and axis.
+    let rotation = drive_for(&[
+        "drum_rpm=250",
+        "machine.parts.0.drive=Rotation(rpm: -100, axis: (1, 0, 0), ramp: 0.1)",
+    ]);
+    assert_eq!(
+        rotation,
+        Drive::Rotation {
+            rpm: -250.0,
+            axis: arachis::Vec3::new(1.0, 0.0, 0.0),
+            centre: arachis::Vec3::zeros(),
+            ramp: 0.1,
+            start: 0.0,
+        }
+    );
+}
+
+#[test]
 fn a_machine_that_is_not_the_at60_reports_its_own_zones_and_section() {
     // The anchor drum (a closed 92 mm drum about y) as the sheller's machine, with one
     // declared zone; one pod dropped inside it, 5 ms.

@@ -160,6 +160,48 @@ impl Drive {
         }
     }
 
+    /// The axis and the centre on it (m) of a turning drive (`Rotation` or `Motor`).
+    pub fn turning_axis(&self) -> Option<(Vec3, Vec3)> {
+        match self {
+            Drive::Rotation { axis, centre, .. } | Drive::Motor { axis, centre, .. } => {
+                Some((*axis, *centre))
+            }
+            _ => None,
+        }
+    }
+
+    /// This turning drive set to `rpm` (> 0) as if through another belt: its speed becomes
+    /// `rpm` (its sign, the sense of turning, kept) and with k = `rpm` / |its speed|, a
+    /// motor's curve speeds and initial speed are multiplied by k and its torques (curve,
+    /// limit) divided by k, so the motor keeps its power. None for a drive that does not turn
+    /// or stands still.
+    pub fn scaled_to(&self, rpm: f64) -> Option<Drive> {
+        let mut d = self.clone();
+        match &mut d {
+            Drive::Rotation { rpm: r, .. } if *r != 0.0 => *r = rpm.copysign(*r),
+            Drive::Motor {
+                rpm: r,
+                torque_limit,
+                curve,
+                initial_rpm,
+                ..
+            } if *r != 0.0 => {
+                let k = rpm / r.abs();
+                *r = rpm.copysign(*r);
+                *initial_rpm *= k;
+                if let Some(t) = torque_limit {
+                    *t /= k;
+                }
+                for (w, t) in curve.iter_mut().flatten() {
+                    *w *= k;
+                    *t /= k;
+                }
+            }
+            _ => return None,
+        }
+        Some(d)
+    }
+
     /// Checks the values; paths are relative to the drive.
     pub fn validate(&self) -> Checked {
         match self {

@@ -57,6 +57,11 @@ impl Default for MotorSpec {
     }
 }
 
+/// The default motor: the paper's (see [`MotorSpec::default`]).
+fn motor() -> Option<MotorSpec> {
+    Some(MotorSpec::default())
+}
+
 impl MotorSpec {
     /// The drum's `Motor` drive (RON text) for a rated drum speed `drum_rpm` about `axis`
     /// through `centre` (the machine's own drum axis): the belt ratio is rated_rpm / drum_rpm;
@@ -138,9 +143,10 @@ pub struct ShellerConfig {
     /// Rated drum speed, rpm (the belt ratio follows; None: the machine file's drive).
     #[serde(default)]
     pub drum_rpm: Option<f64>,
-    /// The motor.
-    #[serde(default)]
-    pub motor: MotorSpec,
+    /// The motor that `drum_rpm` drives the drum with, through a belt; None: the drum's own
+    /// drive in the machine file, set to `drum_rpm` ([`Drive::scaled_to`]).
+    #[serde(default = "motor")]
+    pub motor: Option<MotorSpec>,
     /// Simulated time, s; with an end rule, the longest the run may last (the backstop).
     pub duration: f64,
     /// When the shelling process is over (judged at every `output.outcome_every`); absent,
@@ -292,14 +298,15 @@ impl ShellerConfig {
         Ok(())
     }
 
-    /// The axis and centre of the drum's own drive in the machine file (a `Rotation` or a
-    /// `Motor`), which the motor drive built for `drum_rpm` keeps.
-    fn drum_axis(
+    /// The drum's own drive in the machine file set to `rpm` ([`Drive::scaled_to`]): a turning
+    /// `Rotation` or `Motor`, whose axis and centre any drive built for `drum_rpm` keeps.
+    fn drum_drive(
         &self,
         doc: &Document,
         machine: &Path,
         (spec, mdoc): &(MachineSpec, Document),
-    ) -> Result<(Vec3, Vec3)> {
+        rpm: f64,
+    ) -> Result<Drive> {
         let Some(part) = spec.parts.get(self.drum_part) else {
             return Err(doc
                 .error(
@@ -313,22 +320,20 @@ impl ShellerConfig {
                 )
                 .into());
         };
-        match &part.drive {
-            Drive::Motor { axis, centre, .. } | Drive::Rotation { axis, centre, .. } => {
-                Ok((*axis, *centre))
-            }
-            other => Err(mdoc
-                .error(
-                    &format!("parts.{}.drive", self.drum_part),
-                    format!(
-                        "part '{}' is the sheller's drum (drum_part) and `drum_rpm` is set, so it \
-                         needs a Rotation or Motor drive to take its axis from, not {}",
-                        part.name,
-                        other.kind()
-                    ),
-                )
-                .into()),
+        if let Some(d) = part.drive.scaled_to(rpm) {
+            return Ok(d);
         }
+        Err(mdoc
+            .error(
+                &format!("parts.{}.drive", self.drum_part),
+                format!(
+                    "part '{}' is the sheller's drum (drum_part) and `drum_rpm` is set, so it \
+                     needs a Rotation or Motor drive with a speed to take its axis from, not {}",
+                    part.name,
+                    part.drive.kind()
+                ),
+            )
+            .into())
     }
 
     /// Refuses an end rule that names a region the machine does not have.
@@ -415,10 +420,14 @@ impl ShellerConfig {
         loaded.0.validate(&loaded.1)?;
         self.check_end_regions(doc, &loaded.0.zones)?;
         if let Some(rpm) = self.drum_rpm {
-            let (axis, centre) = self.drum_axis(doc, &machine, &loaded)?;
+            let own = self.drum_drive(doc, &machine, &loaded, rpm)?;
+            let value = match (&self.motor, own.turning_axis()) {
+                (Some(m), Some((axis, centre))) => m.drum_drive(rpm, &axis, &centre),
+                _ => ron::to_string(&own).expect("serialisable"),
+            };
             machine_overrides.push(Override {
                 path: format!("parts.{}.drive", self.drum_part),
-                value: self.motor.drum_drive(rpm, &axis, &centre),
+                value,
             });
         }
         let factory = PodFactory::new(feed, &self.pod, shell, kernel)
