@@ -189,3 +189,17 @@ fn the_chain_calibrates_the_pod_and_continues_from_stored_points() {
     assert_eq!(r.calls() - first, first - studies);
     assert_eq!(again.verification.bonds, cal.verification.bonds);
 }
+
+#[test]
+fn a_chain_that_could_not_finish_is_refused_before_its_first_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = Synthetic::new(|a: &Asked| failure(a));
+    for (orientations, target, word) in [(0, TARGET, "--orientations"), (1, -1.0, "target")] {
+        let mut c = chain(dir.path());
+        c.orientations = orientations;
+        c.target = target;
+        let e = run_chain(&c, &r).err().expect("refused").to_string();
+        assert!(e.contains(word) && e.contains("got"), "{e}");
+    }
+    assert!(!dir.path().join("0_range").exists(), "nothing run");
+}

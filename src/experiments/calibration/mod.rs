@@ -20,6 +20,7 @@ pub mod verification;
 use super::response::{PodLoad, PodResponse};
 use super::study::{run_study_with, Study, StudyDesign, StudyFactor, StudyOutcome};
 use crate::error::{Error, InputError, Result};
+use crate::field_check::{at_least_one, positive};
 use crate::io::document::Override;
 use std::path::{Path, PathBuf};
 
@@ -59,6 +60,7 @@ pub struct Calibration {
 
 /// Runs (or continues) the whole chain.
 pub fn run_chain(chain: &Chain, response: &dyn PodResponse) -> Result<Calibration> {
+    chain.validate()?;
     chain.say("0. Range finding");
     let range = range::find_range(chain, response)?;
     let factors = screening::screening_factors(&range);
@@ -77,6 +79,14 @@ pub fn run_chain(chain: &Chain, response: &dyn PodResponse) -> Result<Calibratio
 }
 
 impl Chain {
+    /// Refuses a chain that could not finish (checked before the first run): no orientations,
+    /// or a target load that is not a positive force.
+    pub fn validate(&self) -> Result<()> {
+        at_least_one("--orientations", self.orientations as u64)
+            .and_then(|()| positive("target", self.target))
+            .map_err(|e| Error::Input(InputError::file(&PathBuf::from(&e.field), e.reason)))
+    }
+
     /// A progress line on the terminal (none when quiet).
     fn say(&self, line: &str) {
         if !self.quiet {
