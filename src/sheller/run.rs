@@ -239,12 +239,34 @@ pub fn write_section(c: &ShellerConfig, sim: &Simulation, path: &Path) -> Result
 
 /// What `arachis resume` needs to finish a sheller run: the file and overrides it was started
 /// with (written as `sheller_run.ron` in the output directory).
-#[derive(Serialize, Deserialize)]
+#[derive(PartialEq, Serialize, Deserialize)]
 struct ShellerInvocation {
     /// The sheller file, absolute.
     config: PathBuf,
     /// The `--set` overrides, as `path=value`.
     set: Vec<String>,
+}
+
+impl ShellerInvocation {
+    /// The invocation of sheller file `path` with `overrides`.
+    fn of(path: &Path, overrides: &[Override]) -> Self {
+        ShellerInvocation {
+            config: path.canonicalize().unwrap_or_else(|_| path.to_path_buf()),
+            set: overrides.iter().map(|o| o.to_string()).collect(),
+        }
+    }
+
+    /// The invocation stored in run directory `out`.
+    fn read(out: &Path) -> Result<Self> {
+        let ipath = out.join(INVOCATION);
+        let text = std::fs::read_to_string(&ipath).map_err(|e| Error::io(&ipath, e))?;
+        ron::from_str(&text).map_err(|e| {
+            Error::Input(crate::error::InputError::file(
+                &ipath,
+                format!("not a sheller invocation: {e}"),
+            ))
+        })
+    }
 }
 
 /// The file in an output directory that marks a sheller run.
@@ -258,16 +280,7 @@ pub fn is_sheller_run(out: &Path) -> bool {
 /// Whether `out` holds a stopped run of this sheller file with these overrides and at least
 /// one checkpoint, so that [`resume_sheller`] continues it instead of starting again.
 pub fn can_resume(out: &Path, path: &Path, overrides: &[Override]) -> bool {
-    let Ok(text) = std::fs::read_to_string(out.join(INVOCATION)) else {
-        return false;
-    };
-    let Ok(inv) = ron::from_str::<ShellerInvocation>(&text) else {
-        return false;
-    };
-    let config = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
-    let set: Vec<String> = overrides.iter().map(|o| o.to_string()).collect();
-    inv.config == config
-        && inv.set == set
+    ShellerInvocation::read(out).is_ok_and(|inv| inv == ShellerInvocation::of(path, overrides))
         && crate::checkpoint::list(out).is_ok_and(|l| !l.is_empty())
 }
 
@@ -281,10 +294,7 @@ pub fn run_sheller(
 ) -> Result<(PreparedSheller, ShellerReport)> {
     let (c, doc) = ShellerConfig::load(path, overrides)?;
     let prep = c.prepare(&doc, overrides, out)?;
-    let invocation = ShellerInvocation {
-        config: path.canonicalize().unwrap_or_else(|_| path.to_path_buf()),
-        set: overrides.iter().map(|o| o.to_string()).collect(),
-    };
+    let invocation = ShellerInvocation::of(path, overrides);
     let ipath = out.join(INVOCATION);
     let text = ron::ser::to_string_pretty(&invocation, Default::default()).expect("serialisable");
     std::fs::write(&ipath, text).map_err(|e| Error::io(&ipath, e))?;
@@ -313,14 +323,8 @@ pub fn resume_sheller(
     mode: ProgressMode,
     stop: Option<Arc<AtomicBool>>,
 ) -> Result<(PreparedSheller, ShellerReport)> {
+    let inv = ShellerInvocation::read(out)?;
     let ipath = out.join(INVOCATION);
-    let text = std::fs::read_to_string(&ipath).map_err(|e| Error::io(&ipath, e))?;
-    let inv: ShellerInvocation = ron::from_str(&text).map_err(|e| {
-        Error::Input(crate::error::InputError::file(
-            &ipath,
-            format!("not a sheller invocation: {e}"),
-        ))
-    })?;
     let overrides = inv
         .set
         .iter()
