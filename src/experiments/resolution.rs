@@ -164,10 +164,8 @@ impl ResolutionSpec {
     /// `resolution_loads.csv` and `resolution.png` there.
     pub fn run(&self, out: &Path, quiet: bool) -> Result<(Vec<RadiusSummary>, Vec<PathBuf>)> {
         let study = self.study()?;
-        std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
         let path = out.join("study.ron");
-        let text = ron::ser::to_string_pretty(&study, Default::default()).expect("serialisable");
-        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+        study.write(&path)?;
         let outcome = run_study(&path, &[] as &[Override], out, quiet)?;
         let summaries = self.summarise(&outcome.points);
         let mut files = outcome.files;

@@ -208,6 +208,17 @@ pub struct StudyOutcome {
 }
 
 impl Study {
+    /// Writes the study as a study file at `path` (its directory created), to be run from it
+    /// and kept beside its outputs.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        }
+        let text = ron::ser::to_string_pretty(self, Default::default())
+            .map_err(|e| Error::Run(format!("cannot encode the study {}: {e}", path.display())))?;
+        std::fs::write(path, text).map_err(|e| Error::io(path, e))
+    }
+
     /// Loads a study file.
     pub fn load(path: &Path, overrides: &[Override]) -> Result<(Self, Document)> {
         let (s, doc): (Study, Document) = document::load(path, overrides, &[])?;
@@ -364,12 +375,7 @@ impl Plan {
     }
 
     /// Runs point `k` and stores its result; the failure, if it failed.
-    fn run_point(
-        &self,
-        out: &Path,
-        k: usize,
-        response: &dyn PodResponse,
-    ) -> Option<(usize, String)> {
+    fn run_point(&self, out: &Path, k: usize, response: &dyn PodResponse) -> Option<String> {
         let dir = point_dir(out, k);
         let ov = point_overrides(&self.study, k, &self.real[k]);
         let start = std::time::Instant::now();
@@ -386,12 +392,12 @@ impl Plan {
                 };
                 point_store::write(&dir, &res)
                     .err()
-                    .map(|e| (k, format!("cannot write the result: {e}")))
+                    .map(|e| format!("cannot write the result: {e}"))
             }
             Err(e) => {
                 let msg = e.to_string();
                 point_store::write_error(&dir, &msg);
-                Some((k, msg))
+                Some(msg)
             }
         }
     }
@@ -415,6 +421,8 @@ fn check_paths(study: &Study, doc: &Document, experiment: &Path, real: &[f64]) -
 struct ExperimentTexts {
     experiment: String,
     materials: Option<String>,
+    /// The experiment's text followed by its materials', which every fingerprint covers.
+    fingerprinted: String,
 }
 
 impl ExperimentTexts {
@@ -427,9 +435,11 @@ impl ExperimentTexts {
             }
             Err(_) => None,
         };
+        let fingerprinted = text.clone() + materials.as_deref().unwrap_or("");
         Ok(ExperimentTexts {
             experiment: text,
             materials,
+            fingerprinted,
         })
     }
 
@@ -445,9 +455,7 @@ impl ExperimentTexts {
             });
         }
         let ov: Vec<Override> = ov.iter().map(|o| self.resolved(o)).collect();
-        let mut text = self.experiment.clone();
-        text.push_str(self.materials.as_deref().unwrap_or(""));
-        point_signature(&text, &ov)
+        point_signature(&self.fingerprinted, &ov)
     }
 
     /// `o` with its path's names resolved to indices in the file it reaches (kept as given
@@ -475,7 +483,7 @@ fn run_points(
     let total = plan.design.len();
     let bar = point_store::points_bar("study", total, total - todo.len(), quiet);
     point_store::run_concurrently(todo, plan.study.concurrent, &bar, |k| {
-        plan.run_point(out, k, response).map(|(_, m)| m)
+        plan.run_point(out, k, response)
     })
 }
 

@@ -143,13 +143,9 @@ impl Chain {
         study: &Study,
         response: &dyn PodResponse,
     ) -> Result<StudyOutcome> {
-        let out = &self.out;
-        std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-        let path = out.join(name);
-        let text = ron::ser::to_string_pretty(study, Default::default())
-            .map_err(|e| Error::Run(format!("cannot encode the study {name}: {e}")))?;
-        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
-        let dir = out.join(name.trim_end_matches(".ron"));
+        let path = self.out.join(name);
+        study.write(&path)?;
+        let dir = self.out.join(name.trim_end_matches(".ron"));
         run_study_with(&path, &[], &dir, self.quiet, response)
     }
 }
