@@ -165,6 +165,14 @@ pub fn increasing(field: &str, what: &str, lo: f64, hi: f64) -> Checked {
     })
 }
 
+/// A box's bounds `min` < `max` on every axis; the error is about `field` and names the axis.
+pub fn box_bounds(field: &str, min: &Vec3, max: &Vec3) -> Checked {
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        increasing(field, &format!("box {axis} bounds"), min[k], max[k])?;
+    }
+    Ok(())
+}
+
 /// A finite value inside `range`.
 pub fn within(field: &str, v: f64, range: Interval) -> Checked {
     require(range.contains(v), field, || match range {

@@ -1,6 +1,6 @@
 //! Analytic walls: infinite planes (half-spaces) and boxes that hold particles inside.
 
-use crate::field_check::{direction, increasing, Checked};
+use crate::field_check::{box_bounds, direction, Checked};
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -43,12 +43,7 @@ impl Wall {
     pub fn validate(&self) -> Checked {
         match self {
             Wall::Plane { normal, .. } => direction("normal", normal),
-            Wall::Box { min, max, .. } => {
-                for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-                    increasing("max", &format!("box {axis} bounds"), min[k], max[k])?;
-                }
-                Ok(())
-            }
+            Wall::Box { min, max, .. } => box_bounds("max", min, max),
         }
     }
 

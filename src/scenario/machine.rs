@@ -68,7 +68,7 @@ fn machine_interactions(
     spec: &MachineSpec,
     mdoc: &Document,
 ) -> Result<Vec<Interaction>, InputError> {
-    let index = |name: &str| merged.materials.iter().position(|m| m.name == name);
+    let index = |name: &str| merged.material_index(name);
     let mut added = Vec::new();
     for (k, it) in spec.interactions.iter().enumerate() {
         let a = index(&it.materials.0);
@@ -118,7 +118,7 @@ fn part_materials(
     spec: &MachineSpec,
     mdoc: &Document,
 ) -> Result<Vec<u16>, InputError> {
-    let index = |name: &str| merged.materials.iter().position(|m| m.name == name);
+    let index = |name: &str| merged.material_index(name);
     let mut materials_of_parts = Vec::new();
     for (k, p) in spec.parts.iter().enumerate() {
         let m = index(&p.material).ok_or_else(|| {
@@ -127,7 +127,7 @@ fn part_materials(
                 format!("part '{}': unknown material '{}'", p.name, p.material),
             )
         })?;
-        materials_of_parts.push(m as u16);
+        materials_of_parts.push(m);
     }
     Ok(materials_of_parts)
 }

@@ -1,6 +1,6 @@
 //! Regions that particle sets fill: boxes and cylinders.
 
-use crate::field_check::{direction, increasing, positive, Checked};
+use crate::field_check::{box_bounds, direction, positive, Checked};
 use crate::Vec3;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
@@ -35,12 +35,7 @@ impl Region {
     /// Checks the geometry.
     pub fn validate(&self) -> Checked {
         match self {
-            Region::Box { min, max } => {
-                for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-                    increasing("max", &format!("box {axis} bounds"), min[k], max[k])?;
-                }
-                Ok(())
-            }
+            Region::Box { min, max } => box_bounds("max", min, max),
             Region::Cylinder {
                 axis,
                 radius,
