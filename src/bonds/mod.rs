@@ -2,6 +2,7 @@
 //! per-step bond pass with breakage, and the record of every broken bond.
 
 pub mod creation;
+pub mod lanes;
 pub mod limits;
 pub mod pass;
 pub mod record;

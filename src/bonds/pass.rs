@@ -2,63 +2,145 @@
 //! and scatters its force and moments into the particles (strip schedule: deterministic and
 //! race-free). A bond that breaks applies no load from that step on and is recorded.
 
+use super::lanes::{BondBatch, PairState, LANES};
 use super::{Bond, BondState, Bonds, BrokenBond};
-use crate::model::bond_law::BondKinematics;
+use crate::model::bond_law::{BondKinematics, BondLoad, BondSection};
 use crate::neighbors::strips::SharedMut;
 use crate::particles::Particles;
+use crate::Vec3;
 
 /// Advances every bond by `dt`; adds bond loads to the particles' force and torque; records
 /// the bonds that broke at `time`. Returns how many broke.
+///
+/// Each strip runs its bonds [`LANES`] at a time ([`BondBatch`]) and scatters their loads in
+/// schedule order; a bond whose lane result does not stand (a large spin, or near its
+/// strength) is redone alone by [`bond_step`].
 pub fn add_bond_loads(bonds: &mut Bonds, p: &mut Particles, dt: f64, time: f64) -> usize {
     if bonds.list.is_empty() {
         return 0;
     }
-    let (pos, vel, omega, radius) = (&p.position, &p.velocity, &p.omega, &p.radius);
+    let state = PairState {
+        position: &p.position,
+        velocity: &p.velocity,
+        omega: &p.omega,
+        radius: &p.radius,
+    };
     let force = SharedMut::new(&mut p.force);
     let torque = SharedMut::new(&mut p.torque);
     let sections = &bonds.sections;
     let list = SharedMut::new(&mut bonds.list);
-    let newly = bonds.strips.run(|k| {
-        // SAFETY: the strip schedule runs bond k once, never concurrently with another bond
-        // that shares one of its particles.
-        unsafe {
-            let b: &mut Bond = list.get(k);
-            if b.state != BondState::Intact {
-                return 0;
+    let newly = bonds.strips.run_groups(|group, mut broke| {
+        let mut batch = BondBatch::default();
+        for chunk in group.chunks(LANES) {
+            for (l, &k) in chunk.iter().enumerate() {
+                // SAFETY: the strip schedule runs a group's bonds on one thread, never
+                // concurrently with another bond that shares one of their particles.
+                let b = unsafe { list.get(k as usize) };
+                batch.gather(l, b, &sections[b.section as usize], &state);
             }
-            let (i, j) = (b.i as usize, b.j as usize);
-            let d = pos[i] - pos[j];
-            let len = d.norm();
-            let n = d * (1.0 / len);
-            let arm_i = len * radius[i] / (radius[i] + radius[j]);
-            let lever_i = n * (-arm_i);
-            let lever_j = n * (len - arm_i);
-            let kin = BondKinematics {
-                normal: n,
-                v_rel: (vel[i] + omega[i].cross(&lever_i)) - (vel[j] + omega[j].cross(&lever_j)),
-                omega_rel: omega[i] - omega[j],
-                omega_mean: (omega[i] + omega[j]) * 0.5,
-            };
-            let section = &sections[b.section as usize];
-            b.load.advance(section, &kin, dt);
-            if let Some(mode) = b.load.failure(section) {
-                b.state = BondState::BrokeNow(mode);
-                return 1;
+            batch.pad(chunk.len());
+            batch.advance(dt);
+            for (l, &k) in chunk.iter().enumerate() {
+                // SAFETY: as above.
+                let b = unsafe { list.get(k as usize) };
+                if b.state != BondState::Intact {
+                    continue;
+                }
+                let loads = if batch.settled[l] {
+                    let (next, f, ti, tj) = batch.result(l);
+                    b.load = next;
+                    (f, ti, tj)
+                } else if let Some(loads) = bond_step(b, &sections[b.section as usize], &state, dt)
+                {
+                    loads
+                } else {
+                    broke += 1;
+                    continue;
+                };
+                let (f, ti, tj) = loads;
+                let (i, j) = (b.i as usize, b.j as usize);
+                // SAFETY: as above.
+                unsafe {
+                    *force.get(i) += f;
+                    *force.get(j) -= f;
+                    *torque.get(i) += ti;
+                    *torque.get(j) += tj;
+                }
             }
-            let l = &b.load;
-            let f = n * l.normal_force + l.shear_force;
-            let moment = n * l.twist + l.bending;
-            *force.get(i) += f;
-            *force.get(j) -= f;
-            *torque.get(i) += moment + lever_i.cross(&l.shear_force);
-            *torque.get(j) += lever_j.cross(&(-l.shear_force)) - moment;
-            0
         }
+        broke
     });
     if newly > 0 {
         record_breaks(bonds, p, time);
     }
     newly
+}
+
+/// Advances intact bond `b` (section `sec`) alone by `dt`: the force on i and the torques on
+/// i and j, or `None` when it broke (its state then says how).
+#[inline]
+fn bond_step(
+    b: &mut Bond,
+    sec: &BondSection,
+    p: &PairState,
+    dt: f64,
+) -> Option<(Vec3, Vec3, Vec3)> {
+    let (i, j) = (b.i as usize, b.j as usize);
+    let (kin, lever_i, lever_j) = pair_kinematics(
+        p.position[i] - p.position[j],
+        p.radius[i],
+        p.radius[j],
+        (p.velocity[i], p.velocity[j]),
+        (p.omega[i], p.omega[j]),
+    );
+    b.load.advance(sec, &kin, dt);
+    if let Some(mode) = b.load.failure(sec) {
+        b.state = BondState::BrokeNow(mode);
+        return None;
+    }
+    Some(pair_loads(&kin.normal, &b.load, &lever_i, &lever_j))
+}
+
+/// The bond's kinematics from `d` (centre of j to centre of i, m), the radii (m), and the
+/// velocities and spins of i and j; with the levers from each centre to the bond centre.
+#[inline(always)]
+pub(super) fn pair_kinematics(
+    d: Vec3,
+    radius_i: f64,
+    radius_j: f64,
+    (vel_i, vel_j): (Vec3, Vec3),
+    (omega_i, omega_j): (Vec3, Vec3),
+) -> (BondKinematics, Vec3, Vec3) {
+    let len = d.norm();
+    let n = d * (1.0 / len);
+    let arm_i = len * radius_i / (radius_i + radius_j);
+    let lever_i = n * (-arm_i);
+    let lever_j = n * (len - arm_i);
+    let kin = BondKinematics {
+        normal: n,
+        v_rel: (vel_i + omega_i.cross(&lever_i)) - (vel_j + omega_j.cross(&lever_j)),
+        omega_rel: omega_i - omega_j,
+        omega_mean: (omega_i + omega_j) * 0.5,
+    };
+    (kin, lever_i, lever_j)
+}
+
+/// The bond's loads on its pair, from its normal `n`, its loads and the levers: the force on
+/// i (j gets its opposite), N, and the torques on i and on j, N·m.
+#[inline(always)]
+pub(super) fn pair_loads(
+    n: &Vec3,
+    l: &BondLoad,
+    lever_i: &Vec3,
+    lever_j: &Vec3,
+) -> (Vec3, Vec3, Vec3) {
+    let f = n * l.normal_force + l.shear_force;
+    let moment = n * l.twist + l.bending;
+    (
+        f,
+        moment + lever_i.cross(&l.shear_force),
+        lever_j.cross(&(-l.shear_force)) - moment,
+    )
 }
 
 /// Moves the bonds that broke this step into the record, in id order.

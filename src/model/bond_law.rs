@@ -204,16 +204,25 @@ impl TurnBetween {
     }
 }
 
-/// sin θ and cos θ; Taylor series for the small spins of one step (error below 1e-17 for
-/// |θ| < 1e-3), the library call otherwise.
+/// Spins below this (rad per step) take the series of [`series_sin_cos`].
+pub const SERIES_LIMIT: f64 = 1e-3;
+
+/// sin θ and cos θ by their Taylor series, with an error below 1e-17 for |θ| <
+/// [`SERIES_LIMIT`] (the small spins of one step); branch-free, so that it runs on SIMD lanes.
+#[inline(always)]
+pub fn series_sin_cos(theta: f64) -> (f64, f64) {
+    let t2 = theta * theta;
+    (
+        theta * (1.0 - t2 * (1.0 / 6.0) * (1.0 - t2 * (1.0 / 20.0))),
+        1.0 - t2 * 0.5 * (1.0 - t2 * (1.0 / 12.0)),
+    )
+}
+
+/// sin θ and cos θ: the series for small spins, the library call otherwise.
 #[inline]
 fn small_sin_cos(theta: f64) -> (f64, f64) {
-    if theta.abs() < 1e-3 {
-        let t2 = theta * theta;
-        (
-            theta * (1.0 - t2 * (1.0 / 6.0) * (1.0 - t2 * (1.0 / 20.0))),
-            1.0 - t2 * 0.5 * (1.0 - t2 * (1.0 / 12.0)),
-        )
+    if theta.abs() < SERIES_LIMIT {
+        series_sin_cos(theta)
     } else {
         theta.sin_cos()
     }
@@ -223,6 +232,19 @@ impl BondLoad {
     /// Advances the stored loads by one step of length `dt` (s).
     #[inline]
     pub fn advance(&mut self, sec: &BondSection, k: &BondKinematics, dt: f64) {
+        *self = self.advanced(sec, k, dt, small_sin_cos).0;
+    }
+
+    /// The loads one step of `dt` (s) on, and the spin about the normal in that step (rad),
+    /// with `sin_cos` for the turn by that spin. Branch-free apart from `sin_cos`.
+    #[inline(always)]
+    pub fn advanced(
+        &self,
+        sec: &BondSection,
+        k: &BondKinematics,
+        dt: f64,
+        sin_cos: impl Fn(f64) -> (f64, f64),
+    ) -> (BondLoad, f64) {
         let n = k.normal;
         // Turn the stored tangential vectors with the bond: onto the new normal, then about
         // it by the pair's mean spin (for vectors in the tangent plane, v cos θ + (n × v) sin θ).
@@ -230,11 +252,9 @@ impl BondLoad {
         let mut ft = turn.apply(&self.shear_force);
         let mut mt = turn.apply(&self.bending);
         let spin = k.omega_mean.dot(&n) * dt;
-        if spin != 0.0 {
-            let (s, c) = small_sin_cos(spin);
-            ft = ft * c + n.cross(&ft) * s;
-            mt = mt * c + n.cross(&mt) * s;
-        }
+        let (s, c) = sin_cos(spin);
+        ft = ft * c + n.cross(&ft) * s;
+        mt = mt * c + n.cross(&mt) * s;
         // Remove what round-off left along the normal.
         ft -= n * ft.dot(&n);
         mt -= n * mt.dot(&n);
@@ -243,11 +263,14 @@ impl BondLoad {
         let vt = k.v_rel - n * vn;
         let wn = k.omega_rel.dot(&n);
         let wt = k.omega_rel - n * wn;
-        self.normal_force -= sec.kn_a * vn * dt;
-        self.shear_force = ft - vt * (sec.kt_a * dt);
-        self.twist -= sec.kt_j * wn * dt;
-        self.bending = mt - wt * (sec.kn_i * dt);
-        self.normal = n;
+        let next = BondLoad {
+            normal_force: self.normal_force - sec.kn_a * vn * dt,
+            shear_force: ft - vt * (sec.kt_a * dt),
+            twist: self.twist - sec.kt_j * wn * dt,
+            bending: mt - wt * (sec.kn_i * dt),
+            normal: n,
+        };
+        (next, spin)
     }
 
     /// Tensile stress σ = −Fn/A + |Mt|R_B/I and shear stress τ = |Ft|/A + |Mn|R_B/J, Pa.
@@ -259,20 +282,25 @@ impl BondLoad {
         (sigma, tau)
     }
 
+    /// Whether the bond is surely below its strengths, decided on squared magnitudes with no
+    /// square root (most bonds are far from their strength): σ ≤ σc ⇔ |Mt|R_B/I ≤ σc + Fn/A,
+    /// and τ ≤ τc ⇔ |Ft|/A ≤ τc − |Mn|R_B/J. Branch-free; `false` leaves it to [`Self::failure`].
+    #[inline(always)]
+    pub fn surely_intact(&self, sec: &BondSection) -> bool {
+        let tension_room = sec.sigma_c + self.normal_force * sec.inv_area;
+        let shear_room = sec.tau_c - self.twist.abs() * 0.5 * sec.radius_over_i;
+        (tension_room >= 0.0)
+            & (shear_room >= 0.0)
+            & (self.bending.norm_squared() * (sec.radius_over_i * sec.radius_over_i)
+                <= tension_room * tension_room)
+            & (self.shear_force.norm_squared() * (sec.inv_area * sec.inv_area)
+                <= shear_room * shear_room)
+    }
+
     /// The failure mode if the bond's stresses exceed its strengths.
     #[inline]
     pub fn failure(&self, sec: &BondSection) -> Option<BreakMode> {
-        // Most bonds are far from their strength: decide those on squared magnitudes, with no
-        // square root. σ ≤ σc ⇔ |Mt|R_B/I ≤ σc + Fn/A, and τ ≤ τc ⇔ |Ft|/A ≤ τc − |Mn|R_B/J.
-        let tension_room = sec.sigma_c + self.normal_force * sec.inv_area;
-        let shear_room = sec.tau_c - self.twist.abs() * 0.5 * sec.radius_over_i;
-        if tension_room >= 0.0
-            && shear_room >= 0.0
-            && self.bending.norm_squared() * (sec.radius_over_i * sec.radius_over_i)
-                <= tension_room * tension_room
-            && self.shear_force.norm_squared() * (sec.inv_area * sec.inv_area)
-                <= shear_room * shear_room
-        {
+        if self.surely_intact(sec) {
             return None;
         }
         let (sigma, tau) = self.stresses(sec);

@@ -176,25 +176,29 @@ impl Strips {
     where
         T: Copy + Default + Send + std::ops::Add<Output = T>,
     {
+        self.run_groups(|group, acc| group.iter().fold(acc, |a, &k| a + f(k as usize)))
+    }
+
+    /// [`Strips::run_fold`] a group at a time: `f(items, acc)` runs a group's items (in schedule
+    /// order) and adds their result to `acc`. Each strip starts from `T::default()`; the far
+    /// group starts from the strips' total and runs last.
+    pub fn run_groups<T>(&self, f: impl Fn(&[u32], T) -> T + Sync) -> T
+    where
+        T: Copy + Default + Send + std::ops::Add<Output = T>,
+    {
         let n_strips = self.n_strips;
         let mut total = T::default();
         for parity in 0..2 {
             let strips: Vec<usize> = (parity..n_strips).step_by(2).collect();
             let parts: Vec<T> = strips
                 .par_iter()
-                .map(|&s| {
-                    self.group(s)
-                        .iter()
-                        .fold(T::default(), |acc, &k| acc + f(k as usize))
-                })
+                .map(|&s| f(self.group(s), T::default()))
                 .collect();
             for p in parts {
                 total = total + p;
             }
         }
-        self.group(n_strips)
-            .iter()
-            .fold(total, |acc, &k| acc + f(k as usize))
+        f(self.group(n_strips), total)
     }
 
     /// Bytes held.

@@ -12,9 +12,9 @@
 //! equal spheres the bound is exact; for many it is the usual conservative estimate.
 
 use super::Simulation;
+use crate::model::PairCoefficients;
 use crate::neighbors::strips::SharedMut;
 use crate::Vec3;
-use nalgebra::{Matrix3, Matrix6};
 use rayon::prelude::*;
 
 /// The stiff modes of the model.
@@ -83,41 +83,87 @@ impl Modes {
     fn wants(&self, mode: StiffMode) -> bool {
         self.0.is_none_or(|m| m == mode)
     }
+
+    /// Whether the pass wants each of a normal and a tangential mode.
+    fn pair(&self, normal: StiffMode, tangential: StiffMode) -> (bool, bool) {
+        (self.wants(normal), self.wants(tangential))
+    }
 }
 
-/// Adds a normal spring of stiffness `s` (N/m) along the unit normal `n` to the block `k`,
-/// counted `weight` times. Its lever lies along `n`, so it does not turn the particle.
-fn normal_spring(k: &mut Matrix6<f64>, nn: &Matrix3<f64>, s: f64, weight: f64) {
-    add_block(k, 0, 0, &(nn * (s * weight)));
+/// The springs one element puts on one particle, counted `weight` times, in the form its
+/// 6 × 6 block takes them (n the unit normal, P = I − n nᵀ): translation t_n n nᵀ + t_t P,
+/// coupling −c [n]× (and its transpose), rotation r_n n nᵀ + r_t P.
+///
+/// A normal spring s adds t_n = s (its lever lies along n, so it does not turn the
+/// particle). A tangential spring s at the lever a = `arm` n (contact point − centre) adds,
+/// with u = dx − [a]× dθ and K = BᵀSB for S = sP: t_t = s, c = s·arm, r_t = s·arm². A twist
+/// spring adds r_n, a bending spring r_t.
+#[derive(Clone, Copy, Default)]
+struct Springs {
+    t_n: f64,
+    t_t: f64,
+    c: f64,
+    r_n: f64,
+    r_t: f64,
 }
 
-/// Adds a tangential spring of stiffness `s` (N/m) in the plane normal to `n`, acting at the
-/// lever a = `arm` n (m, contact point − centre), to the block `k`, counted `weight` times.
-/// With u = dx − [a]× dθ, K = BᵀSB for S = s(I − nnᵀ): translation s(I − nnᵀ), coupling
-/// −s·arm·[n]×, rotation s·arm²(I − nnᵀ).
-fn tangential_spring(k: &mut Matrix6<f64>, n: &Vec3, tp: &Matrix3<f64>, arm: f64, s: f64, w: f64) {
-    let sw = s * w;
-    let tr = n.cross_matrix() * (-sw * arm);
-    add_block(k, 0, 0, &(tp * sw));
-    add_block(k, 0, 3, &tr);
-    add_block(k, 3, 0, &tr.transpose());
-    add_block(k, 3, 3, &(tp * (sw * arm * arm)));
+impl Springs {
+    /// A tangential spring of stiffness `s` (N/m) at lever `arm` (m).
+    fn tangential(s: f64, arm: f64) -> Self {
+        Springs {
+            t_t: s,
+            c: s * arm,
+            r_t: s * arm * arm,
+            ..Springs::default()
+        }
+    }
+
+    /// Adds the springs, times `weight`, to the block `k`: t_n n nᵀ + t_t P = t_t I +
+    /// (t_n − t_t) n nᵀ, the same for rotation, and c n to the coupling's vector.
+    fn add_to(&self, k: &mut Block, n: &Vec3, weight: f64) {
+        let nn = [
+            n.x * n.x,
+            n.y * n.y,
+            n.z * n.z,
+            n.x * n.y,
+            n.x * n.z,
+            n.y * n.z,
+        ];
+        let (along_t, along_r) = (
+            (self.t_n - self.t_t) * weight,
+            (self.r_n - self.r_t) * weight,
+        );
+        for e in 0..6 {
+            k.t[e] += along_t * nn[e];
+            k.r[e] += along_r * nn[e];
+        }
+        k.t_iso += self.t_t * weight;
+        k.r_iso += self.r_t * weight;
+        k.v += n * (self.c * weight);
+    }
 }
 
-/// Adds a rotational spring `r` (N·m/rad) to the block `k`, counted `weight` times.
-fn rotational(k: &mut Matrix6<f64>, r: &Matrix3<f64>, weight: f64) {
-    add_block(k, 3, 3, &(r * weight));
+/// A particle's 6 × 6 stiffness block in the form its elements add up to: translation
+/// t_iso I + S(t), rotation r_iso I + S(r), S(·) the symmetric 3 × 3 of entries xx, yy, zz,
+/// xy, xz, yz, and the coupling −[v]× above the diagonal (its transpose below), a sum of
+/// skew matrices being skew.
+#[derive(Clone, Copy, Default)]
+struct Block {
+    t: [f64; 6],
+    t_iso: f64,
+    r: [f64; 6],
+    r_iso: f64,
+    v: Vec3,
 }
 
-fn add_block(k: &mut Matrix6<f64>, row: usize, col: usize, b: &Matrix3<f64>) {
-    let mut view = k.fixed_view_mut::<3, 3>(row, col);
-    view += b;
-}
-
-/// n nᵀ and I − n nᵀ for a unit normal.
-fn projectors(n: &Vec3) -> (Matrix3<f64>, Matrix3<f64>) {
-    let nn = n * n.transpose();
-    (nn, Matrix3::identity() - nn)
+impl Block {
+    /// Σ_b |S_ab| over the row a of the symmetric matrix iso I + S(`s`).
+    fn row_sum(s: &[f64; 6], iso: f64, a: usize) -> f64 {
+        const ROW: [[usize; 3]; 3] = [[0, 3, 4], [3, 1, 5], [4, 5, 2]];
+        let [x, y, z] = ROW[a].map(|e| s[e].abs());
+        let diag = [x, y, z][a];
+        x + y + z - diag + (s[ROW[a][a]] + iso).abs()
+    }
 }
 
 /// The critical step of `sim` as it is now over every mode (`only: None`) or one mode, or
@@ -126,7 +172,7 @@ pub fn critical_step(sim: &Simulation, only: Option<StiffMode>) -> Option<Critic
     let p = &sim.particles;
     let n = p.len();
     let modes = Modes(only);
-    let mut blocks = vec![Matrix6::zeros(); n];
+    let mut blocks = vec![Block::default(); n];
     add_bonds(sim, &mut blocks, modes);
     let zeta_pairs = add_pairs(sim, &mut blocks, modes);
     let zeta_walls = add_boundary(sim, &mut blocks, modes);
@@ -184,30 +230,30 @@ pub fn check_step(sim: &mut Simulation) -> Result<(), String> {
     ))
 }
 
-/// Largest absolute row sum of M^-½ K M^-½, 1/s²; prescribed motions have no rows.
-fn row_sum_bound(k: &Matrix6<f64>, m: f64, inertia: f64, fix: crate::particles::Fixity) -> f64 {
-    let scale = |r: usize| {
-        if r < 3 {
-            if fix.translation {
-                0.0
-            } else {
-                1.0 / m.sqrt()
-            }
-        } else if fix.rotation {
-            0.0
-        } else {
-            1.0 / inertia.sqrt()
-        }
+/// Largest absolute row sum of M^-½ K M^-½, 1/s²; prescribed motions have no rows. Row a
+/// of either half of −[v]× (or its transpose) sums to |v|₁ − |v_a|.
+fn row_sum_bound(k: &Block, m: f64, inertia: f64, fix: crate::particles::Fixity) -> f64 {
+    let s_t = if fix.translation { 0.0 } else { 1.0 / m.sqrt() };
+    let s_r = if fix.rotation {
+        0.0
+    } else {
+        1.0 / inertia.sqrt()
     };
-    let s: [f64; 6] = std::array::from_fn(scale);
-    (0..6)
-        .map(|r| (0..6).map(|c| (k[(r, c)] * s[r] * s[c]).abs()).sum::<f64>())
+    let v = k.v.abs();
+    let v1 = v.x + v.y + v.z;
+    (0..3)
+        .map(|a| {
+            let coupling = (v1 - v[a]) * s_t * s_r;
+            let translation = Block::row_sum(&k.t, k.t_iso, a) * s_t * s_t + coupling;
+            let rotation = Block::row_sum(&k.r, k.r_iso, a) * s_r * s_r + coupling;
+            translation.max(rotation)
+        })
         .fold(0.0, f64::max)
 }
 
 /// Adds every intact bond's springs, on the bonds' strip schedule (no two concurrent bonds
 /// share a particle, and each particle sums its bonds in a fixed order).
-fn add_bonds(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) {
+fn add_bonds(sim: &Simulation, blocks: &mut [Block], modes: Modes) {
     let p = &sim.particles;
     let list = &sim.bonds.list;
     let shared = SharedMut::new(blocks);
@@ -223,24 +269,24 @@ fn add_bonds(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) {
             return 0;
         }
         let n = d / len;
-        let (nn, tp) = projectors(&n);
         let arm_i = len * p.radius[i] / (p.radius[i] + p.radius[j]);
         let sec = sim.bonds.section(bond);
         for (q, arm) in [(i, -arm_i), (j, len - arm_i)] {
-            // SAFETY: the schedule never runs two bonds of one particle at once.
-            let k = unsafe { shared.get(q) };
-            if modes.wants(StiffMode::BondNormal) {
-                normal_spring(k, &nn, sec.kn_a, 2.0);
-            }
+            let mut springs = Springs::default();
             if modes.wants(StiffMode::BondShear) {
-                tangential_spring(k, &n, &tp, arm, sec.kt_a, 2.0);
+                springs = Springs::tangential(sec.kt_a, arm);
+            }
+            if modes.wants(StiffMode::BondNormal) {
+                springs.t_n = sec.kn_a;
             }
             if modes.wants(StiffMode::BondTwist) {
-                rotational(k, &(nn * sec.kt_j), 2.0);
+                springs.r_n = sec.kt_j;
             }
             if modes.wants(StiffMode::BondBending) {
-                rotational(k, &(tp * sec.kn_i), 2.0);
+                springs.r_t += sec.kn_i;
             }
+            // SAFETY: the schedule never runs two bonds of one particle at once.
+            springs.add_to(unsafe { shared.get(q) }, &n, 2.0);
         }
         0
     };
@@ -255,7 +301,7 @@ fn add_bonds(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) {
 
 /// Adds every touching pair's Hertz and Mindlin springs at its overlap, on the pairs' strip
 /// schedule; returns the largest damping ratio met.
-fn add_pairs(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) -> f64 {
+fn add_pairs(sim: &Simulation, blocks: &mut [Block], modes: Modes) -> f64 {
     let p = &sim.particles;
     let pairs = sim.pair_list();
     let shared = SharedMut::new(blocks);
@@ -273,16 +319,15 @@ fn add_pairs(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) -> f64
             .pair(p.material[i] as usize, p.material[j] as usize);
         let sqrt_rd = (ri * rj / (ri + rj) * overlap).sqrt();
         let n = d / dist;
-        let (nn, tp) = projectors(&n);
         for (q, arm) in [(i, -(ri - 0.5 * overlap)), (j, rj - 0.5 * overlap)] {
+            let springs = contact_springs(
+                modes.pair(StiffMode::ContactNormal, StiffMode::ContactTangential),
+                c,
+                sqrt_rd,
+                arm,
+            );
             // SAFETY: the schedule never runs two pairs of one particle at once.
-            let k = unsafe { shared.get(q) };
-            if modes.wants(StiffMode::ContactNormal) {
-                normal_spring(k, &nn, 2.0 * c.e_star * sqrt_rd, 2.0);
-            }
-            if modes.wants(StiffMode::ContactTangential) {
-                tangential_spring(k, &n, &tp, arm, 8.0 * c.g_star * sqrt_rd, 2.0);
-            }
+            springs.add_to(unsafe { shared.get(q) }, &n, 2.0);
         }
         Zeta(damping_ratio(c.beta))
     };
@@ -309,7 +354,7 @@ impl std::ops::Add for Zeta {
 
 /// Adds every sphere–boundary contact's springs at its overlap (one particle at a time);
 /// returns the largest damping ratio met.
-fn add_boundary(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) -> f64 {
+fn add_boundary(sim: &Simulation, blocks: &mut [Block], modes: Modes) -> f64 {
     let p = &sim.particles;
     let mut zeta: f64 = 0.0;
     for (i, contact) in sim.boundary_contact_list().filter(|(_, c)| !c.passing) {
@@ -320,17 +365,34 @@ fn add_boundary(sim: &Simulation, blocks: &mut [Matrix6<f64>], modes: Modes) -> 
         zeta = zeta.max(damping_ratio(c.beta));
         let r = p.radius[i];
         let sqrt_rd = (r * contact.overlap).sqrt();
-        let n = &contact.normal;
-        let (nn, tp) = projectors(n);
         let arm = -(r - contact.overlap);
-        if modes.wants(StiffMode::BoundaryNormal) {
-            normal_spring(&mut blocks[i], &nn, 2.0 * c.e_star * sqrt_rd, 1.0);
-        }
-        if modes.wants(StiffMode::BoundaryTangential) {
-            tangential_spring(&mut blocks[i], n, &tp, arm, 8.0 * c.g_star * sqrt_rd, 1.0);
-        }
+        let springs = contact_springs(
+            modes.pair(StiffMode::BoundaryNormal, StiffMode::BoundaryTangential),
+            c,
+            sqrt_rd,
+            arm,
+        );
+        springs.add_to(&mut blocks[i], &contact.normal, 1.0);
     }
     zeta
+}
+
+/// The Hertz normal spring 2E*√(R*δ) and the Mindlin tangential spring 8G*√(R*δ) at lever
+/// `arm` (m) of a contact, each where wanted.
+fn contact_springs(
+    (normal, tangential): (bool, bool),
+    c: &PairCoefficients,
+    sqrt_rd: f64,
+    arm: f64,
+) -> Springs {
+    let mut springs = Springs::default();
+    if tangential {
+        springs = Springs::tangential(8.0 * c.g_star * sqrt_rd, arm);
+    }
+    if normal {
+        springs.t_n = 2.0 * c.e_star * sqrt_rd;
+    }
+    springs
 }
 
 /// Damping ratio of the Hertz–Mindlin normal dashpot, √(5/6)|β| (β = ln e / √(ln²e + π²)).

@@ -1,0 +1,209 @@
+//! The bond law on [`LANES`] bonds at a time: their kinematics, loads and sections gathered
+//! into arrays by component, one SIMD lane per bond, so that each instruction advances
+//! several bonds. Every lane does the arithmetic of [`super::pass::bond_step`] in the same
+//! order, so a bond gets the same bits on a lane as alone.
+
+use super::pass::{pair_kinematics, pair_loads};
+use super::Bond;
+use crate::model::bond_law::{series_sin_cos, BondLoad, BondSection, SERIES_LIMIT};
+use crate::Vec3;
+
+/// Bonds per batch (eight f64 lanes fill an AVX-512 register, two AVX2 ones).
+pub const LANES: usize = 8;
+
+type Lane = [f64; LANES];
+
+/// A vector per lane, by component.
+#[derive(Clone, Copy, Default)]
+struct Lanes3 {
+    x: Lane,
+    y: Lane,
+    z: Lane,
+}
+
+impl Lanes3 {
+    #[inline(always)]
+    fn get(&self, l: usize) -> Vec3 {
+        Vec3::new(self.x[l], self.y[l], self.z[l])
+    }
+
+    #[inline(always)]
+    fn set(&mut self, l: usize, v: &Vec3) {
+        (self.x[l], self.y[l], self.z[l]) = (v.x, v.y, v.z);
+    }
+}
+
+/// The particles' state a bond reads.
+pub struct PairState<'a> {
+    /// Positions, m.
+    pub position: &'a [Vec3],
+    /// Velocities, m/s.
+    pub velocity: &'a [Vec3],
+    /// Angular velocities, rad/s.
+    pub omega: &'a [Vec3],
+    /// Radii, m.
+    pub radius: &'a [f64],
+}
+
+/// What one batch of bonds reads and what it gives back.
+#[derive(Default)]
+pub struct BondBatch {
+    /// Centre of j to centre of i, m.
+    d: Lanes3,
+    radius_i: Lane,
+    radius_j: Lane,
+    vel_i: Lanes3,
+    vel_j: Lanes3,
+    omega_i: Lanes3,
+    omega_j: Lanes3,
+    normal_force: Lane,
+    shear_force: Lanes3,
+    twist: Lane,
+    bending: Lanes3,
+    normal: Lanes3,
+    kn_a: Lane,
+    kt_a: Lane,
+    kt_j: Lane,
+    kn_i: Lane,
+    sigma_c: Lane,
+    tau_c: Lane,
+    inv_area: Lane,
+    radius_over_i: Lane,
+    /// The advanced loads, by component (their normal is `next_normal`).
+    next_normal_force: Lane,
+    next_shear_force: Lanes3,
+    next_twist: Lane,
+    next_bending: Lanes3,
+    next_normal: Lanes3,
+    /// Force on i (j gets its opposite), N.
+    force: Lanes3,
+    /// Torques on i and on j, N·m.
+    torque_i: Lanes3,
+    torque_j: Lanes3,
+    /// Lanes whose result stands: spin within the series and surely below the strengths.
+    /// The others are redone one by one, with the library's sine and the exact failure test.
+    pub settled: [bool; LANES],
+}
+
+impl BondBatch {
+    /// Loads bond `b` (with section `sec`) into lane `l`.
+    #[inline(always)]
+    pub fn gather(&mut self, l: usize, b: &Bond, sec: &BondSection, p: &PairState) {
+        let (i, j) = (b.i as usize, b.j as usize);
+        self.d.set(l, &(p.position[i] - p.position[j]));
+        (self.radius_i[l], self.radius_j[l]) = (p.radius[i], p.radius[j]);
+        self.vel_i.set(l, &p.velocity[i]);
+        self.vel_j.set(l, &p.velocity[j]);
+        self.omega_i.set(l, &p.omega[i]);
+        self.omega_j.set(l, &p.omega[j]);
+        let load = &b.load;
+        self.normal_force[l] = load.normal_force;
+        self.shear_force.set(l, &load.shear_force);
+        self.twist[l] = load.twist;
+        self.bending.set(l, &load.bending);
+        self.normal.set(l, &load.normal);
+        self.kn_a[l] = sec.kn_a;
+        self.kt_a[l] = sec.kt_a;
+        self.kt_j[l] = sec.kt_j;
+        self.kn_i[l] = sec.kn_i;
+        self.sigma_c[l] = sec.sigma_c;
+        self.tau_c[l] = sec.tau_c;
+        self.inv_area[l] = sec.inv_area;
+        self.radius_over_i[l] = sec.radius_over_i;
+    }
+
+    /// Fills lanes `from..` with copies of lane 0 (a short last batch; their results are
+    /// not used).
+    pub fn pad(&mut self, from: usize) {
+        for l in from..LANES {
+            macro_rules! copy {
+                ($($f:ident),*) => { $( self.$f[l] = self.$f[0]; )* };
+            }
+            macro_rules! copy3 {
+                ($($f:ident),*) => { $( self.$f.set(l, &self.$f.get(0)); )* };
+            }
+            copy!(
+                radius_i,
+                radius_j,
+                normal_force,
+                twist,
+                kn_a,
+                kt_a,
+                kt_j,
+                kn_i
+            );
+            copy!(sigma_c, tau_c, inv_area, radius_over_i);
+            copy3!(
+                d,
+                vel_i,
+                vel_j,
+                omega_i,
+                omega_j,
+                shear_force,
+                bending,
+                normal
+            );
+        }
+    }
+
+    /// Advances every lane by `dt` (s).
+    #[inline(always)]
+    pub fn advance(&mut self, dt: f64) {
+        for l in 0..LANES {
+            let (kin, lever_i, lever_j) = pair_kinematics(
+                self.d.get(l),
+                self.radius_i[l],
+                self.radius_j[l],
+                (self.vel_i.get(l), self.vel_j.get(l)),
+                (self.omega_i.get(l), self.omega_j.get(l)),
+            );
+            let sec = BondSection {
+                radius: 0.0,
+                kn_a: self.kn_a[l],
+                kt_a: self.kt_a[l],
+                kt_j: self.kt_j[l],
+                kn_i: self.kn_i[l],
+                sigma_c: self.sigma_c[l],
+                tau_c: self.tau_c[l],
+                inv_area: self.inv_area[l],
+                radius_over_i: self.radius_over_i[l],
+            };
+            let load = BondLoad {
+                normal_force: self.normal_force[l],
+                shear_force: self.shear_force.get(l),
+                twist: self.twist[l],
+                bending: self.bending.get(l),
+                normal: self.normal.get(l),
+            };
+            let (next, spin) = load.advanced(&sec, &kin, dt, series_sin_cos);
+            self.settled[l] = (spin.abs() < SERIES_LIMIT) & next.surely_intact(&sec);
+            let (f, ti, tj) = pair_loads(&kin.normal, &next, &lever_i, &lever_j);
+            self.force.set(l, &f);
+            self.torque_i.set(l, &ti);
+            self.torque_j.set(l, &tj);
+            self.next_normal_force[l] = next.normal_force;
+            self.next_shear_force.set(l, &next.shear_force);
+            self.next_twist[l] = next.twist;
+            self.next_bending.set(l, &next.bending);
+            self.next_normal.set(l, &next.normal);
+        }
+    }
+
+    /// Lane `l`'s advanced loads, and the force on i and the torques on i and j.
+    #[inline(always)]
+    pub fn result(&self, l: usize) -> (BondLoad, Vec3, Vec3, Vec3) {
+        let next = BondLoad {
+            normal_force: self.next_normal_force[l],
+            shear_force: self.next_shear_force.get(l),
+            twist: self.next_twist[l],
+            bending: self.next_bending.get(l),
+            normal: self.next_normal.get(l),
+        };
+        (
+            next,
+            self.force.get(l),
+            self.torque_i.get(l),
+            self.torque_j.get(l),
+        )
+    }
+}
