@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
 pub use creation::{create_bonds, BondCreation};
-pub use pass::add_bond_loads;
+pub use pass::{record_breaks, BondPass};
 pub use record::{BondTally, BrokenBond};
 
 /// One bond between particles `i` and `j` (indices into the particle store).

@@ -9,37 +9,58 @@ use crate::neighbors::strips::SharedMut;
 use crate::particles::Particles;
 use crate::Vec3;
 
-/// Advances every bond by `dt`; adds bond loads to the particles' force and torque; records
-/// the bonds that broke at `time`. Returns how many broke.
+/// One step's bond pass, run a strip group at a time (alone, or beside the pair contacts in
+/// one pass of the strips, [`crate::solver::step_loads`]): every intact bond advances its
+/// loads by `dt`, checks its strength, and scatters its force and moments into the particles.
 ///
-/// Each strip runs its bonds [`LANES`] at a time ([`BondBatch`]) and scatters their loads in
+/// A group runs its bonds [`LANES`] at a time ([`BondBatch`]) and scatters their loads in
 /// schedule order; a bond whose lane result does not stand (a large spin, or near its
-/// strength) is redone alone by [`bond_step`].
-pub fn add_bond_loads(bonds: &mut Bonds, p: &mut Particles, dt: f64, time: f64) -> usize {
-    if bonds.list.is_empty() {
-        return 0;
+/// strength) is redone alone by [`bond_step`]. A bond that breaks applies no load from that
+/// step on; [`record_breaks`] records it.
+pub struct BondPass<'a> {
+    state: PairState<'a>,
+    sections: &'a [BondSection],
+    list: SharedMut<'a, Bond>,
+    dt: f64,
+}
+
+impl<'a> BondPass<'a> {
+    /// The pass over the bonds `list` with their `sections`, the particles' state `state`,
+    /// steps of `dt` (s).
+    pub fn new(
+        list: &'a mut [Bond],
+        sections: &'a [BondSection],
+        state: PairState<'a>,
+        dt: f64,
+    ) -> Self {
+        BondPass {
+            state,
+            sections,
+            list: SharedMut::new(list),
+            dt,
+        }
     }
-    let state = PairState {
-        position: &p.position,
-        velocity: &p.velocity,
-        omega: &p.omega,
-        radius: &p.radius,
-    };
-    let force = SharedMut::new(&mut p.force);
-    let torque = SharedMut::new(&mut p.torque);
-    let sections = &bonds.sections;
-    let list = SharedMut::new(&mut bonds.list);
-    let newly = bonds.strips.run_groups(|group, mut broke| {
+
+    /// Runs the bonds of one strip group, adding their loads to `force` and `torque`;
+    /// returns `broke` plus the number that broke.
+    pub fn group(
+        &self,
+        force: &SharedMut<Vec3>,
+        torque: &SharedMut<Vec3>,
+        group: &[u32],
+        mut broke: usize,
+    ) -> usize {
+        let (list, sections, state) = (&self.list, self.sections, &self.state);
         let mut batch = BondBatch::default();
         for chunk in group.chunks(LANES) {
             for (l, &k) in chunk.iter().enumerate() {
                 // SAFETY: the strip schedule runs a group's bonds on one thread, never
-                // concurrently with another bond that shares one of their particles.
+                // concurrently with another bond (or pair) that shares one of their particles.
                 let b = unsafe { list.get(k as usize) };
-                batch.gather(l, b, &sections[b.section as usize], &state);
+                batch.gather(l, b, &sections[b.section as usize], state);
             }
             batch.pad(chunk.len());
-            batch.advance(dt);
+            batch.advance(self.dt);
             for (l, &k) in chunk.iter().enumerate() {
                 // SAFETY: as above.
                 let b = unsafe { list.get(k as usize) };
@@ -50,7 +71,8 @@ pub fn add_bond_loads(bonds: &mut Bonds, p: &mut Particles, dt: f64, time: f64) 
                     let (next, f, ti, tj) = batch.result(l);
                     b.load = next;
                     (f, ti, tj)
-                } else if let Some(loads) = bond_step(b, &sections[b.section as usize], &state, dt)
+                } else if let Some(loads) =
+                    bond_step(b, &sections[b.section as usize], state, self.dt)
                 {
                     loads
                 } else {
@@ -69,11 +91,7 @@ pub fn add_bond_loads(bonds: &mut Bonds, p: &mut Particles, dt: f64, time: f64) 
             }
         }
         broke
-    });
-    if newly > 0 {
-        record_breaks(bonds, p, time);
     }
-    newly
 }
 
 /// Advances intact bond `b` (section `sec`) alone by `dt`: the force on i and the torques on
@@ -144,7 +162,7 @@ pub(super) fn pair_loads(
 }
 
 /// Moves the bonds that broke this step into the record, in id order.
-fn record_breaks(bonds: &mut Bonds, p: &Particles, time: f64) {
+pub fn record_breaks(bonds: &mut Bonds, p: &Particles, time: f64) {
     let mut now: Vec<(u32, BrokenBond)> = Vec::new();
     for b in bonds.list.iter_mut() {
         let BondState::BrokeNow(mode) = b.state else {

@@ -186,24 +186,64 @@ impl Strips {
     where
         T: Copy + Default + Send + std::ops::Add<Output = T>,
     {
+        self.fold_strips(|s, acc| f(self.group(s), acc))
+    }
+
+    /// Runs this schedule and `other`, built from the same strip labels, in one pass of the
+    /// strips: in each strip, this schedule's group with `first`, then `other`'s with `second`
+    /// (as [`Strips::run_groups`] does each). One parallel region per parity serves both.
+    /// `None` when the two have different strips.
+    pub fn run_groups_with<A, B>(
+        &self,
+        other: &Strips,
+        first: impl Fn(&[u32], A) -> A + Sync,
+        second: impl Fn(&[u32], B) -> B + Sync,
+    ) -> Option<(A, B)>
+    where
+        A: Copy + Default + Send + std::ops::Add<Output = A>,
+        B: Copy + Default + Send + std::ops::Add<Output = B>,
+    {
+        if self.n_strips != other.n_strips || self.offsets.is_empty() || other.offsets.is_empty() {
+            return None;
+        }
+        let Both(a, b) = self
+            .fold_strips(|s, Both(a, b)| Both(first(self.group(s), a), second(other.group(s), b)));
+        Some((a, b))
+    }
+
+    /// Runs `run(s, acc)` for every strip s, even strips in parallel, then odd ones, each from
+    /// `T::default()`, their results added in strip order; then the far group (s = number of
+    /// strips) from that total.
+    fn fold_strips<T>(&self, run: impl Fn(usize, T) -> T + Sync) -> T
+    where
+        T: Copy + Default + Send + std::ops::Add<Output = T>,
+    {
         let n_strips = self.n_strips;
         let mut total = T::default();
         for parity in 0..2 {
             let strips: Vec<usize> = (parity..n_strips).step_by(2).collect();
-            let parts: Vec<T> = strips
-                .par_iter()
-                .map(|&s| f(self.group(s), T::default()))
-                .collect();
+            let parts: Vec<T> = strips.par_iter().map(|&s| run(s, T::default())).collect();
             for p in parts {
                 total = total + p;
             }
         }
-        f(self.group(n_strips), total)
+        run(n_strips, total)
     }
 
     /// Bytes held.
     pub fn memory_bytes(&self) -> usize {
         (self.order.capacity() + self.offsets.capacity()) * 4
+    }
+}
+
+/// Two results summed side by side.
+#[derive(Clone, Copy, Default)]
+struct Both<A, B>(A, B);
+
+impl<A: std::ops::Add<Output = A>, B: std::ops::Add<Output = B>> std::ops::Add for Both<A, B> {
+    type Output = Both<A, B>;
+    fn add(self, o: Self) -> Self {
+        Both(self.0 + o.0, self.1 + o.1)
     }
 }
 

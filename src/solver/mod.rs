@@ -7,6 +7,7 @@ pub mod pair_forces;
 pub mod phase_clock;
 pub mod simulation;
 pub mod stability;
+pub mod step_loads;
 pub mod timestep;
 
 pub use simulation::{PointLoad, Simulation};

@@ -6,8 +6,7 @@ use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::neighbors::strips::SharedMut;
-use crate::neighbors::PairList;
-use crate::particles::{Particles, NO_CLUSTER};
+use crate::particles::NO_CLUSTER;
 use crate::Vec3;
 
 /// Read-only particle state the contact law needs.
@@ -106,97 +105,92 @@ pub struct NonConservative<'a> {
     pub torque: &'a mut [Vec3],
 }
 
-/// Adds every pair's contact loads to `force` and `torque`; returns the number of pairs
-/// touching and the largest overlap as a fraction of the smaller radius.
-pub fn add_pair_loads(
-    pairs: &mut PairList,
-    p: &mut Particles,
-    walls: &BoundaryContacts,
-    table: &InteractionTable,
+/// One step's pair contacts, run a strip group at a time (alone, or beside the bonds in one
+/// pass of the strips, [`crate::solver::step_loads`]).
+pub struct PairPass<'a> {
+    kin: Kinematics<'a>,
+    table: &'a InteractionTable,
     dt: f64,
-) -> (usize, f64) {
-    let mut none = NonConservative {
-        force: &mut [],
-        torque: &mut [],
-    };
-    let t = scatter::<false>(pairs, p, walls, table, dt, &mut none);
-    (t.contacts, t.worst.ratio())
+    owner: &'a [u32],
+    partner: &'a [u32],
+    shear: SharedMut<'a, Vec3>,
+    roll: Option<SharedMut<'a, Vec3>>,
+    nc_force: SharedMut<'a, Vec3>,
+    nc_torque: SharedMut<'a, Vec3>,
 }
 
-/// [`add_pair_loads`], also adding each contact's non-conservative force and torque to `nc`
-/// and summing the elastic energy of the overlaps (in the fixed strip order, so the sums are
-/// thread-count independent).
-pub fn add_pair_loads_tracked(
-    pairs: &mut PairList,
-    p: &mut Particles,
-    walls: &BoundaryContacts,
-    table: &InteractionTable,
-    dt: f64,
-    nc: &mut NonConservative,
-) -> (PairTotals, f64) {
-    let t = scatter::<true>(pairs, p, walls, table, dt, nc);
-    (t, t.worst.ratio())
-}
+impl<'a> PairPass<'a> {
+    /// The pass over the pairs `owner[k]`–`partner[k]` with their histories `shear` and
+    /// `roll` (empty when no interaction keeps one), the particles' state `kin`, steps of `dt`
+    /// (s); with energy tracking, each contact's non-conservative force and torque also go to
+    /// `nc` (empty slices otherwise).
+    pub fn new(
+        (owner, partner): (&'a [u32], &'a [u32]),
+        (shear, roll): (&'a mut [Vec3], &'a mut [Vec3]),
+        kin: Kinematics<'a>,
+        table: &'a InteractionTable,
+        dt: f64,
+        nc: &'a mut NonConservative,
+    ) -> Self {
+        PairPass {
+            kin,
+            table,
+            dt,
+            owner,
+            partner,
+            shear: SharedMut::new(shear),
+            roll: (!roll.is_empty()).then(|| SharedMut::new(roll)),
+            nc_force: SharedMut::new(nc.force),
+            nc_torque: SharedMut::new(nc.torque),
+        }
+    }
 
-fn scatter<const TRACK: bool>(
-    pairs: &mut PairList,
-    p: &mut Particles,
-    walls: &BoundaryContacts,
-    table: &InteractionTable,
-    dt: f64,
-    nc: &mut NonConservative,
-) -> PairTotals {
-    let kin = Kinematics {
-        position: &p.position,
-        velocity: &p.velocity,
-        omega: &p.omega,
-        radius: &p.radius,
-        mass: &p.mass,
-        inertia: &p.inertia,
-        material: &p.material,
-        cluster: &p.cluster,
-        pair_degree: &pairs.degree,
-        walls,
-    };
-    let force = SharedMut::new(&mut p.force);
-    let torque = SharedMut::new(&mut p.torque);
-    let owner = &pairs.owner;
-    let partner = &pairs.partner;
-    let shear = SharedMut::new(&mut pairs.shear);
-    let has_roll = !pairs.roll.is_empty();
-    let roll = SharedMut::new(&mut pairs.roll);
-    let nc_force = SharedMut::new(nc.force);
-    let nc_torque = SharedMut::new(nc.torque);
-    let one = |k: usize| {
-        let (i, j) = (owner[k] as usize, partner[k] as usize);
-        // SAFETY: the strip schedule runs pair k once, and never concurrently with another
-        // pair that shares particle i or j.
-        unsafe {
-            let mut no_roll = Vec3::zeros();
-            let r = if has_roll { roll.get(k) } else { &mut no_roll };
-            match pair_load::<TRACK>(&kin, table, i, j, shear.get(k), r, dt) {
-                Some((f, ti, tj, worst, track)) => {
-                    *force.get(i) += f;
-                    *force.get(j) -= f;
-                    *torque.get(i) += ti;
-                    *torque.get(j) += tj;
-                    if TRACK {
-                        *nc_force.get(i) += track.force;
-                        *nc_force.get(j) -= track.force;
-                        *nc_torque.get(i) += track.torque_i;
-                        *nc_torque.get(j) += track.torque_j;
-                    }
-                    PairTotals {
+    /// Runs the pairs of one strip group in order, adding their loads to `force` and `torque`
+    /// and their totals to `acc`.
+    pub fn group<const TRACK: bool>(
+        &self,
+        force: &SharedMut<Vec3>,
+        torque: &SharedMut<Vec3>,
+        group: &[u32],
+        mut acc: PairTotals,
+    ) -> PairTotals {
+        for &k in group {
+            let k = k as usize;
+            let (i, j) = (self.owner[k] as usize, self.partner[k] as usize);
+            // SAFETY: the strip schedule runs pair k once, and never concurrently with
+            // another pair (or bond) that shares particle i or j.
+            unsafe {
+                let mut no_roll = Vec3::zeros();
+                let r = match &self.roll {
+                    Some(roll) => roll.get(k),
+                    None => &mut no_roll,
+                };
+                let kin = &self.kin;
+                let Some((f, ti, tj, worst, track)) =
+                    pair_load::<TRACK>(kin, self.table, i, j, self.shear.get(k), r, self.dt)
+                else {
+                    continue;
+                };
+                *force.get(i) += f;
+                *force.get(j) -= f;
+                *torque.get(i) += ti;
+                *torque.get(j) += tj;
+                if TRACK {
+                    *self.nc_force.get(i) += track.force;
+                    *self.nc_force.get(j) -= track.force;
+                    *self.nc_torque.get(i) += track.torque_i;
+                    *self.nc_torque.get(j) += track.torque_j;
+                }
+                acc = acc
+                    + PairTotals {
                         contacts: 1,
                         elastic: track.elastic,
                         worst,
-                    }
-                }
-                None => PairTotals::default(),
+                    };
             }
         }
-    };
-    pairs.strips.run_fold(one)
+        acc
+    }
 }
 
 /// The non-conservative loads and stored energy of one contact (energy tracking).

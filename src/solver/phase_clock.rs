@@ -15,23 +15,20 @@ pub enum Phase {
     Boundary,
     /// Neighbour-list rebuild, bond schedule and mesh clearance (when due).
     Neighbours,
-    /// Particle–particle contacts.
-    Pairs,
-    /// The bond pass.
-    Bonds,
+    /// Particle–particle contacts and the bond pass (one pass of the strips).
+    Contacts,
     /// Gravity, damping and the closing kick (when not deferred), energy accounting.
     Kick,
 }
 
 impl Phase {
     /// Every phase, in step order.
-    pub const ALL: [Phase; 7] = [
+    pub const ALL: [Phase; 6] = [
         Phase::StepCheck,
         Phase::Machine,
         Phase::Boundary,
         Phase::Neighbours,
-        Phase::Pairs,
-        Phase::Bonds,
+        Phase::Contacts,
         Phase::Kick,
     ];
 
@@ -42,8 +39,7 @@ impl Phase {
             Phase::Machine => "machine",
             Phase::Boundary => "boundary (kick, drift, walls, meshes)",
             Phase::Neighbours => "neighbour rebuild",
-            Phase::Pairs => "pair contacts",
-            Phase::Bonds => "bonds",
+            Phase::Contacts => "pair contacts and bonds",
             Phase::Kick => "closing kick",
         }
     }

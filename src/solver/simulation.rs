@@ -2,9 +2,10 @@
 
 use super::energy::EnergyMeter;
 use super::kick::{faster, BodyForces, MassProperties};
-use super::pair_forces::{add_pair_loads, add_pair_loads_tracked, NonConservative};
+use super::pair_forces::NonConservative;
 use super::phase_clock::{Phase, PhaseClock};
-use crate::bonds::{add_bond_loads, create_bonds, BondCreation, Bonds};
+use super::step_loads::add_step_loads;
+use crate::bonds::{create_bonds, BondCreation, Bonds};
 use crate::boundary::contacts::{BoundaryPass, Drift};
 use crate::boundary::{Body, BodyLoad, BoundaryContacts, MeshClearance, Surface};
 use crate::field_check::{at_least_one, within, Checked, Interval};
@@ -559,13 +560,11 @@ impl Simulation {
             force[l.particle] += l.force;
             torque[l.particle] += l.torque;
         }
-        let pair_elastic = self.pair_loads();
-        self.lap(Phase::Pairs);
         if self.bonds.strips.len() != self.bonds.len() {
             self.bonds.schedule(&self.pairs.labels);
         }
-        add_bond_loads(&mut self.bonds, &mut self.particles, self.dt, self.time);
-        self.lap(Phase::Bonds);
+        let pair_elastic = self.pair_and_bond_loads();
+        self.lap(Phase::Contacts);
         if defer {
             self.kick_pending = true;
         } else {
@@ -617,35 +616,23 @@ impl Simulation {
 
     /// The particle–particle contacts; returns their elastic energy when energy is tracked
     /// (J, else 0).
-    fn pair_loads(&mut self) -> f64 {
-        let mut pair_elastic = 0.0;
-        let (contacts, overlap) = if self.track_energy {
-            let mut nc = NonConservative {
-                force: &mut self.energy.nc_force,
-                torque: &mut self.energy.nc_torque,
-            };
-            let (t, overlap) = add_pair_loads_tracked(
-                &mut self.pairs,
-                &mut self.particles,
-                &self.boundary,
-                &self.table,
-                self.dt,
-                &mut nc,
-            );
-            pair_elastic = t.elastic;
-            (t.contacts, overlap)
-        } else {
-            add_pair_loads(
-                &mut self.pairs,
-                &mut self.particles,
-                &self.boundary,
-                &self.table,
-                self.dt,
-            )
+    fn pair_and_bond_loads(&mut self) -> f64 {
+        let mut nc = NonConservative {
+            force: &mut self.energy.nc_force,
+            torque: &mut self.energy.nc_torque,
         };
-        self.contacts = contacts;
-        self.health.max_overlap = overlap;
-        pair_elastic
+        let loads = add_step_loads(
+            &mut self.pairs,
+            &mut self.bonds,
+            &mut self.particles,
+            &self.boundary,
+            &self.table,
+            (self.dt, self.time),
+            self.track_energy.then_some(&mut nc),
+        );
+        self.contacts = loads.pairs.contacts;
+        self.health.max_overlap = loads.pairs.worst.ratio();
+        loads.pairs.elastic
     }
 
     /// Charges the time since the last lap to `phase`, when phases are being timed.
