@@ -133,9 +133,9 @@ impl Springs {
             (self.t_n - self.t_t) * weight,
             (self.r_n - self.r_t) * weight,
         );
-        for e in 0..6 {
-            k.t[e] += along_t * nn[e];
-            k.r[e] += along_r * nn[e];
+        for ((t, r), nn) in k.t.iter_mut().zip(&mut k.r).zip(nn) {
+            *t += along_t * nn;
+            *r += along_r * nn;
         }
         k.t_iso += self.t_t * weight;
         k.r_iso += self.r_t * weight;
