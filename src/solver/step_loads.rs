@@ -39,36 +39,23 @@ pub fn add_step_loads(
         torque: &mut [],
     };
     let nc = nc.unwrap_or(&mut none);
-    let Particles {
-        position,
-        velocity,
-        omega,
-        radius,
-        mass,
-        inertia,
-        material,
-        cluster,
-        force,
-        torque,
-        ..
-    } = p;
     let kin = Kinematics {
-        position,
-        velocity,
-        omega,
-        radius,
-        mass,
-        inertia,
-        material,
-        cluster,
+        position: &p.position,
+        velocity: &p.velocity,
+        omega: &p.omega,
+        radius: &p.radius,
+        mass: &p.mass,
+        inertia: &p.inertia,
+        material: &p.material,
+        cluster: &p.cluster,
         pair_degree: &pairs.degree,
         walls,
     };
     let state = PairState {
-        position,
-        velocity,
-        omega,
-        radius,
+        position: &p.position,
+        velocity: &p.velocity,
+        omega: &p.omega,
+        radius: &p.radius,
     };
     let pair_pass = PairPass::new(
         (&pairs.owner, &pairs.partner),
@@ -79,7 +66,7 @@ pub fn add_step_loads(
         nc,
     );
     let bond_pass = BondPass::new(&mut bonds.list, &bonds.sections, state, dt);
-    let (force, torque) = (SharedMut::new(force), SharedMut::new(torque));
+    let (force, torque) = (SharedMut::new(&mut p.force), SharedMut::new(&mut p.torque));
     let (force, torque) = (&force, &torque);
     let run_pairs = |group: &[u32], acc| {
         if track {
