@@ -67,10 +67,10 @@ impl MeshClearance {
             .par_iter()
             .zip(radii)
             .map(|(x, r)| {
-                let d = meshes
-                    .iter()
-                    .map(|m| m.distance_lower_bound(x))
-                    .fold(f64::INFINITY, f64::min);
+                // A mesh whose bound cannot come below the nearest so far is not looked up.
+                let d = meshes.iter().fold(f64::INFINITY, |nearest, m| {
+                    nearest.min(m.distance_lower_bound_below(x, nearest))
+                });
                 d - r * (1.0 + RADIUS_SAFETY)
             })
             .collect_into_vec(&mut self.gap);

@@ -582,6 +582,13 @@ impl MeshSurface {
     /// A lower bound on the distance from `x` (world) to the surface at its pose, m: from
     /// the cell index's clearances (see [`CellIndex`]) and the local bounding box.
     pub fn distance_lower_bound(&self, x: &Vec3) -> f64 {
+        self.distance_lower_bound_below(x, f64::INFINITY)
+    }
+
+    /// [`Self::distance_lower_bound`] where it is below `beat` (m); otherwise some value of at
+    /// least `beat`. The box bound alone settles that, sparing the cell index's lookup (a
+    /// cache miss in a large grid), when it already reaches `beat`.
+    pub fn distance_lower_bound_below(&self, x: &Vec3, beat: f64) -> f64 {
         let xl = self.rotation.tr_mul(&(x - self.translation));
         let outside = (self.local_min - xl)
             .sup(&(xl - self.local_max))
@@ -589,8 +596,8 @@ impl MeshSurface {
             .norm()
             * (1.0 - CLEAR_SAFETY);
         match &self.index {
-            Some(ix) => outside.max(ix.distance_lower_bound(&xl)),
-            None => outside,
+            Some(ix) if outside < beat => outside.max(ix.distance_lower_bound(&xl)),
+            _ => outside,
         }
     }
 
