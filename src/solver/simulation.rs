@@ -614,8 +614,8 @@ impl Simulation {
         moved2
     }
 
-    /// The particle–particle contacts; returns their elastic energy when energy is tracked
-    /// (J, else 0).
+    /// The particle–particle contacts and the bonds; returns the contacts' elastic energy
+    /// when energy is tracked (J, else 0).
     fn pair_and_bond_loads(&mut self) -> f64 {
         let mut nc = NonConservative {
             force: &mut self.energy.nc_force,
