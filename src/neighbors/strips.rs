@@ -3,10 +3,12 @@
 //! At each neighbour rebuild, particles are labelled by the slab (strip) of space that holds
 //! them along the longest axis, with strips at least one interaction distance wide. A pair
 //! belongs to the strip of its lower label; its two particles then lie in strips s and s + 1.
-//! All even strips run in parallel (strip s writes only to particles of strips s and s + 1,
-//! so two even strips never touch the same particle), then all odd strips, then, one by one,
-//! the rare pairs whose labels are further apart. Within a strip, pairs run in index order
-//! (or in an order of the caller's, [`Strips::sort_groups_by_key`]).
+//! Strip s writes only to particles of strips s and s + 1. The strips are cut into a fixed
+//! number of blocks of about equal work; the blocks run in parallel, each its strips in order
+//! but for its last one, which also writes to the next block's first strip. Those last strips
+//! then run one by one, and after them the rare pairs whose labels are further apart. Within
+//! a strip, pairs run in index order (or in an order of the caller's,
+//! [`Strips::sort_groups_by_key`]).
 //! Every particle therefore receives its contributions in an order fixed by the geometry of
 //! the last rebuild, whatever the number of threads: the sums are bitwise reproducible, and
 //! loads are added straight into the particle arrays with no per-pair buffer.
@@ -141,7 +143,7 @@ impl Strips {
         &self.order[self.offsets[s] as usize..self.offsets[s + 1] as usize]
     }
 
-    /// Runs `f(k)` for every pair k: even strips in parallel, then odd strips, then the far
+    /// Runs `f(k)` for every pair k: the blocks of strips in parallel, then their last strips, then the far
     /// pairs in order. Returns the sum of what `f` returns.
     ///
     /// `f` may write to both particles of its pair and to the pair's own state through
@@ -169,9 +171,9 @@ impl Strips {
         self.order.is_empty()
     }
 
-    /// [`Strips::run`] for any summable result: each strip folds its items in schedule order and
-    /// the strip totals are added in strip order, so a floating-point total does not depend on
-    /// the number of threads.
+    /// [`Strips::run`] for any summable result: each block folds its strips' items in schedule
+    /// order and the totals are added in a fixed order, so a floating-point total does not
+    /// depend on the number of threads.
     pub fn run_fold<T>(&self, f: impl Fn(usize) -> T + Sync) -> T
     where
         T: Copy + Default + Send + std::ops::Add<Output = T>,
@@ -180,18 +182,19 @@ impl Strips {
     }
 
     /// [`Strips::run_fold`] a group at a time: `f(items, acc)` runs a group's items (in schedule
-    /// order) and adds their result to `acc`. Each strip starts from `T::default()`; the far
-    /// group starts from the strips' total and runs last.
+    /// order) and adds their result to `acc`. Each block starts from `T::default()` and runs
+    /// its strips in order, as does each block's last strip after them; the far group starts
+    /// from the total and runs last.
     pub fn run_groups<T>(&self, f: impl Fn(&[u32], T) -> T + Sync) -> T
     where
         T: Copy + Default + Send + std::ops::Add<Output = T>,
     {
-        self.fold_strips(|s, acc| f(self.group(s), acc))
+        self.fold_strips(|s| self.group(s).len(), |s, acc| f(self.group(s), acc))
     }
 
     /// Runs this schedule and `other`, built from the same strip labels, in one pass of the
     /// strips: in each strip, this schedule's group with `first`, then `other`'s with `second`
-    /// (as [`Strips::run_groups`] does each). One parallel region per parity serves both.
+    /// (as [`Strips::run_groups`] does each). One parallel region serves both.
     /// `None` when the two have different strips.
     pub fn run_groups_with<A, B>(
         &self,
@@ -206,25 +209,49 @@ impl Strips {
         if self.n_strips != other.n_strips || self.offsets.is_empty() || other.offsets.is_empty() {
             return None;
         }
-        let Both(a, b) = self
-            .fold_strips(|s, Both(a, b)| Both(first(self.group(s), a), second(other.group(s), b)));
+        let Both(a, b) = self.fold_strips(
+            |s| self.group(s).len() + other.group(s).len(),
+            |s, Both(a, b)| Both(first(self.group(s), a), second(other.group(s), b)),
+        );
         Some((a, b))
     }
 
-    /// Runs `run(s, acc)` for every strip s, even strips in parallel, then odd ones, each from
-    /// `T::default()`, their results added in strip order; then the far group (s = number of
-    /// strips) from that total.
-    fn fold_strips<T>(&self, run: impl Fn(usize, T) -> T + Sync) -> T
+    /// Runs `run(s, acc)` for every strip s and adds up the results in a fixed order, in one
+    /// parallel region. The strips are cut into [`BLOCKS`] blocks of about equal `weight`
+    /// (the cut follows from the schedule alone, not from the number of threads). The blocks
+    /// run in parallel, each its strips in order from `T::default()`, but for its last strip:
+    /// that one also writes to the next block's first strip, so the last strips of the blocks
+    /// run after them, one by one, then the far group (s = number of strips).
+    fn fold_strips<T>(
+        &self,
+        weight: impl Fn(usize) -> usize,
+        run: impl Fn(usize, T) -> T + Sync,
+    ) -> T
     where
         T: Copy + Default + Send + std::ops::Add<Output = T>,
     {
         let n_strips = self.n_strips;
+        let cuts = block_cuts(n_strips, weight);
+        let blocks: Vec<(usize, usize)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
+        // The strips a block runs itself: all but its last, unless it ends the strips.
+        let own = |(from, to): (usize, usize)| {
+            from..if to < n_strips {
+                to.saturating_sub(1).max(from)
+            } else {
+                to
+            }
+        };
+        let parts: Vec<T> = blocks
+            .par_iter()
+            .map(|&block| own(block).fold(T::default(), |acc, s| run(s, acc)))
+            .collect();
         let mut total = T::default();
-        for parity in 0..2 {
-            let strips: Vec<usize> = (parity..n_strips).step_by(2).collect();
-            let parts: Vec<T> = strips.par_iter().map(|&s| run(s, T::default())).collect();
-            for p in parts {
-                total = total + p;
+        for p in parts {
+            total = total + p;
+        }
+        for &(from, to) in &blocks {
+            if to < n_strips && to > from {
+                total = total + run(to - 1, T::default());
             }
         }
         run(n_strips, total)
@@ -234,6 +261,30 @@ impl Strips {
     pub fn memory_bytes(&self) -> usize {
         (self.order.capacity() + self.offsets.capacity()) * 4
     }
+}
+
+/// Blocks of strips per parallel pass (fixed, so that the order of every sum does not
+/// depend on the number of threads; a few per thread, so that they balance).
+const BLOCKS: usize = 8;
+
+/// The first strip of each of [`BLOCKS`] blocks of `n` strips, then `n`: cut where the
+/// running total of `weight` passes each multiple of its sum / [`BLOCKS`].
+fn block_cuts(n: usize, weight: impl Fn(usize) -> usize) -> Vec<usize> {
+    let weights: Vec<usize> = (0..n).map(&weight).collect();
+    let total: usize = weights.iter().sum();
+    let mut cuts = vec![0];
+    let mut running = 0;
+    for (s, w) in weights.iter().enumerate() {
+        running += w;
+        while cuts.len() < BLOCKS && running * BLOCKS >= total * cuts.len() && s + 1 < n {
+            cuts.push(s + 1);
+        }
+    }
+    while cuts.len() < BLOCKS {
+        cuts.push(n);
+    }
+    cuts.push(n);
+    cuts
 }
 
 /// Two results summed side by side.
@@ -278,5 +329,48 @@ impl<'a, T> SharedMut<'a, T> {
     pub unsafe fn get(&self, i: usize) -> &mut T {
         assert!(i < self.len);
         unsafe { &mut *self.ptr.add(i) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_cover_the_strips_in_order_and_balance_the_weight() {
+        for n in [1, 2, 3, 7, 8, 9, 40, 253] {
+            let cuts = block_cuts(n, |s| 1 + s % 5);
+            assert_eq!(cuts.len(), BLOCKS + 1);
+            assert_eq!((cuts[0], cuts[BLOCKS]), (0, n));
+            assert!(cuts.windows(2).all(|w| w[0] <= w[1]), "{n}: {cuts:?}");
+            if n >= 4 * BLOCKS {
+                // Each block within one strip's weight (at most 5) of an equal share.
+                let total: usize = (0..n).map(|s| 1 + s % 5).sum();
+                for w in cuts.windows(2) {
+                    let block: usize = (w[0]..w[1]).map(|s| 1 + s % 5).sum();
+                    assert!(block.abs_diff(total / BLOCKS) <= 5, "{n}: {cuts:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_item_runs_once_whatever_the_blocks() {
+        // Pairs of neighbouring particles along a line, strips two particles wide.
+        for particles in [2, 5, 17, 64, 301] {
+            let labels: Vec<u32> = (0..particles).map(|p| (p / 2) as u32).collect();
+            let pairs: Vec<(usize, usize)> = (1..particles).map(|p| (p - 1, p)).collect();
+            let strips = Strips::new(pairs.len(), &labels, |k| pairs[k]);
+            let runs: Vec<std::sync::atomic::AtomicUsize> =
+                (0..pairs.len()).map(|_| Default::default()).collect();
+            let total = strips.run(|k| {
+                runs[k].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                1
+            });
+            assert_eq!(total, pairs.len());
+            assert!(runs
+                .iter()
+                .all(|r| r.load(std::sync::atomic::Ordering::Relaxed) == 1));
+        }
     }
 }
