@@ -1,6 +1,6 @@
 //! The pair contacts and the bonds of one step in one pass of the strip schedule. Both are
-//! scheduled on the same strip labels, so each strip runs its pairs, then its bonds, and the
-//! thread pool meets once per strip parity for both instead of once for each.
+//! scheduled on the same strip labels, so each strip runs its pairs, then its bonds, and one
+//! parallel region of the thread pool serves both.
 
 use super::pair_forces::{Kinematics, NonConservative, PairPass, PairTotals};
 use crate::bonds::lanes::PairState;
