@@ -6,7 +6,7 @@
 use arachis::bonds::lanes::PairState;
 use arachis::bonds::{Bond, BondPass, BondState};
 use arachis::model::bond_law::{BondKinematics, BondLoad, BondParams, BondSection};
-use arachis::neighbors::strips::SharedMut;
+use arachis::neighbors::strips::PairLoads;
 use arachis::Vec3;
 
 /// xorshift64*: a fixed sequence in [−1, 1).
@@ -174,12 +174,7 @@ fn bonds_on_lanes_get_the_bits_of_the_law_one_by_one() {
         radius: &got.radius,
     };
     let pass = BondPass::new(&mut got.bonds, &got.sections, state, dt);
-    let broke_got = pass.group(
-        &SharedMut::new(&mut f_got),
-        &SharedMut::new(&mut t_got),
-        &group,
-        0,
-    );
+    let broke_got = pass.group(&PairLoads::new(&mut f_got, &mut t_got), &group, 0);
 
     // The case must exercise every path: breaks, survivors, large spins, broken bonds.
     assert!(

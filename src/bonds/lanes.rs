@@ -45,6 +45,81 @@ pub struct PairState<'a> {
     pub radius: &'a [f64],
 }
 
+/// A bond's stored loads per lane, by component.
+#[derive(Default)]
+struct LoadLanes {
+    normal_force: Lane,
+    shear_force: Lanes3,
+    twist: Lane,
+    bending: Lanes3,
+    normal: Lanes3,
+}
+
+impl LoadLanes {
+    #[inline(always)]
+    fn get(&self, l: usize) -> BondLoad {
+        BondLoad {
+            normal_force: self.normal_force[l],
+            shear_force: self.shear_force.get(l),
+            twist: self.twist[l],
+            bending: self.bending.get(l),
+            normal: self.normal.get(l),
+        }
+    }
+
+    #[inline(always)]
+    fn set(&mut self, l: usize, load: &BondLoad) {
+        self.normal_force[l] = load.normal_force;
+        self.shear_force.set(l, &load.shear_force);
+        self.twist[l] = load.twist;
+        self.bending.set(l, &load.bending);
+        self.normal.set(l, &load.normal);
+    }
+}
+
+/// The section values the law reads, per lane.
+#[derive(Default)]
+struct SectionLanes {
+    kn_a: Lane,
+    kt_a: Lane,
+    kt_j: Lane,
+    kn_i: Lane,
+    sigma_c: Lane,
+    tau_c: Lane,
+    inv_area: Lane,
+    radius_over_i: Lane,
+}
+
+impl SectionLanes {
+    /// Lane `l`'s section (its radius, which the law does not read, as 0).
+    #[inline(always)]
+    fn get(&self, l: usize) -> BondSection {
+        BondSection {
+            radius: 0.0,
+            kn_a: self.kn_a[l],
+            kt_a: self.kt_a[l],
+            kt_j: self.kt_j[l],
+            kn_i: self.kn_i[l],
+            sigma_c: self.sigma_c[l],
+            tau_c: self.tau_c[l],
+            inv_area: self.inv_area[l],
+            radius_over_i: self.radius_over_i[l],
+        }
+    }
+
+    #[inline(always)]
+    fn set(&mut self, l: usize, sec: &BondSection) {
+        self.kn_a[l] = sec.kn_a;
+        self.kt_a[l] = sec.kt_a;
+        self.kt_j[l] = sec.kt_j;
+        self.kn_i[l] = sec.kn_i;
+        self.sigma_c[l] = sec.sigma_c;
+        self.tau_c[l] = sec.tau_c;
+        self.inv_area[l] = sec.inv_area;
+        self.radius_over_i[l] = sec.radius_over_i;
+    }
+}
+
 /// What one batch of bonds reads and what it gives back.
 #[derive(Default)]
 pub struct BondBatch {
@@ -56,25 +131,10 @@ pub struct BondBatch {
     vel_j: Lanes3,
     omega_i: Lanes3,
     omega_j: Lanes3,
-    normal_force: Lane,
-    shear_force: Lanes3,
-    twist: Lane,
-    bending: Lanes3,
-    normal: Lanes3,
-    kn_a: Lane,
-    kt_a: Lane,
-    kt_j: Lane,
-    kn_i: Lane,
-    sigma_c: Lane,
-    tau_c: Lane,
-    inv_area: Lane,
-    radius_over_i: Lane,
-    /// The advanced loads, by component (their normal is `next_normal`).
-    next_normal_force: Lane,
-    next_shear_force: Lanes3,
-    next_twist: Lane,
-    next_bending: Lanes3,
-    next_normal: Lanes3,
+    load: LoadLanes,
+    section: SectionLanes,
+    /// The advanced loads.
+    next: LoadLanes,
     /// Force on i (j gets its opposite), N.
     force: Lanes3,
     /// Torques on i and on j, N·m.
@@ -96,53 +156,27 @@ impl BondBatch {
         self.vel_j.set(l, &p.velocity[j]);
         self.omega_i.set(l, &p.omega[i]);
         self.omega_j.set(l, &p.omega[j]);
-        let load = &b.load;
-        self.normal_force[l] = load.normal_force;
-        self.shear_force.set(l, &load.shear_force);
-        self.twist[l] = load.twist;
-        self.bending.set(l, &load.bending);
-        self.normal.set(l, &load.normal);
-        self.kn_a[l] = sec.kn_a;
-        self.kt_a[l] = sec.kt_a;
-        self.kt_j[l] = sec.kt_j;
-        self.kn_i[l] = sec.kn_i;
-        self.sigma_c[l] = sec.sigma_c;
-        self.tau_c[l] = sec.tau_c;
-        self.inv_area[l] = sec.inv_area;
-        self.radius_over_i[l] = sec.radius_over_i;
+        self.load.set(l, &b.load);
+        self.section.set(l, sec);
     }
 
     /// Fills lanes `from..` with copies of lane 0 (a short last batch; their results are
     /// not used).
     pub fn pad(&mut self, from: usize) {
         for l in from..LANES {
-            macro_rules! copy {
-                ($($f:ident),*) => { $( self.$f[l] = self.$f[0]; )* };
+            for v in [
+                &mut self.d,
+                &mut self.vel_i,
+                &mut self.vel_j,
+                &mut self.omega_i,
+                &mut self.omega_j,
+            ] {
+                v.set(l, &v.get(0));
             }
-            macro_rules! copy3 {
-                ($($f:ident),*) => { $( self.$f.set(l, &self.$f.get(0)); )* };
-            }
-            copy!(
-                radius_i,
-                radius_j,
-                normal_force,
-                twist,
-                kn_a,
-                kt_a,
-                kt_j,
-                kn_i
-            );
-            copy!(sigma_c, tau_c, inv_area, radius_over_i);
-            copy3!(
-                d,
-                vel_i,
-                vel_j,
-                omega_i,
-                omega_j,
-                shear_force,
-                bending,
-                normal
-            );
+            self.radius_i[l] = self.radius_i[0];
+            self.radius_j[l] = self.radius_j[0];
+            self.load.set(l, &self.load.get(0));
+            self.section.set(l, &self.section.get(0));
         }
     }
 
@@ -157,53 +191,21 @@ impl BondBatch {
                 (self.vel_i.get(l), self.vel_j.get(l)),
                 (self.omega_i.get(l), self.omega_j.get(l)),
             );
-            let sec = BondSection {
-                radius: 0.0,
-                kn_a: self.kn_a[l],
-                kt_a: self.kt_a[l],
-                kt_j: self.kt_j[l],
-                kn_i: self.kn_i[l],
-                sigma_c: self.sigma_c[l],
-                tau_c: self.tau_c[l],
-                inv_area: self.inv_area[l],
-                radius_over_i: self.radius_over_i[l],
-            };
-            let load = BondLoad {
-                normal_force: self.normal_force[l],
-                shear_force: self.shear_force.get(l),
-                twist: self.twist[l],
-                bending: self.bending.get(l),
-                normal: self.normal.get(l),
-            };
+            let (sec, load) = (self.section.get(l), self.load.get(l));
             let (next, spin) = load.advanced(&sec, &kin, dt, series_sin_cos);
             self.settled[l] = (spin.abs() < SERIES_LIMIT) & next.surely_intact(&sec);
             let (f, ti, tj) = pair_loads(&kin.normal, &next, &lever_i, &lever_j);
             self.force.set(l, &f);
             self.torque_i.set(l, &ti);
             self.torque_j.set(l, &tj);
-            self.next_normal_force[l] = next.normal_force;
-            self.next_shear_force.set(l, &next.shear_force);
-            self.next_twist[l] = next.twist;
-            self.next_bending.set(l, &next.bending);
-            self.next_normal.set(l, &next.normal);
+            self.next.set(l, &next);
         }
     }
 
     /// Lane `l`'s advanced loads, and the force on i and the torques on i and j.
     #[inline(always)]
     pub fn result(&self, l: usize) -> (BondLoad, Vec3, Vec3, Vec3) {
-        let next = BondLoad {
-            normal_force: self.next_normal_force[l],
-            shear_force: self.next_shear_force.get(l),
-            twist: self.next_twist[l],
-            bending: self.next_bending.get(l),
-            normal: self.next_normal.get(l),
-        };
-        (
-            next,
-            self.force.get(l),
-            self.torque_i.get(l),
-            self.torque_j.get(l),
-        )
+        let torques = (self.torque_i.get(l), self.torque_j.get(l));
+        (self.next.get(l), self.force.get(l), torques.0, torques.1)
     }
 }

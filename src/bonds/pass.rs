@@ -5,7 +5,7 @@
 use super::lanes::{BondBatch, PairState, LANES};
 use super::{Bond, BondState, Bonds, BrokenBond};
 use crate::model::bond_law::{BondKinematics, BondLoad, BondSection};
-use crate::neighbors::strips::SharedMut;
+use crate::neighbors::strips::{PairLoads, SharedMut};
 use crate::particles::Particles;
 use crate::Vec3;
 
@@ -41,15 +41,9 @@ impl<'a> BondPass<'a> {
         }
     }
 
-    /// Runs the bonds of one strip group, adding their loads to `force` and `torque`;
+    /// Runs the bonds of one strip group, adding their loads to `loads`;
     /// returns `broke` plus the number that broke.
-    pub fn group(
-        &self,
-        force: &SharedMut<Vec3>,
-        torque: &SharedMut<Vec3>,
-        group: &[u32],
-        mut broke: usize,
-    ) -> usize {
+    pub fn group(&self, loads: &PairLoads, group: &[u32], mut broke: usize) -> usize {
         let (list, sections, state) = (&self.list, self.sections, &self.state);
         let mut batch = BondBatch::default();
         for chunk in group.chunks(LANES) {
@@ -67,27 +61,21 @@ impl<'a> BondPass<'a> {
                 if b.state != BondState::Intact {
                     continue;
                 }
-                let loads = if batch.settled[l] {
+                let pair = if batch.settled[l] {
                     let (next, f, ti, tj) = batch.result(l);
                     b.load = next;
                     (f, ti, tj)
-                } else if let Some(loads) =
+                } else if let Some(pair) =
                     bond_step(b, &sections[b.section as usize], state, self.dt)
                 {
-                    loads
+                    pair
                 } else {
                     broke += 1;
                     continue;
                 };
-                let (f, ti, tj) = loads;
-                let (i, j) = (b.i as usize, b.j as usize);
+                let (f, ti, tj) = pair;
                 // SAFETY: as above.
-                unsafe {
-                    *force.get(i) += f;
-                    *force.get(j) -= f;
-                    *torque.get(i) += ti;
-                    *torque.get(j) += tj;
-                }
+                unsafe { loads.add((b.i as usize, b.j as usize), f, ti, tj) };
             }
         }
         broke

@@ -298,6 +298,36 @@ impl<A: std::ops::Add<Output = A>, B: std::ops::Add<Output = B>> std::ops::Add f
     }
 }
 
+/// The force and torque arrays a scheduled pass adds its pairs' loads to.
+pub struct PairLoads<'a> {
+    force: SharedMut<'a, Vec3>,
+    torque: SharedMut<'a, Vec3>,
+}
+
+impl<'a> PairLoads<'a> {
+    /// Wraps the arrays (N and N·m, one entry per particle) for one scheduled pass.
+    pub fn new(force: &'a mut [Vec3], torque: &'a mut [Vec3]) -> Self {
+        PairLoads {
+            force: SharedMut::new(force),
+            torque: SharedMut::new(torque),
+        }
+    }
+
+    /// Adds force `f` to i and −`f` to j, torque `ti` to i and `tj` to j.
+    ///
+    /// # Safety
+    /// As [`SharedMut::get`], for particles i and j.
+    #[inline(always)]
+    pub unsafe fn add(&self, (i, j): (usize, usize), f: Vec3, ti: Vec3, tj: Vec3) {
+        unsafe {
+            *self.force.get(i) += f;
+            *self.force.get(j) -= f;
+            *self.torque.get(i) += ti;
+            *self.torque.get(j) += tj;
+        }
+    }
+}
+
 /// A slice written from several threads at disjoint indices, as [`Strips::run`] guarantees.
 pub struct SharedMut<'a, T> {
     ptr: *mut T,

@@ -1,11 +1,12 @@
 //! Particle–particle contacts, scattered straight into the particles' force and torque arrays
 //! on the strip schedule (deterministic and race-free, see [`crate::neighbors::strips`]).
 
+use crate::bonds::lanes::PairState;
 use crate::boundary::BoundaryContacts;
 use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
-use crate::neighbors::strips::SharedMut;
+use crate::neighbors::strips::{PairLoads, SharedMut};
 use crate::particles::NO_CLUSTER;
 use crate::Vec3;
 
@@ -33,7 +34,17 @@ pub struct Kinematics<'a> {
     pub walls: &'a BoundaryContacts,
 }
 
-impl Kinematics<'_> {
+impl<'a> Kinematics<'a> {
+    /// The part of the state a bond reads.
+    pub fn bond_state(&self) -> PairState<'a> {
+        PairState {
+            position: self.position,
+            velocity: self.velocity,
+            omega: self.omega,
+            radius: self.radius,
+        }
+    }
+
     /// Rolling contacts that may act on particle `i` this step: its pairs and its boundary
     /// contacts.
     #[inline]
@@ -115,8 +126,7 @@ pub struct PairPass<'a> {
     partner: &'a [u32],
     shear: SharedMut<'a, Vec3>,
     roll: Option<SharedMut<'a, Vec3>>,
-    nc_force: SharedMut<'a, Vec3>,
-    nc_torque: SharedMut<'a, Vec3>,
+    nc: PairLoads<'a>,
 }
 
 impl<'a> PairPass<'a> {
@@ -140,17 +150,15 @@ impl<'a> PairPass<'a> {
             partner,
             shear: SharedMut::new(shear),
             roll: (!roll.is_empty()).then(|| SharedMut::new(roll)),
-            nc_force: SharedMut::new(nc.force),
-            nc_torque: SharedMut::new(nc.torque),
+            nc: PairLoads::new(nc.force, nc.torque),
         }
     }
 
-    /// Runs the pairs of one strip group in order, adding their loads to `force` and `torque`
+    /// Runs the pairs of one strip group in order, adding their loads to `loads`
     /// and their totals to `acc`.
     pub fn group<const TRACK: bool>(
         &self,
-        force: &SharedMut<Vec3>,
-        torque: &SharedMut<Vec3>,
+        loads: &PairLoads,
         group: &[u32],
         mut acc: PairTotals,
     ) -> PairTotals {
@@ -171,15 +179,15 @@ impl<'a> PairPass<'a> {
                 else {
                     continue;
                 };
-                *force.get(i) += f;
-                *force.get(j) -= f;
-                *torque.get(i) += ti;
-                *torque.get(j) += tj;
+                loads.add((i, j), f, ti, tj);
                 if TRACK {
-                    *self.nc_force.get(i) += track.force;
-                    *self.nc_force.get(j) -= track.force;
-                    *self.nc_torque.get(i) += track.torque_i;
-                    *self.nc_torque.get(j) += track.torque_j;
+                    let Tracked {
+                        force,
+                        torque_i,
+                        torque_j,
+                        ..
+                    } = track;
+                    self.nc.add((i, j), force, torque_i, torque_j);
                 }
                 acc = acc
                     + PairTotals {

@@ -3,11 +3,10 @@
 //! parallel region of the thread pool serves both.
 
 use super::pair_forces::{Kinematics, NonConservative, PairPass, PairTotals};
-use crate::bonds::lanes::PairState;
 use crate::bonds::{record_breaks, BondPass, Bonds};
 use crate::boundary::BoundaryContacts;
 use crate::model::InteractionTable;
-use crate::neighbors::strips::SharedMut;
+use crate::neighbors::strips::PairLoads;
 use crate::neighbors::PairList;
 use crate::particles::Particles;
 
@@ -51,12 +50,7 @@ pub fn add_step_loads(
         pair_degree: &pairs.degree,
         walls,
     };
-    let state = PairState {
-        position: &p.position,
-        velocity: &p.velocity,
-        omega: &p.omega,
-        radius: &p.radius,
-    };
+    let state = kin.bond_state();
     let pair_pass = PairPass::new(
         (&pairs.owner, &pairs.partner),
         (&mut pairs.shear, &mut pairs.roll),
@@ -66,16 +60,16 @@ pub fn add_step_loads(
         nc,
     );
     let bond_pass = BondPass::new(&mut bonds.list, &bonds.sections, state, dt);
-    let (force, torque) = (SharedMut::new(&mut p.force), SharedMut::new(&mut p.torque));
-    let (force, torque) = (&force, &torque);
+    let loads = PairLoads::new(&mut p.force, &mut p.torque);
+    let loads = &loads;
     let run_pairs = |group: &[u32], acc| {
         if track {
-            pair_pass.group::<true>(force, torque, group, acc)
+            pair_pass.group::<true>(loads, group, acc)
         } else {
-            pair_pass.group::<false>(force, torque, group, acc)
+            pair_pass.group::<false>(loads, group, acc)
         }
     };
-    let run_bonds = |group: &[u32], acc| bond_pass.group(force, torque, group, acc);
+    let run_bonds = |group: &[u32], acc| bond_pass.group(loads, group, acc);
     let (pair_totals, broke) = if !has_bonds {
         (pairs.strips.run_groups(run_pairs), 0)
     } else {
