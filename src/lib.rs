@@ -14,7 +14,8 @@
 //! - running: [`scenario`] (scenario files), [`sizing`] (size checks before allocation),
 //!   [`guards`] (runaway guards), [`checkpoint`] (whole-state checkpoints), [`run`] (a run with
 //!   its outputs), [`error`] (located errors);
-//! - the product: [`pod`] (the layered pod and its factory), [`experiments`] (compression,
+//! - the product: [`pod`] (the layered pod and its factory), [`rigid`] (a whole pod as one
+//!   rigid body, for bulk tests where nothing breaks), [`experiments`] (compression,
 //!   release, repose, studies and their point runs, the calibration chain), [`sheller`] (the AT60 sheller, its outcome, sweeps, Slurm),
 //!   [`doe`] (designed experiments);
 //! - output: [`io`] (documents and overrides, the point store, CSV, VTK, progress, closed
@@ -39,6 +40,7 @@ pub mod neighbors;
 pub mod particles;
 pub mod plot;
 pub mod pod;
+pub mod rigid;
 pub mod run;
 pub mod scenario;
 pub mod sheller;

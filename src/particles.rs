@@ -26,6 +26,20 @@ pub struct Fixity {
     pub translation: bool,
     /// Angular velocity is prescribed instead of integrated.
     pub rotation: bool,
+    /// A member sphere of a rigid pod ([`crate::rigid`]): its pod sets its position and
+    /// velocities each step, so it is neither kicked nor drifted on its own (`translation`
+    /// and `rotation` are set too), yet it moves freely, so the step check counts its modes.
+    #[serde(default)]
+    pub rigid: bool,
+}
+
+impl Fixity {
+    /// The constraints of a rigid pod's member sphere.
+    pub const RIGID_MEMBER: Fixity = Fixity {
+        translation: true,
+        rotation: true,
+        rigid: true,
+    };
 }
 
 /// A sphere as a user describes it, before it joins the store.

@@ -54,6 +54,7 @@ fn chain(n: usize, sigma_c: f64, tau_c: f64, dt_fraction: f64) -> Simulation {
     p.fixity[0] = Fixity {
         translation: true,
         rotation: true,
+        rigid: false,
     };
     let m = p.mass[0];
     let dt = dt_fraction * 2.0 * (m / (KN * PI * R * R)).sqrt();

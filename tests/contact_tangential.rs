@@ -343,11 +343,13 @@ fn spin_down_under_rolling_friction(
     s.particles.fixity[0] = Fixity {
         translation: true,
         rotation: false,
+        rigid: false,
     };
     for f in &mut s.particles.fixity[1..] {
         *f = Fixity {
             translation: true,
             rotation: true,
+            rigid: false,
         };
     }
     let mut last = w0;

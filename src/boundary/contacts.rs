@@ -312,7 +312,9 @@ impl Drift<'_> {
             speed2 = faster(speed2, close.close(body, f, t, v, w));
         }
         body.kick(f, t, v, w, self.half_step);
-        *x += *v * dt;
+        if !body.fixity.rigid {
+            *x += *v * dt;
+        }
         (speed2, self.anchor.map(|a| (*x - a[i]).norm_squared()))
     }
 }

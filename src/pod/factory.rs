@@ -4,9 +4,10 @@
 
 use super::size::{PodDims, SizeDistribution};
 use super::template::{PodTemplate, TemplateSphere};
-use super::{PodError, PodParams};
+use super::{PodError, PodParams, PodShape};
 use crate::bonds::creation::new_bond;
 use crate::particles::{Layer, Sphere};
+use crate::rigid::RigidShape;
 use crate::solver::Simulation;
 use crate::Vec3;
 use nalgebra::UnitQuaternion;
@@ -77,6 +78,9 @@ pub struct PodFactory {
     templates: Vec<PodTemplate>,
     rng: ChaCha8Rng,
     next_time: f64,
+    /// For rigid pods ([`PodFactory::rigid`]): each template's outer spheres.
+    #[serde(default)]
+    outer: Option<Vec<Vec<u32>>>,
     /// Pods placed so far.
     pub fed: Vec<FedPod>,
 }
@@ -108,8 +112,33 @@ impl PodFactory {
             shell_material,
             kernel_material,
             templates,
+            outer: None,
             fed: Vec::new(),
         })
+    }
+
+    /// The same pods placed as rigid pods ([`crate::rigid`]): each one's outer shell spheres
+    /// as one rigid body with the whole template's mass and inertia, and no bonds. `params`
+    /// are the ones the factory was made with (they give each pod's outer surface).
+    pub fn rigid(mut self, params: &PodParams) -> Result<Self, PodError> {
+        let outer = self
+            .templates
+            .par_iter()
+            .map(|t| {
+                let mut p = *params;
+                p.shape.length = t.dims.length;
+                p.shape.width = t.dims.width;
+                p.shape.thickness = t.dims.thickness;
+                Ok(crate::rigid::outer_spheres(t, &PodShape::new(&p.shape)?))
+            })
+            .collect::<Result<Vec<_>, PodError>>()?;
+        self.outer = Some(outer);
+        Ok(self)
+    }
+
+    /// Whether the pods are placed as rigid pods.
+    pub fn is_rigid(&self) -> bool {
+        self.outer.is_some()
     }
 
     /// The templates, one per pod in feeding order.
@@ -156,13 +185,16 @@ impl PodFactory {
             }
             let first = sim.particles.len();
             let id = k as u32;
-            self.insert(sim, id, &local, shift);
+            match &self.outer {
+                Some(outer) => self.insert_rigid(sim, id, &outer[k], (q, shift)),
+                None => self.insert(sim, id, &local, shift),
+            }
             self.fed.push(FedPod {
                 id,
                 dims: t.dims,
                 time: sim.time,
                 first,
-                count: local.len(),
+                count: sim.particles.len() - first,
                 kernels: (t.parts() - 1) as u8,
             });
             return true;
@@ -203,6 +235,31 @@ impl PodFactory {
             })
             .collect();
         sim.bonds.extend(bonds);
+        sim.invalidate();
+    }
+}
+
+impl PodFactory {
+    /// Adds pod `id` as a rigid pod of the template spheres `outer`, turned by `rotation` and
+    /// moved by `shift` (m), as [`PodFactory::insert`] would place its spheres.
+    fn insert_rigid(
+        &self,
+        sim: &mut Simulation,
+        id: u32,
+        outer: &[u32],
+        (rotation, shift): (UnitQuaternion<f64>, Vec3),
+    ) {
+        let (shell, kernel) = (self.shell_material, self.kernel_material);
+        let density = |m: u16| sim.materials[m as usize].density;
+        let t = &self.templates[id as usize];
+        let shape = RigidShape::new(t, outer, density(shell), density(kernel));
+        let pose = (
+            rotation * shape.centre + shift,
+            rotation * shape.frame,
+            self.spec.velocity,
+        );
+        sim.rigid
+            .add(&mut sim.particles, &shape, id, pose, (shell, kernel));
         sim.invalidate();
     }
 }

@@ -13,7 +13,8 @@ use crate::machine::Machine;
 use crate::model::hertz_mindlin::hertz_normal_energy;
 use crate::model::{InteractionTable, Material};
 use crate::neighbors::PairList;
-use crate::particles::Particles;
+use crate::particles::{Particles, NO_CLUSTER};
+use crate::rigid::RigidPods;
 use crate::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -112,6 +113,9 @@ pub struct Simulation {
     pub bonds: Bonds,
     /// Bonds still to be created (at their time, with the scatter seed).
     pub pending_bonds: Option<(BondCreation, u64)>,
+    /// Pods moving as rigid bodies (their members are particles).
+    #[serde(default)]
+    pub rigid: RigidPods,
     /// The machine whose parts are bodies from `machine.first_body()` on (see
     /// [`Simulation::attach_machine`]).
     #[serde(default)]
@@ -189,6 +193,7 @@ impl Simulation {
             skin,
             bonds: Bonds::default(),
             pending_bonds: None,
+            rigid: RigidPods::default(),
             machine: None,
             track_energy: false,
             step_control: None,
@@ -232,7 +237,8 @@ impl Simulation {
     /// [`Simulation::health`] reports the speeds at the end of the step before. Call
     /// [`Simulation::complete_kick`] before reading velocities or editing particles.
     pub fn step_deferred(&mut self) {
-        self.advance(!self.track_energy);
+        // Rigid pods close their step from the members' loads before the particles' kick.
+        self.advance(!self.track_energy && self.rigid.is_empty());
     }
 
     /// Applies a closing half kick left by [`Simulation::step_deferred`] (nothing otherwise).
@@ -330,6 +336,9 @@ impl Simulation {
             m.sync_bodies(&mut self.bodies);
         }
         self.lap(Phase::Machine);
+        if !self.rigid.is_empty() {
+            self.rigid.open(&mut self.particles, self.dt);
+        }
         self.time += self.dt;
         // The particles' first half kick and drift happen in the boundary pass.
         self.compute_forces(true, defer);
@@ -512,12 +521,14 @@ impl Simulation {
             let keep_roll = (0..self.table.len()).any(|a| {
                 (0..self.table.len()).any(|b| self.table.pair(a, b).rolling.has_history())
             });
+            // Two members of one rigid pod never meet.
+            let (cluster, fixity) = (&self.particles.cluster, &self.particles.fixity);
             self.pairs.rebuild(
                 &self.particles.position,
                 &self.particles.radius,
                 self.skin,
                 keep_roll,
-                |_, _| true,
+                |i, j| !(fixity[i].rigid && cluster[i] == cluster[j] && cluster[i] != NO_CLUSTER),
             );
             self.bonds.schedule(&self.pairs.labels);
             // Particles fed in later (a pod feed) may be the first or the largest ones.
@@ -565,6 +576,11 @@ impl Simulation {
         }
         let pair_elastic = self.pair_and_bond_loads();
         self.lap(Phase::Contacts);
+        if !self.rigid.is_empty() {
+            let half = step.then_some(0.5 * self.dt);
+            let (g, c) = (self.gravity, self.damping);
+            self.rigid.close(&mut self.particles, g, c, half);
+        }
         if defer {
             self.kick_pending = true;
         } else {

@@ -233,8 +233,13 @@ pub fn check_step(sim: &mut Simulation) -> Result<(), String> {
 /// Largest absolute row sum of M^-½ K M^-½, 1/s²; prescribed motions have no rows. Row a
 /// of either half of −[v]× (or its transpose) sums to |v|₁ − |v_a|.
 fn row_sum_bound(k: &Block, m: f64, inertia: f64, fix: crate::particles::Fixity) -> f64 {
-    let s_t = if fix.translation { 0.0 } else { 1.0 / m.sqrt() };
-    let s_r = if fix.rotation {
+    // A rigid pod's member moves with its pod: its modes count, with the pod's effective mass.
+    let s_t = if fix.translation && !fix.rigid {
+        0.0
+    } else {
+        1.0 / m.sqrt()
+    };
+    let s_r = if fix.rotation && !fix.rigid {
         0.0
     } else {
         1.0 / inertia.sqrt()

@@ -1,0 +1,234 @@
+//! Rigid pods: the rigid body of a pod template against the bonded template it stands for (mass,
+//! inertia, what touches it first), and its motion against closed forms (the torque-free
+//! symmetric top, a pod at rest on a plate).
+
+mod common;
+
+use arachis::particles::Layer;
+use arachis::pod::{PodParams, PodShape, PodSurface, PodTemplate};
+use arachis::rigid::shape::sphere_inertia;
+use arachis::rigid::{outer_spheres, RigidShape};
+use arachis::Vec3;
+use common::{floor, interaction, one_material_table};
+use nalgebra::{Matrix3, UnitQuaternion};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const SHELL_DENSITY: f64 = 1400.0;
+const KERNEL_DENSITY: f64 = 1030.0;
+
+/// The repose test's coarse pod (0.9 mm shell spheres, 0.5 mm kernel spheres).
+fn coarse_pod() -> (PodParams, PodTemplate, PodShape) {
+    let mut p = PodParams::default();
+    p.shell.sphere_radius = 0.0009;
+    p.shell.min_thickness_radii = 4.0;
+    p.kernels.sphere_radius = 0.0005;
+    p.shell.density = SHELL_DENSITY;
+    p.kernels.density = KERNEL_DENSITY;
+    let t = PodTemplate::build(&p, 1).expect("template");
+    let shape = PodShape::new(&p.shape).expect("shape");
+    (p, t, shape)
+}
+
+fn rigid(t: &PodTemplate, s: &PodShape) -> RigidShape {
+    RigidShape::new(t, &outer_spheres(t, s), SHELL_DENSITY, KERNEL_DENSITY)
+}
+
+#[test]
+fn the_rigid_pod_has_the_bonded_pods_mass_and_inertia() {
+    let (_, t, s) = coarse_pod();
+    let r = rigid(&t, &s);
+    let summary = t.summary();
+    assert!(
+        (r.mass / summary.mass - 1.0).abs() < 1e-12,
+        "{} vs {}",
+        r.mass,
+        summary.mass
+    );
+    assert!((r.centre - summary.centre_of_mass).norm() < 1e-12);
+    // The inertia tensor of every template sphere about the centre of mass, summed here
+    // independently, must be the principal moments turned by the principal frame.
+    let mut tensor = Matrix3::zeros();
+    for (i, sp) in t.spheres.iter().enumerate() {
+        tensor += sphere_inertia(t.sphere_mass(i), sp.radius, &(sp.position - r.centre));
+    }
+    let frame = r.frame.to_rotation_matrix();
+    let rebuilt = frame.matrix() * Matrix3::from_diagonal(&r.inertia) * frame.matrix().transpose();
+    let scale = tensor.norm();
+    assert!(
+        (rebuilt - tensor).norm() < 1e-10 * scale,
+        "{rebuilt} vs {tensor}"
+    );
+    // A pod longer than it is wide turns most easily about its length (x in the pod frame).
+    let easiest = (0..3)
+        .min_by(|&a, &b| r.inertia[a].total_cmp(&r.inertia[b]))
+        .unwrap();
+    let easy_axis = r.frame * Vec3::ith(easiest, 1.0);
+    assert!(easy_axis.x.abs() > 0.99, "easiest axis {easy_axis}");
+}
+
+#[test]
+fn the_rigid_pod_keeps_some_of_the_shell_spheres_and_no_kernel_sphere() {
+    let (_, t, s) = coarse_pod();
+    let r = rigid(&t, &s);
+    let shell = t.summary().shell_spheres;
+    assert!(r.members.iter().all(|m| m.layer == Layer::Shell));
+    assert!(
+        r.members.len() < shell,
+        "{} members of {shell} shell spheres",
+        r.members.len()
+    );
+}
+
+/// Anything that comes at the pod from outside meets one of the rigid pod's spheres first: for
+/// random probe spheres just outside the outer surface, the template sphere with the smallest
+/// gap is a member; and every plane pushed against the pod touches a member first (the
+/// support function of the member spheres equals the template's in every direction).
+#[test]
+fn whatever_touches_the_bonded_pod_first_is_a_member_of_the_rigid_pod() {
+    let (_, t, s) = coarse_pod();
+    let outer = outer_spheres(&t, &s);
+    let is_member = {
+        let mut m = vec![false; t.spheres.len()];
+        for &i in &outer {
+            m[i as usize] = true;
+        }
+        m
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let r_probe = t.shell.sphere_radius;
+    let ext = t.dims.as_vec() * 0.6;
+    let mut probes = 0;
+    while probes < 2000 {
+        let q = Vec3::from_fn(|a, _| rng.random_range(-ext[a]..ext[a]));
+        let d = s.outer_distance(&q);
+        if !(0.1 * r_probe..=r_probe).contains(&d) {
+            continue;
+        }
+        probes += 1;
+        let gap = |i: usize| (t.spheres[i].position - q).norm() - t.spheres[i].radius;
+        let nearest = (0..t.spheres.len())
+            .min_by(|&a, &b| gap(a).total_cmp(&gap(b)))
+            .unwrap();
+        let depth = -s.outer_distance(&t.spheres[nearest].position) / r_probe;
+        assert!(
+            is_member[nearest],
+            "depth {depth} radii: probe at {q:?} ({d:e} m outside) meets sphere {nearest} first, not a member"
+        );
+    }
+    for _ in 0..2000 {
+        let n = Vec3::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+        let support = |i: usize| t.spheres[i].position.dot(&n) + t.spheres[i].radius;
+        let first = (0..t.spheres.len())
+            .max_by(|&a, &b| support(a).total_cmp(&support(b)))
+            .unwrap();
+        assert!(is_member[first], "a plane normal to {n:?} meets {first}");
+    }
+}
+
+/// A free axisymmetric rigid body (I₁ = I₂ = I⊥, I₃): the angular momentum stays fixed, the
+/// body-frame angular velocity turns about the symmetry axis at Ω = (I₃ − I⊥)/I⊥ · ω₃, and
+/// the energy stays within the integrator's second-order error.
+#[test]
+fn a_free_symmetric_top_precesses_at_the_closed_form_rate() {
+    let it = interaction(0.5, 0.3, 0.0, arachis::model::RollingModel::ConstantTorque);
+    let (mats, table) = one_material_table(&it);
+    let (i_perp, i3) = (2.0e-8, 5.0e-8);
+    let shape = RigidShape {
+        members: vec![arachis::pod::TemplateSphere {
+            position: Vec3::zeros(),
+            radius: 1e-3,
+            layer: Layer::Shell,
+            part: 0,
+        }],
+        mass: 1e-3,
+        inertia: Vec3::new(i_perp, i_perp, i3),
+        centre: Vec3::zeros(),
+        frame: UnitQuaternion::identity(),
+    };
+    let dt = 1e-4;
+    let mut sim = arachis::solver::Simulation::new(
+        mats,
+        table,
+        Default::default(),
+        vec![],
+        Vec3::zeros(),
+        dt,
+        None,
+    );
+    let pose = (Vec3::zeros(), UnitQuaternion::identity(), Vec3::zeros());
+    sim.rigid.add(&mut sim.particles, &shape, 0, pose, (0, 0));
+    let omega0 = Vec3::new(30.0, 0.0, 50.0); // rad/s, body frame = world at the start
+    sim.rigid.pods[0].momentum = omega0.component_mul(&shape.inertia);
+    let (l0, e0) = (
+        sim.rigid.pods[0].momentum,
+        sim.rigid.pods[0].kinetic_energy(),
+    );
+    let steps = 2000;
+    sim.run_steps(steps);
+    let pod = &sim.rigid.pods[0];
+    assert!((pod.momentum - l0).norm() < 1e-15 * l0.norm());
+    let e = pod.kinetic_energy();
+    assert!((e / e0 - 1.0).abs() < 1e-5, "energy {e} vs {e0}");
+    let body = pod.orientation.inverse() * pod.omega();
+    assert!((body.z - omega0.z).abs() < 1e-6 * omega0.z, "ω₃ {}", body.z);
+    let rate = (i3 - i_perp) / i_perp * omega0.z;
+    let expected = (rate * dt * steps as f64).rem_euclid(std::f64::consts::TAU);
+    // The transverse part turns by Ω t about the symmetry axis (Euler's equations).
+    let turned = body.y.atan2(body.x).rem_euclid(std::f64::consts::TAU);
+    // Second order: the phase error is O((|ω|Δt)²) per radian of precession, ≈ 5e-4 rad here.
+    assert!(
+        (turned - expected).abs() < 5e-4,
+        "turned {turned} rad, closed form {expected} rad"
+    );
+    // The member sphere sits at the centre and spins with the pod.
+    assert!((sim.particles.omega[0] - pod.omega()).norm() < 1e-12);
+}
+
+/// A rigid pod dropped onto a plate comes to rest on it: the plate carries the whole pod's
+/// weight, the members keep their distances, and two members of one pod never count as a
+/// contact.
+#[test]
+fn a_rigid_pod_rests_on_a_plate_with_its_whole_weight() {
+    let (_, t, s) = coarse_pod();
+    let shape = rigid(&t, &s);
+    let it = interaction(0.3, 0.5, 0.0, arachis::model::RollingModel::ConstantTorque);
+    let (mut mats, table) = one_material_table(&it);
+    mats[0].density = SHELL_DENSITY;
+    let g = Vec3::new(0.0, 0.0, -9.81);
+    let mut sim = arachis::solver::Simulation::new(
+        mats,
+        table,
+        Default::default(),
+        vec![floor(0.0)],
+        g,
+        2e-6,
+        None,
+    );
+    // Lying on its flattest side (the pod's width upright), where it has nowhere lower to
+    // roll to; its principal frame turned from the template's.
+    let q = UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0) * shape.frame;
+    let pose = (Vec3::new(0.0, 0.0, 0.009), q, Vec3::zeros());
+    sim.rigid.add(&mut sim.particles, &shape, 0, pose, (0, 0));
+    let before: Vec<Vec3> = sim.particles.position.clone();
+    sim.damping = 100.0; // only to bring the pod to rest sooner
+    sim.run_steps(100_000);
+    let pod = &sim.rigid.pods[0];
+    assert!(
+        pod.velocity.norm() < 1e-3,
+        "still moving at {}",
+        pod.velocity
+    );
+    let weight = shape.mass * 9.81;
+    let reaction = sim.body_loads()[0].force.z;
+    assert!(
+        (reaction / -weight - 1.0).abs() < 0.01,
+        "plate carries {reaction} N of {weight} N"
+    );
+    assert_eq!(sim.pair_contacts(), 0);
+    let x = &sim.particles.position;
+    for (a, b) in [(0, 1), (0, x.len() - 1), (x.len() / 2, x.len() / 3)] {
+        let (d0, d1) = ((before[a] - before[b]).norm(), (x[a] - x[b]).norm());
+        assert!((d1 - d0).abs() < 1e-12, "members {a}, {b}: {d0} → {d1} m");
+    }
+}
