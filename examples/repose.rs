@@ -71,13 +71,17 @@ fn main() -> ExitCode {
         match pool.install(|| run_repose(&file, ov, &dir, ProgressMode::Auto)) {
             Ok(r) => {
                 println!(
-                    "{name}: {:.2}° (quadrants {:.1}, {:.1}, {:.1}, {:.1}), {} pods, {:.0} s",
+                    "{name}: {:.2}° (quadrants {:.1}, {:.1}, {:.1}, {:.1}), {} of {} pods placed ({:.1} g), {} of {} shell bonds broken, {:.0} s",
                     r.angle,
                     r.quadrants[0],
                     r.quadrants[1],
                     r.quadrants[2],
                     r.quadrants[3],
                     r.pods,
+                    r.poured,
+                    r.mass * 1e3,
+                    r.shell_bonds.1,
+                    r.shell_bonds.0,
                     r.wall_seconds
                 );
                 if k < o.seeds.len() {

@@ -54,6 +54,16 @@ fn bad_repose_input_is_named() {
         ("inner_diameter=0.0", "inner_diameter"),
         ("pods=Some(0)", "pods"),
         ("settle_time=-1.0", "settle_time"),
+        ("pour_batch=Some(0)", "pour_batch"),
+        ("pour_interval=0.0", "pour_interval"),
+        (
+            "pod_pod=Some((restitution: 0.0, friction: 0.64, rolling_friction: 0.62))",
+            "pod_pod.restitution",
+        ),
+        (
+            "pod_pod=Some((restitution: 0.57, friction: -0.1, rolling_friction: 0.62))",
+            "pod_pod.friction",
+        ),
     ] {
         let e = ReposeConfig::load(&file, &[Override::parse(set).unwrap()])
             .err()
@@ -63,4 +73,23 @@ fn bad_repose_input_is_named() {
             other => panic!("{set}: {other}"),
         }
     }
+}
+
+/// The paper's 396.6 g sample, counted in mean pods at the reference resolution: the count's
+/// mass is the sample's to within half a pod, and the mean pod weighs what a pod of the
+/// paper's drawn size at its densities can weigh (its envelope's volume at the shell's density
+/// at most).
+#[test]
+fn the_sample_is_counted_from_the_mean_pods_mass() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
+    let (c, _) = ReposeConfig::load(&file, &[]).unwrap();
+    let (n, m) = c.sample_pods().unwrap();
+    assert!(
+        (n as f64 * m - c.sample_mass).abs() <= 0.5 * m,
+        "{n} pods of {m} kg for {} kg",
+        c.sample_mass
+    );
+    let s = c.pod.shape;
+    let envelope = std::f64::consts::PI / 6.0 * s.length * s.width * s.thickness;
+    assert!(m > 0.0 && m < envelope * c.pod.shell.density, "{m} kg");
 }

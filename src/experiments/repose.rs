@@ -14,14 +14,19 @@
 //! the quadrants with at least three such rings.
 
 use crate::error::{Error, Result};
-use crate::field_check::{at_least_one, positive, zero_or_positive, Checked, FieldError, Nested};
+use crate::field_check::{
+    at_least_one, positive, within, zero_or_positive, Checked, FieldError, Interval, Nested,
+};
 use crate::geometry::mesh_builder::MeshBuilder;
 use crate::io::document::{self, Document, Override};
 use crate::io::progress::ProgressMode;
 use crate::model::RollingModel;
+use crate::particles::Layer;
+use crate::plot::{chart, Series};
 use crate::pod::{
     pod_step, CoarseGraining, FeedSpec, PodFactory, PodParams, PodTemplate, SizeDistribution,
 };
+use crate::rigid::rigid_step;
 use crate::run::Runner;
 use crate::scenario::{MaterialSet, Scenario};
 use crate::Vec3;
@@ -59,6 +64,15 @@ pub struct ReposeConfig {
     /// Top of the region the pods are poured from, m above the plate (None: the tube's top).
     #[serde(default)]
     pub pour_height: Option<f64>,
+    /// Bottom of the region the pods are poured from, m above the plate (None: 5 mm).
+    #[serde(default)]
+    pub pour_bottom: Option<f64>,
+    /// Pods poured at a time (None: all at once); a batch that does not fit waits for the next.
+    #[serde(default)]
+    pub pour_batch: Option<usize>,
+    /// Interval between batches, s.
+    #[serde(default = "pour_interval")]
+    pub pour_interval: f64,
     /// Time for the poured pods to come to rest before the lift, s.
     pub fill_time: f64,
     /// Lifting speed, m/s.
@@ -73,12 +87,47 @@ pub struct ReposeConfig {
     /// Fraction of the bond limit used as the step.
     #[serde(default = "bond_fraction")]
     pub bond_step_fraction: f64,
+    /// How the pods are modelled (default: bonded).
+    #[serde(default)]
+    pub pod_model: PodModel,
+    /// Contact values between shell spheres of two pods (None: the material file's
+    /// shell–shell values). Table 2 of the paper measured pod on pod (μs 0.64, μr 0.62) and
+    /// shell on shell separately; docs/validation.md measures the angle with both.
+    #[serde(default)]
+    pub pod_pod: Option<PodPodContact>,
     /// Seed of sizes, places and orientations.
     #[serde(default)]
     pub seed: u64,
     /// Interval of VTK snapshots, s (0: none).
     #[serde(default)]
     pub snapshot_every: f64,
+}
+
+/// How the repose test models a pod.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PodModel {
+    /// The layered bonded pod: bonds that can break, and the bond step limit.
+    #[default]
+    Bonded,
+    /// The same template's outer shell spheres as one rigid body ([`crate::rigid`]): nothing
+    /// breaks; the step is the Rayleigh step of the shell spheres.
+    Rigid,
+}
+
+/// Contact values for two shell spheres (of two pods, or of one pod after a bond broke).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PodPodContact {
+    /// Coefficient of restitution.
+    pub restitution: f64,
+    /// Coefficient of static friction.
+    pub friction: f64,
+    /// Coefficient of rolling friction.
+    pub rolling_friction: f64,
+}
+
+fn pour_interval() -> f64 {
+    0.1
 }
 
 fn rolling_damping() -> f64 {
@@ -92,8 +141,10 @@ fn bond_fraction() -> f64 {
 /// What a repose run measured.
 #[derive(Clone, Debug)]
 pub struct ReposeReport {
-    /// Pods simulated.
+    /// Pods placed in the tube.
     pub pods: usize,
+    /// Pods to pour (fewer are placed when the tube is full).
+    pub poured: usize,
     /// Pods the sample mass corresponds to.
     pub sample_pods: usize,
     /// Mass of the pods simulated, kg.
@@ -104,6 +155,8 @@ pub struct ReposeReport {
     pub quadrants: [f64; 4],
     /// Peak height of the pile, m.
     pub peak: f64,
+    /// Shell bonds at the start and broken by the end (bonded pods; 0 for rigid ones).
+    pub shell_bonds: (usize, usize),
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Files written.
@@ -123,7 +176,43 @@ impl ReposeConfig {
         if let Some(n) = self.pods {
             at_least_one("pods", n as u64)?;
         }
+        if let Some(n) = self.pour_batch {
+            at_least_one("pour_batch", n as u64)?;
+        }
+        positive("pour_interval", self.pour_interval)?;
+        if let Some(pp) = &self.pod_pod {
+            let under = |e: FieldError| e.under("pod_pod");
+            within(
+                "restitution",
+                pp.restitution,
+                Interval::OpenClosed(0.0, 1.0),
+            )
+            .map_err(under)?;
+            zero_or_positive("friction", pp.friction).map_err(under)?;
+            zero_or_positive("rolling_friction", pp.rolling_friction).map_err(under)?;
+        }
         self.pod.validate().map_err(FieldError::from).under("pod")
+    }
+
+    /// The pod at the reference resolution (the paper's lattice shell of 0.2 mm spheres).
+    fn reference_pod(&self) -> PodParams {
+        let mut reference = self.pod;
+        reference.shell.form = crate::pod::ShellForm::Lattice;
+        reference.shell.sphere_radius = self.coarse_graining.reference_shell_radius;
+        reference.kernels.sphere_radius = self.coarse_graining.reference_kernel_radius;
+        reference
+    }
+
+    /// The pods the sample mass makes, counted from the mean pod's mass at the reference
+    /// resolution, and that mass (kg).
+    pub fn sample_pods(&self) -> std::result::Result<(usize, f64), crate::pod::PodError> {
+        let mean_mass = PodTemplate::build(&self.reference_pod(), self.seed)?
+            .summary()
+            .mass;
+        Ok((
+            (self.sample_mass / mean_mass).round().max(1.0) as usize,
+            mean_mass,
+        ))
     }
 
     /// Loads and checks a repose file.
@@ -146,7 +235,7 @@ pub fn run_repose(
     let (mut materials, mdoc) =
         MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
     let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "the repose test")?;
-    let (shell, kernel) = (ids[0], ids[1]);
+    let (shell, kernel, steel) = (ids[0], ids[1], ids[2]);
     let (pods, sample_pods) = pod_count(&c, &doc)?;
     let factory = PodFactory::new(pour(&c, pods), &c.pod, shell, kernel)
         .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
@@ -160,8 +249,37 @@ pub fn run_repose(
         it.rolling = RollingModel::ElasticPlastic {
             damping: c.rolling_damping,
         };
+        let shell_shell = it.materials.0 == "shell" && it.materials.1 == "shell";
+        if let (true, Some(pp)) = (shell_shell, &c.pod_pod) {
+            it.restitution = pp.restitution;
+            it.friction = pp.friction;
+            it.rolling_friction = pp.rolling_friction;
+        }
     }
-    let dt = pod_step(t0, &materials, shell, kernel, c.bond_step_fraction);
+    let (dt, factory) = match c.pod_model {
+        PodModel::Bonded => (
+            pod_step(t0, &materials, shell, kernel, c.bond_step_fraction),
+            factory,
+        ),
+        PodModel::Rigid => {
+            let factory = factory.rigid(&c.pod).map_err(|e| {
+                Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string()))
+            })?;
+            let density = |m: u16| materials.materials[m as usize].density;
+            let shapes = factory
+                .rigid_shapes(density(shell), density(kernel))
+                .unwrap_or_default();
+            // The fastest impact: a pod dropped from the top of the pour onto the plate.
+            let top = pour(&c, pods).max.y;
+            let speed = (2.0 * 9.81 * top).sqrt() + c.lift_speed;
+            let table = materials.table();
+            let dt = shapes
+                .iter()
+                .map(|s| rigid_step(s, &table, (shell, steel), speed))
+                .fold(f64::INFINITY, f64::min);
+            (dt, factory)
+        }
+    };
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let lift_end = write_tube(&c, &doc, out)?;
     let scenario = write_scenario(&c, &doc, &materials, dt, lift_end + c.settle_time, out)?;
@@ -171,21 +289,31 @@ pub fn run_repose(
     runner.state.feeder = Some(factory);
     let run = runner.run_with(mode, &mut |_| Ok(crate::run::Flow::Continue))?;
     let sim = runner.sim();
-    let mass: f64 = sim.particles.mass.iter().sum();
-    let (angle, quadrants, peak, profile) =
-        pile_angle(&sim.particles.position, &sim.particles.radius);
+    let free_mass: f64 = (0..sim.particles.len())
+        .filter(|&i| !sim.particles.fixity[i].rigid)
+        .map(|i| sim.particles.mass[i])
+        .sum();
+    let mass = free_mass + sim.rigid.mass();
+    let (all, intact) = shell_bond_count(sim);
+    let pile = pile_profile(&sim.particles.position, &sim.particles.radius);
     let prof = out.join("profile.csv");
-    std::fs::write(&prof, profile).map_err(|e| Error::io(&prof, e))?;
+    std::fs::write(&prof, pile.csv()).map_err(|e| Error::io(&prof, e))?;
+    let png = out.join("profile.png");
+    pile.plot(&png)?;
+    let placed = runner.state.feeder.as_ref().map_or(0, |f| f.fed.len());
     let mut report = ReposeReport {
-        pods,
+        pods: placed,
+        poured: pods,
         sample_pods,
         mass,
-        angle,
-        quadrants,
-        peak,
+        angle: pile.angle,
+        quadrants: pile.quadrants,
+        peak: pile.peak,
+        shell_bonds: (all, all - intact),
         wall_seconds: run.wall_seconds,
-        files: vec![prof],
+        files: vec![prof, png],
     };
+
     let summary = out.join("summary.txt");
     std::fs::write(&summary, summary_text(&c, &report, dt)).map_err(|e| Error::io(&summary, e))?;
     report.files.push(summary);
@@ -195,20 +323,16 @@ pub fn run_repose(
 /// The pods to pour (`pods` if given) and the pods in the sample mass (the mean pod at the
 /// reference resolution), each checked against this machine's size limit.
 fn pod_count(c: &ReposeConfig, doc: &Document) -> Result<(usize, usize)> {
-    let mut reference = c.pod;
-    reference.shell.sphere_radius = c.coarse_graining.reference_shell_radius;
-    reference.kernels.sphere_radius = c.coarse_graining.reference_kernel_radius;
+    let reference = c.reference_pod();
     let fits = |spheres: f64, field: &str| {
         crate::sizing::check(spheres, "use fewer pods or larger spheres")
             .map_err(|m| Error::Input(doc.error(field, m)))
     };
     let mean_dims = c.sizes.means();
     fits(reference.sphere_estimate(&mean_dims), "coarse_graining")?;
-    let mean_mass = PodTemplate::build(&reference, c.seed)
-        .map_err(|e| Error::Input(doc.error("pod", e.to_string())))?
-        .summary()
-        .mass;
-    let sample_pods = (c.sample_mass / mean_mass).round().max(1.0) as usize;
+    let (sample_pods, _) = c
+        .sample_pods()
+        .map_err(|e| Error::Input(doc.error("pod", e.to_string())))?;
     let pods = c.pods.unwrap_or(sample_pods);
     fits(
         pods as f64 * c.pod.sphere_estimate(&mean_dims),
@@ -217,21 +341,21 @@ fn pod_count(c: &ReposeConfig, doc: &Document) -> Result<(usize, usize)> {
     Ok((pods, sample_pods))
 }
 
-/// The pour: `pods` pods at once into a box inscribed in the tube, from 5 mm above the plate
-/// up to the pour height.
+/// The pour: `pods` pods into a box inscribed in the tube, from the pour's bottom (5 mm above
+/// the plate unless given) up to the pour height, all at once or in batches.
 fn pour(c: &ReposeConfig, pods: usize) -> FeedSpec {
     let half = 0.5 * c.inner_diameter / std::f64::consts::SQRT_2 - 1e-3;
     FeedSpec {
         count: pods,
-        min: Vec3::new(-half, 5e-3, -half),
+        min: Vec3::new(-half, c.pour_bottom.unwrap_or(5e-3), -half),
         max: Vec3::new(
             half,
             c.pour_height.unwrap_or(c.tube_height).min(c.tube_height) - 5e-3,
             half,
         ),
         start: 0.0,
-        interval: 1.0,
-        per_insertion: pods,
+        interval: c.pour_interval,
+        per_insertion: c.pour_batch.unwrap_or(pods),
         velocity: Vec3::zeros(),
         sizes: c.sizes,
         seed: c.seed,
@@ -280,12 +404,18 @@ fn write_scenario(
          Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"machine.ron\",\n    \
          walls: [Plane(name: \"plate\", point: (0, 0, 0), normal: (0, 1, 0), material: \"steel\")],\n    \
          gravity: (0, -9.81, 0),\n    step: {dt:e},\n    duration: {duration:e},\n    skin: {:e},\n    \
-         output: (series_every: 5e-3, snapshot_every: {:e}),\n    checkpoint: (every_minutes: None),\n)\n",
+         output: (series_every: 5e-3, snapshot_every: {:e}),\n    checkpoint: (every_minutes: None),\n{})\n",
         doc.path.display(),
         ron::to_string(&materials.materials).expect("serialisable"),
         ron::to_string(&materials.interactions).expect("serialisable"),
         0.4 * c.pod.shell.sphere_radius.min(c.pod.kernels.sphere_radius),
         c.snapshot_every,
+        // Rigid pods step at a fraction of their contact time; the step check shortens the
+        // steps in which a contact grows stiffer than that.
+        match c.pod_model {
+            PodModel::Bonded => "",
+            PodModel::Rigid => "    step_control: Some((fraction: 1.0, every: 10)),\n",
+        },
     );
     std::fs::write(&scenario, stext).map_err(|e| Error::io(&scenario, e))?;
     Ok(scenario)
@@ -296,8 +426,9 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "cylinder-lifting repose test: {} pods ({:.1} g; the {:.1} g sample is {} pods), tube {:.0} mm × {:.0} mm lifted {:.0} mm at {} m/s, seed {}",
+        "cylinder-lifting repose test: {} of {} pods placed ({:.1} g; the {:.1} g sample is {} pods), tube {:.0} mm × {:.0} mm lifted {:.0} mm at {} m/s, seed {}",
         r.pods,
+        r.poured,
         r.mass * 1e3,
         c.sample_mass * 1e3,
         r.sample_pods,
@@ -309,10 +440,26 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
     );
     let _ = writeln!(
         s,
-        "shell spheres {:.2} mm, step {dt:.3e} s, wall time {:.0} s",
+        "{} pods, shell spheres {:.2} mm, step {dt:.3e} s, wall time {:.0} s",
+        match c.pod_model {
+            PodModel::Bonded => "bonded",
+            PodModel::Rigid => "rigid",
+        },
         c.pod.shell.sphere_radius * 1e3,
         r.wall_seconds
     );
+    let _ = writeln!(
+        s,
+        "shell bonds broken: {} of {}",
+        r.shell_bonds.1, r.shell_bonds.0
+    );
+    if let Some(pp) = &c.pod_pod {
+        let _ = writeln!(
+            s,
+            "shell–shell contacts with pod–pod values: e {}, μs {}, μr {}",
+            pp.restitution, pp.friction, pp.rolling_friction
+        );
+    }
     let _ = writeln!(
         s,
         "angle of repose {:.2}° (quadrants {:.2}°, {:.2}°, {:.2}°, {:.2}°), pile peak {:.1} mm; physical 25.47°",
@@ -321,9 +468,103 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
     s
 }
 
+/// The shell bonds of a run: all of them, and the intact ones.
+fn shell_bond_count(sim: &crate::solver::Simulation) -> (usize, usize) {
+    let shell = |b: &crate::bonds::Bond| sim.particles.layer[b.i as usize] == Layer::Shell;
+    let list = &sim.bonds.list;
+    (
+        list.iter().filter(|b| shell(b)).count(),
+        list.iter().filter(|b| shell(b) && b.is_intact()).count(),
+    )
+}
+
+/// The pile's surface as the angle measurement reads it (method: module docs).
+#[derive(Clone, Debug)]
+pub struct PileProfile {
+    /// Highest sphere top in each ring and quadrant (+x, +z, −x, −z), m; ring k spans
+    /// [k, k + 1)·5 mm of radial distance.
+    pub tops: Vec<[f64; 4]>,
+    /// Each quadrant's fitted line over its rings between 20 % and 80 % of the peak: slope,
+    /// intercept (m) and the radial range fitted (m); None with fewer than three rings.
+    pub fits: [Option<(f64, f64, f64, f64)>; 4],
+    /// Angle in each quadrant, degrees (NaN: too few rings).
+    pub quadrants: [f64; 4],
+    /// Mean over the quadrants with a fit, degrees.
+    pub angle: f64,
+    /// Peak height, m.
+    pub peak: f64,
+}
+
+impl PileProfile {
+    /// Radial distance of ring `k`'s centre, m.
+    fn ring_centre(k: usize) -> f64 {
+        (k as f64 + 0.5) * RING
+    }
+
+    /// The profile as CSV: ring centre and the four quadrants' heights, m.
+    pub fn csv(&self) -> String {
+        let mut csv =
+            String::from("ring_centre_m,height_px_m,height_pz_m,height_mx_m,height_mz_m\n");
+        for (k, t) in self.tops.iter().enumerate() {
+            let _ = writeln!(
+                csv,
+                "{},{},{},{},{}",
+                Self::ring_centre(k),
+                t[0],
+                t[1],
+                t[2],
+                t[3]
+            );
+        }
+        csv
+    }
+
+    /// The profile as a PNG: each quadrant's ring tops and its fitted line, in mm.
+    pub fn plot(&self, path: &Path) -> Result<()> {
+        const NAMES: [&str; 4] = ["+x", "+z", "−x", "−z"];
+        let tops: Vec<Series> = (0..4)
+            .map(|q| {
+                let points = self
+                    .tops
+                    .iter()
+                    .enumerate()
+                    .map(|(k, t)| (Self::ring_centre(k) * 1e3, t[q] * 1e3))
+                    .collect();
+                Series::new(format!("{} ring tops", NAMES[q]), points)
+            })
+            .collect();
+        let lines: Vec<Series> = (0..4)
+            .filter_map(|q| {
+                let (slope, icpt, lo, hi) = self.fits[q]?;
+                let at = |r: f64| (r * 1e3, (icpt + slope * r) * 1e3);
+                Some(Series::new(
+                    format!("{} fit, {:.1}°", NAMES[q], self.quadrants[q]),
+                    vec![at(lo), at(hi)],
+                ))
+            })
+            .collect();
+        chart(
+            path,
+            &format!("pile profile, angle of repose {:.2}°", self.angle),
+            "distance from the tube axis, mm",
+            "height of the pile surface, mm",
+            &tops,
+            &lines,
+        )?;
+        Ok(())
+    }
+}
+
 /// The pile's angle (degrees, mean over quadrants), each quadrant's angle, the peak height and
 /// the surface profile as CSV, from sphere centres and radii (method: module docs).
 pub fn pile_angle(position: &[Vec3], radius: &[f64]) -> (f64, [f64; 4], f64, String) {
+    let p = pile_profile(position, radius);
+    (p.angle, p.quadrants, p.peak, p.csv())
+}
+
+/// The pile's surface profile, fits and angle from sphere centres and radii (method: module
+/// docs).
+pub fn pile_profile(position: &[Vec3], radius: &[f64]) -> PileProfile {
     let r_max = position
         .iter()
         .map(|x| (x.x * x.x + x.z * x.z).sqrt())
@@ -339,24 +580,13 @@ pub fn pile_angle(position: &[Vec3], radius: &[f64]) -> (f64, [f64; 4], f64, Str
         top[k][q] = top[k][q].max(x.y + r);
     }
     let peak = top.iter().flatten().cloned().fold(0.0, f64::max);
-    let mut csv = String::from("ring_centre_m,height_px_m,height_pz_m,height_mx_m,height_mz_m\n");
-    for (k, t) in top.iter().enumerate() {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{}",
-            (k as f64 + 0.5) * RING,
-            t[0],
-            t[1],
-            t[2],
-            t[3]
-        );
-    }
     let mut quadrants = [f64::NAN; 4];
-    for (q, angle) in quadrants.iter_mut().enumerate() {
+    let mut fits = [None; 4];
+    for q in 0..4 {
         let pts: Vec<(f64, f64)> = top
             .iter()
             .enumerate()
-            .map(|(k, t)| ((k as f64 + 0.5) * RING, t[q]))
+            .map(|(k, t)| (PileProfile::ring_centre(k), t[q]))
             .filter(|&(_, h)| h >= 0.2 * peak && h <= 0.8 * peak)
             .collect();
         if pts.len() >= 3 {
@@ -367,7 +597,12 @@ pub fn pile_angle(position: &[Vec3], radius: &[f64]) -> (f64, [f64; 4], f64, Str
             );
             let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
             let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-            *angle = (-sxy / sxx).atan().to_degrees();
+            let slope = sxy / sxx;
+            let (lo, hi) = pts.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+                (a.min(p.0), b.max(p.0))
+            });
+            fits[q] = Some((slope, my - slope * mx, lo, hi));
+            quadrants[q] = (-slope).atan().to_degrees();
         }
     }
     let valid: Vec<f64> = quadrants
@@ -380,5 +615,11 @@ pub fn pile_angle(position: &[Vec3], radius: &[f64]) -> (f64, [f64; 4], f64, Str
     } else {
         valid.iter().sum::<f64>() / valid.len() as f64
     };
-    (angle, quadrants, peak, csv)
+    PileProfile {
+        tops: top,
+        fits,
+        quadrants,
+        angle,
+        peak,
+    }
 }

@@ -136,6 +136,19 @@ impl PodFactory {
         Ok(self)
     }
 
+    /// The rigid bodies the pods become at these densities (kg/m³), one per template, when
+    /// they are placed as rigid pods.
+    pub fn rigid_shapes(&self, shell_density: f64, kernel_density: f64) -> Option<Vec<RigidShape>> {
+        let outer = self.outer.as_ref()?;
+        Some(
+            self.templates
+                .iter()
+                .zip(outer)
+                .map(|(t, o)| RigidShape::new(t, o, shell_density, kernel_density))
+                .collect(),
+        )
+    }
+
     /// Whether the pods are placed as rigid pods.
     pub fn is_rigid(&self) -> bool {
         self.outer.is_some()

@@ -5,7 +5,8 @@
 //! repose), where the bonded pod would spend its time resolving bonds that never break.
 //!
 //! - [`shape`]: which spheres a rigid pod keeps, its mass, centre and principal moments;
-//! - [`bodies`]: the pods of a run and their velocity-Verlet step.
+//! - [`bodies`]: the pods of a run and their velocity-Verlet step;
+//! - [`step`]: the time step they need (their contacts', not their spheres' Rayleigh step).
 //!
 //! The member spheres are ordinary particles for the contact search and the contact laws,
 //! except that two members of one pod never meet, and each carries the pod's effective mass at
@@ -14,6 +15,8 @@
 
 pub mod bodies;
 pub mod shape;
+pub mod step;
 
 pub use bodies::{RigidPod, RigidPods};
 pub use shape::{outer_spheres, RigidShape};
+pub use step::{hertz_time, rigid_step};

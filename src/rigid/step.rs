@@ -1,0 +1,39 @@
+//! The time step of rigid pods. A rigid pod has no bonds and no inner waves to resolve, so
+//! the Rayleigh limit of its spheres does not bind it: the step only has to resolve its
+//! contacts, each of which lasts about a Hertz contact time.
+
+use super::shape::RigidShape;
+use crate::model::InteractionTable;
+
+/// Fraction of the shortest Hertz contact time taken as the step: ten steps or more per
+/// impact at the fastest speed expected.
+pub const HERTZ_FRACTION: f64 = 0.1;
+
+/// The duration of a Hertz impact, s: 2.868 (m*² / (R* E*² v))^(1/5) for reduced mass `m_star`
+/// (kg), effective radius `r_star` (m), effective modulus `e_star` (Pa; F = 4/3 E* √R* δ^1.5)
+/// and approach speed `v` (m/s).
+pub fn hertz_time(m_star: f64, r_star: f64, e_star: f64, v: f64) -> f64 {
+    2.868 * (m_star * m_star / (r_star * e_star * e_star * v)).powf(0.2)
+}
+
+/// The step (s) for rigid pods like `shape`, of material `pod`, that meet each other and walls
+/// of material `wall` at up to `speed` (m/s): [`HERTZ_FRACTION`] of the shorter contact time,
+/// pod on pod (each with its smallest effective mass, see [`RigidShape::effective_mass`]) or
+/// pod on wall, between spheres of the pod's smallest radius.
+pub fn rigid_step(
+    shape: &RigidShape,
+    table: &InteractionTable,
+    (pod, wall): (u16, u16),
+    speed: f64,
+) -> f64 {
+    let (m, r) = shape
+        .members
+        .iter()
+        .fold((f64::INFINITY, f64::INFINITY), |(m, r), s| {
+            (m.min(shape.effective_mass(&s.position)), r.min(s.radius))
+        });
+    let pair = table.pair(pod as usize, pod as usize).e_star;
+    let with_wall = table.pair(pod as usize, wall as usize).e_star;
+    let t = hertz_time(0.5 * m, 0.5 * r, pair, speed).min(hertz_time(m, r, with_wall, speed));
+    HERTZ_FRACTION * t
+}
