@@ -232,3 +232,63 @@ fn a_rigid_pod_rests_on_a_plate_with_its_whole_weight() {
         assert!((d1 - d0).abs() < 1e-12, "members {a}, {b}: {d0} → {d1} m");
     }
 }
+
+/// Two rigid pods in a glancing, spinning, frictional collision, with no gravity: the contact
+/// loads are equal and opposite, so the total momentum is kept to rounding; the kinetic energy
+/// can only fall (restitution 0.5, friction); and the pods part again.
+#[test]
+fn two_rigid_pods_collide_keeping_their_momentum() {
+    let (_, t, s) = coarse_pod();
+    let shape = rigid(&t, &s);
+    let it = interaction(0.5, 0.5, 0.0, arachis::model::RollingModel::ConstantTorque);
+    let (mats, table) = one_material_table(&it);
+    let mut sim = arachis::solver::Simulation::new(
+        mats,
+        table,
+        Default::default(),
+        vec![],
+        Vec3::zeros(),
+        2e-6,
+        None,
+    );
+    let q = UnitQuaternion::from_euler_angles(0.4, -0.3, 1.1);
+    let a = (
+        Vec3::new(-0.012, 0.003, 0.0),
+        UnitQuaternion::identity(),
+        Vec3::new(1.0, 0.0, 0.0),
+    );
+    let b = (Vec3::new(0.012, 0.0, 0.002), q, Vec3::new(-1.0, 0.0, 0.0));
+    sim.rigid.add(&mut sim.particles, &shape, 0, a, (0, 0));
+    sim.rigid.add(&mut sim.particles, &shape, 1, b, (0, 0));
+    sim.rigid.pods[0].momentum = Vec3::new(0.0, 2e-6, 1e-6);
+    let momentum = |sim: &arachis::solver::Simulation| {
+        sim.rigid
+            .pods
+            .iter()
+            .map(|p| p.velocity * p.mass)
+            .sum::<Vec3>()
+    };
+    let energy = |sim: &arachis::solver::Simulation| {
+        sim.rigid
+            .pods
+            .iter()
+            .map(|p| p.kinetic_energy())
+            .sum::<f64>()
+    };
+    let (p0, e0) = (momentum(&sim), energy(&sim));
+    let mut touched = false;
+    for _ in 0..100 {
+        sim.run_steps(100);
+        touched |= sim.pair_contacts() > 0;
+    }
+    assert!(touched, "the pods never met");
+    assert_eq!(sim.pair_contacts(), 0, "the pods did not part");
+    let (p1, e1) = (momentum(&sim), energy(&sim));
+    let scale = 2.0 * shape.mass * 1.0;
+    assert!((p1 - p0).norm() < 1e-12 * scale, "momentum {p0} → {p1}");
+    assert!(e1 < e0, "kinetic energy {e0} → {e1} J");
+    assert!(
+        e1 > 0.05 * e0,
+        "kinetic energy {e0} → {e1} J: the pods stuck"
+    );
+}
