@@ -1,13 +1,12 @@
-//! The cylinder-lifting repose test (`examples/repose.ron`) for three seeds, and one run at a
-//! second lifting speed to show the speed does not change the angle; prints mean ± std beside
-//! the physical 25.47°. Outputs in `out/repose/`.
+//! The cylinder-lifting repose test (`examples/repose.ron`) for three seeds; prints mean ± std
+//! beside the physical 25.47°. Outputs in `out/repose/`.
 //!
-//! `cargo run --release --example repose [-- --set pods=Some(30) --seeds 1,4,5 --no-speed-check]`
+//! `cargo run --release --example repose [-- --seeds 1,2,3 --set pods=Some(40)]`
 //!
-//! The default seeds are 1, 4 and 5: at the default coarse resolution the pods of seeds 2 and 3
-//! are refused at construction (a kernel's bonds form separate pieces; docs/validation.md).
+//! With `--lift-speeds 0.2,0.1,0.05`, the lift-speed study instead: the first seed's pile is
+//! poured once, then lifted at each speed from that same pile.
 
-use arachis::experiments::repose::run_repose;
+use arachis::experiments::repose::{run_stage, ReposeReport, Stage};
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use clap::Parser;
@@ -18,20 +17,35 @@ use std::process::ExitCode;
 #[derive(Parser)]
 struct Options {
     /// Seeds (comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "1,4,5")]
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
     seeds: Vec<u64>,
-    /// Second lifting speed for the first seed, m/s.
-    #[arg(long, default_value_t = 0.25)]
-    second_speed: f64,
-    /// Skip the run at the second lifting speed.
-    #[arg(long)]
-    no_speed_check: bool,
+    /// Lift the first seed's pile at each of these speeds, m/s (the lift-speed study).
+    #[arg(long, value_delimiter = ',')]
+    lift_speeds: Vec<f64>,
     /// Output directory.
     #[arg(long, default_value = "out/repose")]
     out: PathBuf,
     /// Any value of the repose file.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     set: Vec<String>,
+}
+
+fn line(name: &str, r: &ReposeReport) -> String {
+    format!(
+        "{name}: {:.2}° (quadrants {:.1}, {:.1}, {:.1}, {:.1}), {} of {} pods placed ({:.1} g), peak {:.0} mm, {} of {} shell bonds broken, {:.0} s",
+        r.angle,
+        r.quadrants[0],
+        r.quadrants[1],
+        r.quadrants[2],
+        r.quadrants[3],
+        r.pods,
+        r.poured,
+        r.mass * 1e3,
+        r.peak * 1e3,
+        r.shell_bonds.1,
+        r.shell_bonds.0,
+        r.wall_seconds
+    )
 }
 
 fn main() -> ExitCode {
@@ -48,50 +62,56 @@ fn main() -> ExitCode {
         }
     }
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
-    let mut runs: Vec<(String, Vec<Override>)> = o
-        .seeds
-        .iter()
-        .map(|s| {
-            let mut v = base.clone();
-            v.push(Override::parse(&format!("seed={s}")).expect("valid"));
-            (format!("seed_{s}"), v)
-        })
-        .collect();
-    if !o.no_speed_check {
-        let mut v = runs[0].1.clone();
-        v.push(Override::parse(&format!("lift_speed={:e}", o.second_speed)).expect("valid"));
-        runs.push((format!("{}_speed_{}", runs[0].0, o.second_speed), v));
-    }
+    let with = |extra: &[String]| {
+        let mut v = base.clone();
+        v.extend(extra.iter().map(|t| Override::parse(t).expect("valid")));
+        v
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .build()
         .expect("thread pool");
-    let mut angles = Vec::new();
-    for (k, (name, ov)) in runs.iter().enumerate() {
+    let run = |name: &str, ov: &[Override], stage: Stage| {
         let dir = o.out.join(name);
-        match pool.install(|| run_repose(&file, ov, &dir, ProgressMode::Auto)) {
-            Ok(r) => {
-                println!(
-                    "{name}: {:.2}° (quadrants {:.1}, {:.1}, {:.1}, {:.1}), {} of {} pods placed ({:.1} g), {} of {} shell bonds broken, {:.0} s",
-                    r.angle,
-                    r.quadrants[0],
-                    r.quadrants[1],
-                    r.quadrants[2],
-                    r.quadrants[3],
-                    r.pods,
-                    r.poured,
-                    r.mass * 1e3,
-                    r.shell_bonds.1,
-                    r.shell_bonds.0,
-                    r.wall_seconds
-                );
-                if k < o.seeds.len() {
-                    angles.push(r.angle);
-                }
-            }
-            Err(e) => {
-                eprintln!("error: {name}: {e}");
+        let r = pool.install(|| run_stage(&file, ov, &dir, ProgressMode::Auto, stage));
+        match &r {
+            Ok(r) => println!("{}", line(name, r)),
+            Err(e) => eprintln!("error: {name}: {e}"),
+        }
+        r.ok()
+    };
+    if !o.lift_speeds.is_empty() {
+        let seed = format!("seed={}", o.seeds[0]);
+        let pour = format!("pour_seed_{}", o.seeds[0]);
+        if run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none() {
+            return ExitCode::FAILURE;
+        }
+        let pile = o.out.join(&pour);
+        let mut rows = Vec::new();
+        for v in &o.lift_speeds {
+            let ov = with(&[seed.clone(), format!("lift_speed={v:e}")]);
+            let Some(r) = run(&format!("lift_{v}"), &ov, Stage::Lift(&pile)) else {
                 return ExitCode::FAILURE;
-            }
+            };
+            rows.push(format!(
+                "| {v} | {:.2} | {:.1}, {:.1}, {:.1}, {:.1} |",
+                r.angle, r.quadrants[0], r.quadrants[1], r.quadrants[2], r.quadrants[3]
+            ));
+        }
+        println!(
+            "| lift speed, m/s | angle, ° | quadrants, ° |\n|---|---|---|\n{}",
+            rows.join("\n")
+        );
+        return ExitCode::SUCCESS;
+    }
+    let mut angles = Vec::new();
+    for s in &o.seeds {
+        match run(
+            &format!("seed_{s}"),
+            &with(&[format!("seed={s}")]),
+            Stage::Whole,
+        ) {
+            Some(r) => angles.push(r.angle),
+            None => return ExitCode::FAILURE,
         }
     }
     let n = angles.len() as f64;

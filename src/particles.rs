@@ -144,21 +144,20 @@ impl Particles {
         idx
     }
 
-    /// Translational kinetic energy Σ ½ m v², J.
+    /// Translational kinetic energy Σ ½ m v², J, of the particles that move on their own
+    /// (a rigid pod's members move with their pod: see [`crate::solver::Simulation::kinetic_energy`]).
     pub fn kinetic_energy(&self) -> f64 {
-        self.mass
-            .iter()
-            .zip(&self.velocity)
-            .map(|(m, v)| 0.5 * m * v.norm_squared())
+        (0..self.len())
+            .filter(|&i| !self.fixity[i].rigid)
+            .map(|i| 0.5 * self.mass[i] * self.velocity[i].norm_squared())
             .sum()
     }
 
-    /// Rotational kinetic energy Σ ½ I ω², J.
+    /// Rotational kinetic energy Σ ½ I ω², J, of the particles that move on their own.
     pub fn rotational_energy(&self) -> f64 {
-        self.inertia
-            .iter()
-            .zip(&self.omega)
-            .map(|(i, w)| 0.5 * i * w.norm_squared())
+        (0..self.len())
+            .filter(|&i| !self.fixity[i].rigid)
+            .map(|i| 0.5 * self.inertia[i] * self.omega[i].norm_squared())
             .sum()
     }
 

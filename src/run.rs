@@ -247,8 +247,8 @@ impl Runner {
         let s = &self.state.sim;
         let mut row = vec![
             s.time,
-            s.particles.kinetic_energy(),
-            s.particles.rotational_energy(),
+            s.kinetic_energy(),
+            s.rotational_energy(),
             s.pair_contacts() as f64,
             s.boundary_contacts() as f64,
         ];

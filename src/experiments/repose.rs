@@ -223,26 +223,191 @@ impl ReposeConfig {
     }
 }
 
-/// Runs a repose test; outputs in `out`.
+/// Which part of the test a run does.
+#[derive(Clone, Copy, Debug)]
+pub enum Stage<'a> {
+    /// The whole test: the pour, the lift and the settling.
+    Whole,
+    /// The pour only, to the end of `fill_time`; the pile is saved in the output directory
+    /// for lifts at several speeds from the same pile.
+    Pour,
+    /// The lift and the settling of the pile a [`Stage::Pour`] run saved in this directory.
+    /// The pile keeps its pods and materials; the lift comes from this run's file.
+    Lift(&'a Path),
+}
+
+/// A poured pile, saved for lifts.
+#[derive(Serialize, Deserialize)]
+struct SavedPile {
+    sim: crate::solver::Simulation,
+    materials: MaterialSet,
+    placed: usize,
+    poured: usize,
+    sample_pods: usize,
+}
+
+/// Sub-directory of a pour's output holding its pile.
+const PILE: &str = "pile";
+
+/// Runs a whole repose test; outputs in `out`.
 pub fn run_repose(
     path: &Path,
     overrides: &[Override],
     out: &Path,
     mode: ProgressMode,
 ) -> Result<ReposeReport> {
+    run_stage(path, overrides, out, mode, Stage::Whole)
+}
+
+/// Runs one stage of a repose test (see [`Stage`]); outputs in `out`. The report of a pour
+/// describes the filled tube (its peak is the fill height).
+pub fn run_stage(
+    path: &Path,
+    overrides: &[Override],
+    out: &Path,
+    mode: ProgressMode,
+    stage: Stage,
+) -> Result<ReposeReport> {
     let (c, doc) = ReposeConfig::load(path, overrides)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let lift_end = write_tube(&c, &doc, out)?;
+    let end = match stage {
+        Stage::Pour => c.fill_time,
+        _ => lift_end + c.settle_time,
+    };
+    let (mut runner, materials, counts) = match stage {
+        Stage::Lift(dir) => {
+            let (pile, _): (SavedPile, PathBuf) = crate::checkpoint::latest(&dir.join(PILE))?;
+            let scenario = write_scenario(&c, &doc, &pile.materials, pile.sim.dt, end, out)?;
+            let (s, sdoc) = Scenario::load(&scenario, &[])?;
+            let mut prep = s.prepare(&sdoc)?;
+            let mut sim = pile.sim;
+            sim.bodies = std::mem::take(&mut prep.sim.bodies);
+            sim.machine = prep.sim.machine.take();
+            sim.step_control = prep.sim.step_control;
+            sim.restore_schedules();
+            sim.invalidate();
+            prep.sim = sim;
+            let runner = Runner::new(prep, out)?;
+            let counts = (pile.placed, pile.poured, pile.sample_pods);
+            (runner, pile.materials, counts)
+        }
+        _ => {
+            let (materials, factory, (pods, sample_pods)) = prepare_pour(&c, &doc, overrides)?;
+            let dt = match factory.is_rigid() {
+                true => rigid_pod_step(&c, &materials, &factory, pods),
+                false => {
+                    let ids = pod_materials(&materials);
+                    pod_step(
+                        &factory.templates()[0],
+                        &materials,
+                        ids.0,
+                        ids.1,
+                        c.bond_step_fraction,
+                    )
+                }
+            };
+            let scenario = write_scenario(&c, &doc, &materials, dt, end, out)?;
+            let (s, sdoc) = Scenario::load(&scenario, &[])?;
+            let mut runner = Runner::new(s.prepare(&sdoc)?, out)?;
+            runner.state.feeder = Some(factory);
+            (runner, materials, (0, pods, sample_pods))
+        }
+    };
+    runner.state.label = "repose".into();
+    let run = runner.run_with(mode, &mut |_| Ok(crate::run::Flow::Continue))?;
+    let placed = match &runner.state.feeder {
+        Some(f) => f.fed.len(),
+        None => counts.0,
+    };
+    let sim = runner.sim();
+    let free_mass: f64 = (0..sim.particles.len())
+        .filter(|&i| !sim.particles.fixity[i].rigid)
+        .map(|i| sim.particles.mass[i])
+        .sum();
+    let mass = free_mass + sim.rigid.mass();
+    let (all, intact) = shell_bond_count(sim);
+    let pile = pile_profile(&sim.particles.position, &sim.particles.radius);
+    let prof = out.join("profile.csv");
+    std::fs::write(&prof, pile.csv()).map_err(|e| Error::io(&prof, e))?;
+    let png = out.join("profile.png");
+    pile.plot(&png)?;
+    let mut report = ReposeReport {
+        pods: placed,
+        poured: counts.1,
+        sample_pods: counts.2,
+        mass,
+        angle: pile.angle,
+        quadrants: pile.quadrants,
+        peak: pile.peak,
+        shell_bonds: (all, all - intact),
+        wall_seconds: run.wall_seconds,
+        files: vec![prof, png],
+    };
+    if matches!(stage, Stage::Pour) {
+        let saved = SavedPileRef {
+            sim,
+            materials: &materials,
+            placed,
+            poured: counts.1,
+            sample_pods: counts.2,
+        };
+        report.files.push(crate::checkpoint::write(
+            &out.join(PILE),
+            sim.steps,
+            &saved,
+            1,
+        )?);
+    }
+    let summary = out.join("summary.txt");
+    let text = summary_text(&c, &report, sim.dt);
+    std::fs::write(&summary, text).map_err(|e| Error::io(&summary, e))?;
+    report.files.push(summary);
+    Ok(report)
+}
+
+/// [`SavedPile`] by reference, for writing.
+#[derive(Serialize)]
+struct SavedPileRef<'a> {
+    sim: &'a crate::solver::Simulation,
+    materials: &'a MaterialSet,
+    placed: usize,
+    poured: usize,
+    sample_pods: usize,
+}
+
+/// The shell and kernel material indices (present: checked when the set was loaded).
+fn pod_materials(materials: &MaterialSet) -> (u16, u16) {
+    let index = |name: &str| {
+        materials
+            .materials
+            .iter()
+            .position(|m| m.name == name)
+            .unwrap_or(0) as u16
+    };
+    (index("shell"), index("kernel"))
+}
+
+/// The materials of the pour (coarse-grained, the repose's rolling model and pod–pod
+/// values), the pod factory (rigid pods when asked) and the pods to pour and in the sample.
+fn prepare_pour(
+    c: &ReposeConfig,
+    doc: &Document,
+    overrides: &[Override],
+) -> Result<(MaterialSet, PodFactory, (usize, usize))> {
     let mpath = doc.dir().join(&c.materials);
     let (mut materials, mdoc) =
         MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
     let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "the repose test")?;
-    let (shell, kernel, steel) = (ids[0], ids[1], ids[2]);
-    let (pods, sample_pods) = pod_count(&c, &doc)?;
-    let factory = PodFactory::new(pour(&c, pods), &c.pod, shell, kernel)
-        .map_err(|e| Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string())))?;
-    let t0 = &factory.templates()[0];
+    let (shell, kernel) = (ids[0], ids[1]);
+    let (pods, sample_pods) = pod_count(c, doc)?;
+    let pod_error = |e: crate::pod::PodError| {
+        Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string()))
+    };
+    let mut factory = PodFactory::new(pour(c, pods), &c.pod, shell, kernel).map_err(pod_error)?;
     let factors = c
         .coarse_graining
-        .factors(&c.pod, t0, c.seed)
+        .factors(&c.pod, &factory.templates()[0], c.seed)
         .map_err(|e| Error::Input(doc.error("coarse_graining", e.to_string())))?;
     factors.apply(&mut materials, "shell", "kernel");
     for it in &mut materials.interactions {
@@ -256,68 +421,35 @@ pub fn run_repose(
             it.rolling_friction = pp.rolling_friction;
         }
     }
-    let (dt, factory) = match c.pod_model {
-        PodModel::Bonded => (
-            pod_step(t0, &materials, shell, kernel, c.bond_step_fraction),
-            factory,
-        ),
-        PodModel::Rigid => {
-            let factory = factory.rigid(&c.pod).map_err(|e| {
-                Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string()))
-            })?;
-            let density = |m: u16| materials.materials[m as usize].density;
-            let shapes = factory
-                .rigid_shapes(density(shell), density(kernel))
-                .unwrap_or_default();
-            // The fastest impact: a pod dropped from the top of the pour onto the plate.
-            let top = pour(&c, pods).max.y;
-            let speed = (2.0 * 9.81 * top).sqrt() + c.lift_speed;
-            let table = materials.table();
-            let dt = shapes
-                .iter()
-                .map(|s| rigid_step(s, &table, (shell, steel), speed))
-                .fold(f64::INFINITY, f64::min);
-            (dt, factory)
-        }
-    };
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let lift_end = write_tube(&c, &doc, out)?;
-    let scenario = write_scenario(&c, &doc, &materials, dt, lift_end + c.settle_time, out)?;
-    let (s, sdoc) = Scenario::load(&scenario, &[])?;
-    let mut runner = Runner::new(s.prepare(&sdoc)?, out)?;
-    runner.state.label = "repose".into();
-    runner.state.feeder = Some(factory);
-    let run = runner.run_with(mode, &mut |_| Ok(crate::run::Flow::Continue))?;
-    let sim = runner.sim();
-    let free_mass: f64 = (0..sim.particles.len())
-        .filter(|&i| !sim.particles.fixity[i].rigid)
-        .map(|i| sim.particles.mass[i])
-        .sum();
-    let mass = free_mass + sim.rigid.mass();
-    let (all, intact) = shell_bond_count(sim);
-    let pile = pile_profile(&sim.particles.position, &sim.particles.radius);
-    let prof = out.join("profile.csv");
-    std::fs::write(&prof, pile.csv()).map_err(|e| Error::io(&prof, e))?;
-    let png = out.join("profile.png");
-    pile.plot(&png)?;
-    let placed = runner.state.feeder.as_ref().map_or(0, |f| f.fed.len());
-    let mut report = ReposeReport {
-        pods: placed,
-        poured: pods,
-        sample_pods,
-        mass,
-        angle: pile.angle,
-        quadrants: pile.quadrants,
-        peak: pile.peak,
-        shell_bonds: (all, all - intact),
-        wall_seconds: run.wall_seconds,
-        files: vec![prof, png],
-    };
+    if c.pod_model == PodModel::Rigid {
+        factory = factory.rigid(&c.pod).map_err(pod_error)?;
+    }
+    Ok((materials, factory, (pods, sample_pods)))
+}
 
-    let summary = out.join("summary.txt");
-    std::fs::write(&summary, summary_text(&c, &report, dt)).map_err(|e| Error::io(&summary, e))?;
-    report.files.push(summary);
-    Ok(report)
+/// The step of rigid pods: the shortest over the pods of [`rigid_step`], for the fastest
+/// impact, a pod dropped from the top of the pour onto the plate.
+fn rigid_pod_step(
+    c: &ReposeConfig,
+    materials: &MaterialSet,
+    factory: &PodFactory,
+    pods: usize,
+) -> f64 {
+    let (shell, kernel) = pod_materials(materials);
+    let steel = materials
+        .materials
+        .iter()
+        .position(|m| m.name == "steel")
+        .unwrap_or(0) as u16;
+    let density = |m: u16| materials.materials[m as usize].density;
+    let speed = (2.0 * 9.81 * pour(c, pods).max.y).sqrt();
+    let table = materials.table();
+    factory
+        .rigid_shapes(density(shell), density(kernel))
+        .unwrap_or_default()
+        .iter()
+        .map(|s| rigid_step(s, &table, (shell, steel), speed))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The pods to pour (`pods` if given) and the pods in the sample mass (the mean pod at the

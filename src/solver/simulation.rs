@@ -396,6 +396,28 @@ impl Simulation {
         self.forces_valid = false;
     }
 
+    /// Translational kinetic energy, J: the free particles' and the rigid pods'.
+    pub fn kinetic_energy(&self) -> f64 {
+        let pods: f64 = self
+            .rigid
+            .pods
+            .iter()
+            .map(|b| 0.5 * b.mass * b.velocity.norm_squared())
+            .sum();
+        self.particles.kinetic_energy() + pods
+    }
+
+    /// Rotational kinetic energy, J: the free particles' and the rigid pods'.
+    pub fn rotational_energy(&self) -> f64 {
+        let pods: f64 = self
+            .rigid
+            .pods
+            .iter()
+            .map(|b| 0.5 * b.momentum.dot(&b.omega()))
+            .sum();
+        self.particles.rotational_energy() + pods
+    }
+
     /// Energy dissipated in the contacts (damping, sliding friction, rolling resistance)
     /// since energy tracking was switched on, J (see [`Simulation::track_energy`] and
     /// [`super::energy`]).
