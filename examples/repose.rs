@@ -4,7 +4,8 @@
 //! `cargo run --release --example repose [-- --seeds 1,2,3 --set pods=Some(40)]`
 //!
 //! With `--lift-speeds 0.2,0.1,0.05`, the lift-speed study instead: the first seed's pile is
-//! poured once, then lifted at each speed from that same pile.
+//! poured once, then lifted at each speed from that same pile (`--pile DIR`: one poured
+//! before, so that several processes can share the speeds).
 
 use arachis::experiments::repose::{run_stage, ReposeReport, Stage};
 use arachis::io::document::Override;
@@ -22,6 +23,10 @@ struct Options {
     /// Lift the first seed's pile at each of these speeds, m/s (the lift-speed study).
     #[arg(long, value_delimiter = ',')]
     lift_speeds: Vec<f64>,
+    /// With `--lift-speeds`: lift the pile an earlier study poured in this directory instead of
+    /// pouring one (to run the speeds in several processes).
+    #[arg(long)]
+    pile: Option<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "out/repose")]
     out: PathBuf,
@@ -82,10 +87,15 @@ fn main() -> ExitCode {
     if !o.lift_speeds.is_empty() {
         let seed = format!("seed={}", o.seeds[0]);
         let pour = format!("pour_seed_{}", o.seeds[0]);
-        if run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none() {
-            return ExitCode::FAILURE;
-        }
-        let pile = o.out.join(&pour);
+        let pile = match &o.pile {
+            Some(p) => p.clone(),
+            None => {
+                if run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none() {
+                    return ExitCode::FAILURE;
+                }
+                o.out.join(&pour)
+            }
+        };
         let mut rows = Vec::new();
         for v in &o.lift_speeds {
             let ov = with(&[seed.clone(), format!("lift_speed={v:e}")]);

@@ -73,6 +73,9 @@ pub struct ReposeConfig {
     /// Interval between batches, s.
     #[serde(default = "pour_interval")]
     pub pour_interval: f64,
+    /// Downward speed the pods are poured at, m/s (0: dropped from rest).
+    #[serde(default)]
+    pub pour_speed: f64,
     /// Time for the poured pods to come to rest before the lift, s.
     pub fill_time: f64,
     /// Lifting speed, m/s.
@@ -180,6 +183,7 @@ impl ReposeConfig {
             at_least_one("pour_batch", n as u64)?;
         }
         positive("pour_interval", self.pour_interval)?;
+        zero_or_positive("pour_speed", self.pour_speed)?;
         if let Some(pp) = &self.pod_pod {
             let under = |e: FieldError| e.under("pod_pod");
             within(
@@ -442,7 +446,7 @@ fn rigid_pod_step(
         .position(|m| m.name == "steel")
         .unwrap_or(0) as u16;
     let density = |m: u16| materials.materials[m as usize].density;
-    let speed = (2.0 * 9.81 * pour(c, pods).max.y).sqrt();
+    let speed = (c.pour_speed.powi(2) + 2.0 * 9.81 * pour(c, pods).max.y).sqrt();
     let table = materials.table();
     factory
         .rigid_shapes(density(shell), density(kernel))
@@ -488,7 +492,7 @@ fn pour(c: &ReposeConfig, pods: usize) -> FeedSpec {
         start: 0.0,
         interval: c.pour_interval,
         per_insertion: c.pour_batch.unwrap_or(pods),
-        velocity: Vec3::zeros(),
+        velocity: Vec3::new(0.0, -c.pour_speed, 0.0),
         sizes: c.sizes,
         seed: c.seed,
     }
