@@ -150,3 +150,51 @@ fn the_coarse_sheet_pod_has_the_drawn_size_and_the_reference_mass() {
         assert!(lo >= 4 && hi <= 7, "bonds per sheet sphere {lo} to {hi}");
     }
 }
+
+/// The coarse-graining factors a run takes from its first pod, of a drawn size, give every pod
+/// of the feed the mass of the paper-resolution pod of its own size, within 5 %: the factors
+/// compare the first pod with the reference of that pod's size, not of the nominal one (seed 2's
+/// first pod is about 14 % larger than the nominal pod by volume).
+#[test]
+fn coarse_grained_pods_of_drawn_sizes_weigh_what_their_reference_pods_weigh() {
+    use arachis::pod::{CoarseGraining, FeedSpec, PodFactory, ShellForm};
+    let mut params = PodParams::default();
+    params.shell.form = ShellForm::Sheet;
+    params.shell.sphere_radius = 0.8e-3;
+    params.kernels.sphere_radius = 0.8e-3;
+    let spec = FeedSpec {
+        count: 3,
+        min: arachis::Vec3::zeros(),
+        max: arachis::Vec3::repeat(0.1),
+        start: 0.0,
+        interval: 1.0,
+        per_insertion: 3,
+        velocity: arachis::Vec3::zeros(),
+        sizes: Default::default(),
+        seed: 2,
+    };
+    let factory = PodFactory::new(spec, &params, 0, 1).unwrap();
+    let t0 = &factory.templates()[0];
+    let f = CoarseGraining::default().factors(&params, t0, 2).unwrap();
+    for t in factory.templates() {
+        let mut reference = PodParams::default();
+        reference.shape.length = t.dims.length;
+        reference.shape.width = t.dims.width;
+        reference.shape.thickness = t.dims.thickness;
+        let reference_mass = PodTemplate::build(&reference, 2).unwrap().summary().mass;
+        let s = t.summary();
+        let mass = s.shell_mass * f.shell_density + s.kernel_mass * f.kernel_density;
+        println!(
+            "{:.2} × {:.2} × {:.2} mm: {:.4} g against {:.4} g",
+            t.dims.length * 1e3,
+            t.dims.width * 1e3,
+            t.dims.thickness * 1e3,
+            mass * 1e3,
+            reference_mass * 1e3
+        );
+        assert!(
+            (mass / reference_mass - 1.0).abs() <= 0.05,
+            "{mass} kg against {reference_mass} kg"
+        );
+    }
+}

@@ -61,7 +61,8 @@ pub struct ReposeConfig {
     /// Pods actually simulated (None: the count from the sample mass).
     #[serde(default)]
     pub pods: Option<usize>,
-    /// Top of the region the pods are poured from, m above the plate (None: the tube's top).
+    /// Top of the region the pods are poured from, m above the plate (None: the tube's top;
+    /// above it, the pods fall into the tube through its open top).
     #[serde(default)]
     pub pour_height: Option<f64>,
     /// Bottom of the region the pods are poured from, m above the plate (None: 5 mm).
@@ -183,6 +184,11 @@ impl ReposeConfig {
             at_least_one("pour_batch", n as u64)?;
         }
         positive("pour_interval", self.pour_interval)?;
+        let top = self.pour_height.unwrap_or(self.tube_height);
+        positive("pour_height", top)?;
+        if let Some(b) = self.pour_bottom {
+            within("pour_bottom", b, Interval::Open(0.0, top))?;
+        }
         zero_or_positive("pour_speed", self.pour_speed)?;
         if let Some(pp) = &self.pod_pod {
             let under = |e: FieldError| e.under("pod_pod");
@@ -484,11 +490,7 @@ fn pour(c: &ReposeConfig, pods: usize) -> FeedSpec {
     FeedSpec {
         count: pods,
         min: Vec3::new(-half, c.pour_bottom.unwrap_or(5e-3), -half),
-        max: Vec3::new(
-            half,
-            c.pour_height.unwrap_or(c.tube_height).min(c.tube_height) - 5e-3,
-            half,
-        ),
+        max: Vec3::new(half, c.pour_height.unwrap_or(c.tube_height) - 5e-3, half),
         start: 0.0,
         interval: c.pour_interval,
         per_insertion: c.pour_batch.unwrap_or(pods),

@@ -107,7 +107,7 @@ fn masses(t: &PodTemplate) -> (f64, f64) {
 
 impl CoarseGraining {
     /// The factors for a pod built with `params` (whose template is `template`): builds the
-    /// reference template of the same shape to match the masses.
+    /// reference template of the template's size to match the masses.
     pub fn factors(
         &self,
         params: &PodParams,
@@ -121,7 +121,12 @@ impl CoarseGraining {
         let rk = params.kernels.sphere_radius;
         let at_reference = (r - self.reference_shell_radius).abs() < 1e-12
             && (rk - self.reference_kernel_radius).abs() < 1e-12;
+        // The reference of the template's own size: a factory's first pod is a drawn size,
+        // not the nominal one of `params`.
         let mut reference = *params;
+        reference.shape.length = template.dims.length;
+        reference.shape.width = template.dims.width;
+        reference.shape.thickness = template.dims.thickness;
         reference.shell.form = ShellForm::Lattice;
         reference.shell.sphere_radius = self.reference_shell_radius;
         reference.kernels.sphere_radius = self.reference_kernel_radius;
