@@ -1,7 +1,7 @@
 //! The cylinder-lifting repose test (`examples/repose.ron`) for three seeds; prints mean ± std
 //! beside the physical 25.47°. Outputs in `out/repose/`.
 //!
-//! `cargo run --release --example repose [-- --seeds 1,2,3 --set pods=Some(40)]`
+//! `cargo run --release --example repose [-- --seeds 1,4,5 --set pods=Some(40)]`
 //!
 //! With `--lift-speeds 0.2,0.1,0.05`, the lift-speed study instead: the first seed's pile is
 //! poured once, then lifted at each speed from that same pile (`--pile DIR`: one poured
@@ -17,8 +17,9 @@ use std::process::ExitCode;
 /// The cylinder-lifting test.
 #[derive(Parser)]
 struct Options {
-    /// Seeds (comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    /// Seeds (comma-separated). At the default 0.9 mm lattice pods, seeds 2 and 3 are refused
+    /// at construction (a kernel's bonds form separate pieces; docs/validation.md).
+    #[arg(long, value_delimiter = ',', default_value = "1,4,5")]
     seeds: Vec<u64>,
     /// Lift the first seed's pile at each of these speeds, m/s (the lift-speed study).
     #[arg(long, value_delimiter = ',')]
