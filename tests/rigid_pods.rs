@@ -30,6 +30,19 @@ fn coarse_pod() -> (PodParams, PodTemplate, PodShape) {
     (p, t, shape)
 }
 
+/// A simulation with no particles yet, of one material with interaction `it` at the pods'
+/// shell density, among `bodies`.
+fn empty_sim(
+    it: &arachis::model::Interaction,
+    bodies: Vec<arachis::boundary::Body>,
+    gravity: Vec3,
+    dt: f64,
+) -> arachis::solver::Simulation {
+    let (mut mats, table) = one_material_table(it);
+    mats[0].density = SHELL_DENSITY;
+    arachis::solver::Simulation::new(mats, table, Default::default(), bodies, gravity, dt, None)
+}
+
 fn rigid(t: &PodTemplate, s: &PodShape) -> RigidShape {
     RigidShape::new(t, &outer_spheres(t, s), SHELL_DENSITY, KERNEL_DENSITY)
 }
@@ -132,7 +145,6 @@ fn whatever_touches_the_bonded_pod_first_is_a_member_of_the_rigid_pod() {
 #[test]
 fn a_free_symmetric_top_precesses_at_the_closed_form_rate() {
     let it = interaction(0.5, 0.3, 0.0, arachis::model::RollingModel::ConstantTorque);
-    let (mats, table) = one_material_table(&it);
     let (i_perp, i3) = (2.0e-8, 5.0e-8);
     let shape = RigidShape {
         members: vec![arachis::pod::TemplateSphere {
@@ -147,15 +159,7 @@ fn a_free_symmetric_top_precesses_at_the_closed_form_rate() {
         frame: UnitQuaternion::identity(),
     };
     let dt = 1e-4;
-    let mut sim = arachis::solver::Simulation::new(
-        mats,
-        table,
-        Default::default(),
-        vec![],
-        Vec3::zeros(),
-        dt,
-        None,
-    );
+    let mut sim = empty_sim(&it, vec![], Vec3::zeros(), dt);
     let pose = (Vec3::zeros(), UnitQuaternion::identity(), Vec3::zeros());
     sim.rigid.add(&mut sim.particles, &shape, 0, pose, (0, 0));
     let omega0 = Vec3::new(30.0, 0.0, 50.0); // rad/s, body frame = world at the start
@@ -193,18 +197,8 @@ fn a_rigid_pod_rests_on_a_plate_with_its_whole_weight() {
     let (_, t, s) = coarse_pod();
     let shape = rigid(&t, &s);
     let it = interaction(0.3, 0.5, 0.0, arachis::model::RollingModel::ConstantTorque);
-    let (mut mats, table) = one_material_table(&it);
-    mats[0].density = SHELL_DENSITY;
     let g = Vec3::new(0.0, 0.0, -9.81);
-    let mut sim = arachis::solver::Simulation::new(
-        mats,
-        table,
-        Default::default(),
-        vec![floor(0.0)],
-        g,
-        2e-6,
-        None,
-    );
+    let mut sim = empty_sim(&it, vec![floor(0.0)], g, 2e-6);
     // Lying on its flattest side (the pod's width upright), where it has nowhere lower to
     // roll to; its principal frame turned from the template's.
     let q = UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0) * shape.frame;
@@ -241,16 +235,7 @@ fn two_rigid_pods_collide_keeping_their_momentum() {
     let (_, t, s) = coarse_pod();
     let shape = rigid(&t, &s);
     let it = interaction(0.5, 0.5, 0.0, arachis::model::RollingModel::ConstantTorque);
-    let (mats, table) = one_material_table(&it);
-    let mut sim = arachis::solver::Simulation::new(
-        mats,
-        table,
-        Default::default(),
-        vec![],
-        Vec3::zeros(),
-        2e-6,
-        None,
-    );
+    let mut sim = empty_sim(&it, vec![], Vec3::zeros(), 2e-6);
     let q = UnitQuaternion::from_euler_angles(0.4, -0.3, 1.1);
     let a = (
         Vec3::new(-0.012, 0.003, 0.0),
