@@ -1,7 +1,7 @@
 //! The repose test's angle measurement on synthetic piles of known slope, and its bad input.
 
 use arachis::error::Error;
-use arachis::experiments::repose::{pile_angle, ReposeConfig};
+use arachis::experiments::repose::{pile_angle, sample_count, ReposeConfig};
 use arachis::io::document::Override;
 use arachis::Vec3;
 use std::path::Path;
@@ -93,4 +93,16 @@ fn the_sample_is_counted_from_the_mean_pods_mass() {
     let s = c.pod.shape;
     let envelope = std::f64::consts::PI / 6.0 * s.length * s.width * s.thickness;
     assert!(m > 0.0 && m < envelope * c.pod.shell.density, "{m} kg");
+}
+
+/// The sample counted from the drawn pods' masses: the count whose total is nearest the
+/// sample's mass.
+#[test]
+fn the_sample_count_is_the_total_nearest_the_sample() {
+    let masses = [1.0, 0.8, 1.2, 0.9, 1.1];
+    assert_eq!(sample_count(&masses, 3.0), 3); // 3.0 exactly
+    assert_eq!(sample_count(&masses, 3.4), 3); // 3.0 is nearer than 3.9
+    assert_eq!(sample_count(&masses, 3.5), 4); // 3.9 is nearer than 3.0
+    assert_eq!(sample_count(&masses, 0.1), 1); // never none
+    assert_eq!(sample_count(&masses, 50.0), 5); // as many as were drawn
 }

@@ -414,12 +414,54 @@ fn prepare_pour(
     let pod_error = |e: crate::pod::PodError| {
         Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string()))
     };
-    let mut factory = PodFactory::new(pour(c, pods), &c.pod, shell, kernel).map_err(pod_error)?;
-    let factors = c
-        .coarse_graining
-        .factors(&c.pod, &factory.templates()[0], c.seed)
-        .map_err(|e| Error::Input(doc.error("coarse_graining", e.to_string())))?;
-    factors.apply(&mut materials, "shell", "kernel");
+    // The sample is counted from the drawn pods' own masses: draw a tenth more than the mean
+    // pod's count (more if these pods are lighter), then keep the pods whose masses add up to
+    // the sample's.
+    let mut draw = match c.pods {
+        Some(_) => pods,
+        None => pods + pods.div_ceil(10),
+    };
+    let mut factory = loop {
+        let mut factory =
+            PodFactory::new(pour(c, draw), &c.pod, shell, kernel).map_err(pod_error)?;
+        let factors = c
+            .coarse_graining
+            .factors(&c.pod, &factory.templates()[0], c.seed)
+            .map_err(|e| Error::Input(doc.error("coarse_graining", e.to_string())))?;
+        let mut coarse = materials.clone();
+        factors.apply(&mut coarse, "shell", "kernel");
+        let density = |layer: Layer| {
+            coarse.materials[if layer == Layer::Kernel {
+                kernel
+            } else {
+                shell
+            } as usize]
+                .density
+        };
+        let masses: Vec<f64> = factory
+            .templates()
+            .iter()
+            .map(|t| {
+                t.spheres
+                    .iter()
+                    .map(|s| density(s.layer) * 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3))
+                    .sum()
+            })
+            .collect();
+        let total: f64 = masses.iter().sum();
+        if c.pods.is_some() || total >= c.sample_mass || draw > 2 * pods + 10 {
+            if c.pods.is_none() {
+                factory.truncate(sample_count(&masses, c.sample_mass));
+            }
+            materials = coarse;
+            break factory;
+        }
+        draw = (c.sample_mass / (total / draw as f64) * 1.1).ceil() as usize;
+    };
+    let (pods, sample_pods) = match c.pods {
+        Some(_) => (pods, sample_pods),
+        None => (factory.templates().len(), factory.templates().len()),
+    };
     for it in &mut materials.interactions {
         it.rolling = RollingModel::ElasticPlastic {
             damping: c.rolling_damping,
@@ -435,6 +477,19 @@ fn prepare_pour(
         factory = factory.rigid(&c.pod).map_err(pod_error)?;
     }
     Ok((materials, factory, (pods, sample_pods)))
+}
+
+/// How many of the pods of `masses` (kg, in feeding order) make the sample `sample` (kg):
+/// the count whose total is nearest the sample's.
+pub fn sample_count(masses: &[f64], sample: f64) -> usize {
+    let mut total = 0.0;
+    for (k, m) in masses.iter().enumerate() {
+        if total + 0.5 * m > sample {
+            return k.max(1);
+        }
+        total += m;
+    }
+    masses.len()
 }
 
 /// The step of rigid pods: the shortest over the pods of [`rigid_step`], for the fastest
@@ -462,8 +517,9 @@ fn rigid_pod_step(
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The pods to pour (`pods` if given) and the pods in the sample mass (the mean pod at the
-/// reference resolution), each checked against this machine's size limit.
+/// The pods to pour (`pods` if given) and the pods in the sample mass (counted in mean pods at
+/// the reference resolution; the pour recounts them from the drawn pods' masses), each checked
+/// against this machine's size limit.
 fn pod_count(c: &ReposeConfig, doc: &Document) -> Result<(usize, usize)> {
     let reference = c.reference_pod();
     let fits = |spheres: f64, field: &str| {

@@ -159,6 +159,15 @@ impl PodFactory {
         &self.templates
     }
 
+    /// Keeps only the first `n` pods (none placed yet).
+    pub fn truncate(&mut self, n: usize) {
+        self.spec.count = self.spec.count.min(n);
+        self.templates.truncate(n);
+        if let Some(outer) = &mut self.outer {
+            outer.truncate(n);
+        }
+    }
+
     /// Whether every pod has been placed.
     pub fn done(&self) -> bool {
         self.fed.len() >= self.spec.count
