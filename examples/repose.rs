@@ -7,7 +7,7 @@
 //! poured once, then lifted at each speed from that same pile (`--pile DIR`: one poured
 //! before, so that several processes can share the speeds).
 
-use arachis::experiments::repose::{run_stage, ReposeReport, Stage};
+use arachis::experiments::repose::{pile_profile, run_stage, ReposeReport, Stage};
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use clap::Parser;
@@ -28,12 +28,71 @@ struct Options {
     /// pouring one (to run the speeds in several processes).
     #[arg(long)]
     pile: Option<PathBuf>,
+    /// Measure the pile of an earlier run's last snapshot (its directory) with this build's
+    /// estimator, writing its profile.csv and profile.png again, and run nothing.
+    #[arg(long)]
+    measure: Option<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "out/repose")]
     out: PathBuf,
     /// Any value of the repose file.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     set: Vec<String>,
+}
+
+/// The pile of the last particle snapshot in `dir` (its highest-numbered particles_*.vtu),
+/// measured and plotted into `dir`.
+fn measure(dir: &Path) -> Result<String, String> {
+    use vtkio::model::{Attribute, DataSet, IOBuffer, Piece, Vtk};
+    let last = std::fs::read_dir(dir)
+        .map_err(|e| e.to_string())?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            name.starts_with("particles_") && name.ends_with(".vtu")
+        })
+        .max()
+        .ok_or("no particles_*.vtu snapshot")?;
+    let vtk = Vtk::import(&last).map_err(|e| format!("{}: {e:?}", last.display()))?;
+    let piece = match vtk.data {
+        DataSet::UnstructuredGrid { pieces, .. } => match pieces.into_iter().next() {
+            Some(Piece::Inline(p)) => *p,
+            _ => return Err(format!("{}: no inline piece", last.display())),
+        },
+        _ => return Err(format!("{}: not an unstructured grid", last.display())),
+    };
+    let f64s = |b: &IOBuffer| match b {
+        IOBuffer::F64(v) => Some(v.clone()),
+        _ => None,
+    };
+    let points = f64s(&piece.points).ok_or("points are not f64")?;
+    let radius = piece
+        .data
+        .point
+        .iter()
+        .find_map(|a| match a {
+            Attribute::DataArray(d) if d.name == "radius" => f64s(&d.data),
+            _ => None,
+        })
+        .ok_or("no radius array")?;
+    let position: Vec<arachis::Vec3> = points
+        .chunks(3)
+        .map(|c| arachis::Vec3::new(c[0], c[1], c[2]))
+        .collect();
+    let pile = pile_profile(&position, &radius);
+    std::fs::write(dir.join("profile.csv"), pile.csv()).map_err(|e| e.to_string())?;
+    pile.plot(&dir.join("profile.png"))
+        .map_err(|e| e.to_string())?;
+    Ok(format!(
+        "{}: {:.2}° (quadrants {:.1}, {:.1}, {:.1}, {:.1}), peak {:.0} mm",
+        last.display(),
+        pile.angle,
+        pile.quadrants[0],
+        pile.quadrants[1],
+        pile.quadrants[2],
+        pile.quadrants[3],
+        pile.peak * 1e3
+    ))
 }
 
 fn line(name: &str, r: &ReposeReport) -> String {
@@ -66,6 +125,18 @@ fn main() -> ExitCode {
                 return ExitCode::from(2);
             }
         }
+    }
+    if let Some(dir) = &o.measure {
+        return match measure(dir) {
+            Ok(text) => {
+                println!("{text}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {}: {e}", dir.display());
+                ExitCode::FAILURE
+            }
+        };
     }
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
     let with = |extra: &[String]| {

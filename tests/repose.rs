@@ -106,3 +106,19 @@ fn the_sample_count_is_the_total_nearest_the_sample() {
     assert_eq!(sample_count(&masses, 0.1), 1); // never none
     assert_eq!(sample_count(&masses, 50.0), 5); // as many as were drawn
 }
+
+/// Pods that rolled away from the pile, beyond an empty ring, do not change its angle.
+#[test]
+fn pods_rolled_away_beyond_the_toe_are_not_part_of_the_slope() {
+    let (mut p, mut r) = cone(25.47, 0.06, 0.0009);
+    let (clean, _, _, _) = pile_angle(&p, &r);
+    for k in 0..8 {
+        let a = k as f64 * 0.8;
+        // Lone pods 0.5–1.8 m out, about a quarter of the peak high.
+        let d = 0.5 + 0.18 * k as f64;
+        p.push(Vec3::new(d * a.cos(), 0.006, d * a.sin()));
+        r.push(0.0009);
+    }
+    let (angle, _, _, _) = pile_angle(&p, &r);
+    assert!((angle - clean).abs() < 1e-9, "{clean}° became {angle}°");
+}

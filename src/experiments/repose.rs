@@ -8,10 +8,12 @@
 //! # Measuring the angle
 //! The pile surface is read from the particles at the end: around the tube's axis, in four
 //! quadrants (the four sides a camera would see), the highest sphere top in each 5 mm ring of
-//! radial distance gives the surface profile h(r). A straight line is fitted by least squares to
-//! the rings whose height lies between 20 % and 80 % of the peak height (leaving out the rounded
-//! crest and the toe); the quadrant's angle is atan(−slope), and the pile's angle the mean over
-//! the quadrants with at least three such rings.
+//! radial distance gives the surface profile h(r). The pile ends at its toe, the first ring of the
+//! quadrant with no sphere (pods that rolled away beyond it are not part of the slope). A
+//! straight line is fitted by least squares to the rings before the toe whose height lies
+//! between 20 % and 80 % of the peak height (leaving out the rounded crest and the foot); the
+//! quadrant's angle is atan(−slope), and the pile's angle the mean over the quadrants with at
+//! least three such rings.
 
 use crate::error::{Error, Result};
 use crate::field_check::{
@@ -583,7 +585,9 @@ fn write_tube(c: &ReposeConfig, doc: &Document, out: &Path) -> Result<f64> {
 }
 
 /// Writes the scenario (`scenario.ron`): the materials, the machine, the plate, step `dt` and
-/// `duration` (s); returns its path.
+/// `duration` (s), a checkpoint every 10 minutes (a long lift stopped part way continues with
+/// `arachis resume DIR`, and `--measure DIR` of the repose example measures its pile); returns
+/// its path.
 fn write_scenario(
     c: &ReposeConfig,
     doc: &Document,
@@ -598,7 +602,7 @@ fn write_scenario(
          Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"machine.ron\",\n    \
          walls: [Plane(name: \"plate\", point: (0, 0, 0), normal: (0, 1, 0), material: \"steel\")],\n    \
          gravity: (0, -9.81, 0),\n    step: {dt:e},\n    duration: {duration:e},\n    skin: {:e},\n    \
-         output: (series_every: 5e-3, snapshot_every: {:e}),\n    checkpoint: (every_minutes: None),\n{})\n",
+         output: (series_every: 5e-3, snapshot_every: {:e}),\n    checkpoint: (every_minutes: Some(10.0)),\n{})\n",
         doc.path.display(),
         ron::to_string(&materials.materials).expect("serialisable"),
         ron::to_string(&materials.interactions).expect("serialisable"),
@@ -777,7 +781,10 @@ pub fn pile_profile(position: &[Vec3], radius: &[f64]) -> PileProfile {
     let mut quadrants = [f64::NAN; 4];
     let mut fits = [None; 4];
     for q in 0..4 {
-        let pts: Vec<(f64, f64)> = top
+        // The pile ends at its toe, the first empty ring: pods that rolled away beyond it
+        // are not part of its slope.
+        let toe = top.iter().position(|t| t[q] == 0.0).unwrap_or(top.len());
+        let pts: Vec<(f64, f64)> = top[..toe]
             .iter()
             .enumerate()
             .map(|(k, t)| (PileProfile::ring_centre(k), t[q]))
