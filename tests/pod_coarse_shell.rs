@@ -177,10 +177,7 @@ fn coarse_grained_pods_of_drawn_sizes_weigh_what_their_reference_pods_weigh() {
     let t0 = &factory.templates()[0];
     let f = CoarseGraining::default().factors(&params, t0, 2).unwrap();
     for t in factory.templates() {
-        let mut reference = PodParams::default();
-        reference.shape.length = t.dims.length;
-        reference.shape.width = t.dims.width;
-        reference.shape.thickness = t.dims.thickness;
+        let reference = PodParams::default().sized(&t.dims);
         let reference_mass = PodTemplate::build(&reference, 2).unwrap().summary().mass;
         let s = t.summary();
         let mass = s.shell_mass * f.shell_density + s.kernel_mass * f.kernel_density;

@@ -116,7 +116,7 @@ pub enum PodModel {
     #[default]
     Bonded,
     /// The same template's outer shell spheres as one rigid body ([`crate::rigid`]): nothing
-    /// breaks; the step is the Rayleigh step of the shell spheres.
+    /// breaks; the step is a tenth of the pods' Hertz impact time ([`rigid_step`]).
     Rigid,
 }
 
@@ -244,7 +244,8 @@ pub enum Stage<'a> {
     /// for lifts at several speeds from the same pile.
     Pour,
     /// The lift and the settling of the pile a [`Stage::Pour`] run saved in this directory.
-    /// The pile keeps its pods and materials; the lift comes from this run's file.
+    /// The pile keeps its pods and materials; the lift comes from this run's file and starts
+    /// at the time the pour ended.
     Lift(&'a Path),
 }
 
@@ -280,16 +281,24 @@ pub fn run_stage(
     mode: ProgressMode,
     stage: Stage,
 ) -> Result<ReposeReport> {
-    let (c, doc) = ReposeConfig::load(path, overrides)?;
+    let (mut c, doc) = ReposeConfig::load(path, overrides)?;
+    let pile = match stage {
+        Stage::Lift(dir) => {
+            let (pile, _): (SavedPile, PathBuf) = crate::checkpoint::latest(&dir.join(PILE))?;
+            // The lift starts where the pour ended, whatever this file's fill time says.
+            c.fill_time = pile.sim.time;
+            Some(pile)
+        }
+        _ => None,
+    };
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let lift_end = write_tube(&c, &doc, out)?;
     let end = match stage {
         Stage::Pour => c.fill_time,
         _ => lift_end + c.settle_time,
     };
-    let (mut runner, materials, counts) = match stage {
-        Stage::Lift(dir) => {
-            let (pile, _): (SavedPile, PathBuf) = crate::checkpoint::latest(&dir.join(PILE))?;
+    let (mut runner, materials, counts) = match pile {
+        Some(pile) => {
             let scenario = write_scenario(&c, &doc, &pile.materials, pile.sim.dt, end, out)?;
             let (s, sdoc) = Scenario::load(&scenario, &[])?;
             let mut prep = s.prepare(&sdoc)?;
@@ -304,20 +313,23 @@ pub fn run_stage(
             let counts = (pile.placed, pile.poured, pile.sample_pods);
             (runner, pile.materials, counts)
         }
-        _ => {
-            let (materials, factory, (pods, sample_pods)) = prepare_pour(&c, &doc, overrides)?;
+        None => {
+            let Pour {
+                materials,
+                ids,
+                factory,
+                pods,
+                sample_pods,
+            } = prepare_pour(&c, &doc, overrides)?;
             let dt = match factory.is_rigid() {
-                true => rigid_pod_step(&c, &materials, &factory, pods),
-                false => {
-                    let ids = pod_materials(&materials);
-                    pod_step(
-                        &factory.templates()[0],
-                        &materials,
-                        ids.0,
-                        ids.1,
-                        c.bond_step_fraction,
-                    )
-                }
+                true => rigid_pod_step(&c, &materials, ids, &factory, pods),
+                false => pod_step(
+                    &factory.templates()[0],
+                    &materials,
+                    ids[0],
+                    ids[1],
+                    c.bond_step_fraction,
+                ),
             };
             let scenario = write_scenario(&c, &doc, &materials, dt, end, out)?;
             let (s, sdoc) = Scenario::load(&scenario, &[])?;
@@ -388,30 +400,28 @@ struct SavedPileRef<'a> {
     sample_pods: usize,
 }
 
-/// The shell and kernel material indices (present: checked when the set was loaded).
-fn pod_materials(materials: &MaterialSet) -> (u16, u16) {
-    let index = |name: &str| {
-        materials
-            .materials
-            .iter()
-            .position(|m| m.name == name)
-            .unwrap_or(0) as u16
-    };
-    (index("shell"), index("kernel"))
+/// What a pour starts from.
+struct Pour {
+    /// The materials (coarse-grained, the repose's rolling model and pod–pod values).
+    materials: MaterialSet,
+    /// The shell, kernel and steel material indices.
+    ids: [u16; 3],
+    /// The pod factory (rigid pods when asked).
+    factory: PodFactory,
+    /// Pods to pour.
+    pods: usize,
+    /// Pods in the sample.
+    sample_pods: usize,
 }
 
-/// The materials of the pour (coarse-grained, the repose's rolling model and pod–pod
-/// values), the pod factory (rigid pods when asked) and the pods to pour and in the sample.
-fn prepare_pour(
-    c: &ReposeConfig,
-    doc: &Document,
-    overrides: &[Override],
-) -> Result<(MaterialSet, PodFactory, (usize, usize))> {
+/// The materials, the pod factory and the pod counts of a pour.
+fn prepare_pour(c: &ReposeConfig, doc: &Document, overrides: &[Override]) -> Result<Pour> {
     let mpath = doc.dir().join(&c.materials);
     let (mut materials, mdoc) =
         MaterialSet::load(&mpath, &Override::under(overrides, "materials"))?;
     let ids = materials.require(&mdoc, &["shell", "kernel", "steel"], "the repose test")?;
-    let (shell, kernel) = (ids[0], ids[1]);
+    let ids = [ids[0], ids[1], ids[2]];
+    let [shell, kernel, _] = ids;
     let (pods, sample_pods) = pod_count(c, doc)?;
     let pod_error = |e: crate::pod::PodError| {
         Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string()))
@@ -432,23 +442,11 @@ fn prepare_pour(
             .map_err(|e| Error::Input(doc.error("coarse_graining", e.to_string())))?;
         let mut coarse = materials.clone();
         factors.apply(&mut coarse, "shell", "kernel");
-        let density = |layer: Layer| {
-            coarse.materials[if layer == Layer::Kernel {
-                kernel
-            } else {
-                shell
-            } as usize]
-                .density
-        };
+        let density = |m: u16| coarse.materials[m as usize].density;
         let masses: Vec<f64> = factory
             .templates()
             .iter()
-            .map(|t| {
-                t.spheres
-                    .iter()
-                    .map(|s| density(s.layer) * 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3))
-                    .sum()
-            })
+            .map(|t| t.mass_at(density(shell), density(kernel)))
             .collect();
         let total: f64 = masses.iter().sum();
         if c.pods.is_some() || total >= c.sample_mass || draw > 2 * pods + 10 {
@@ -478,7 +476,13 @@ fn prepare_pour(
     if c.pod_model == PodModel::Rigid {
         factory = factory.rigid(&c.pod).map_err(pod_error)?;
     }
-    Ok((materials, factory, (pods, sample_pods)))
+    Ok(Pour {
+        materials,
+        ids,
+        factory,
+        pods,
+        sample_pods,
+    })
 }
 
 /// How many of the pods of `masses` (kg, in feeding order) make the sample `sample` (kg):
@@ -494,20 +498,16 @@ pub fn sample_count(masses: &[f64], sample: f64) -> usize {
     masses.len()
 }
 
-/// The step of rigid pods: the shortest over the pods of [`rigid_step`], for the fastest
-/// impact, a pod dropped from the top of the pour onto the plate.
+/// The step of rigid pods (materials `shell`, `kernel`, `steel`): the shortest over the pods of
+/// [`rigid_step`], for the fastest impact, a pod dropped from the top of the pour onto the
+/// plate.
 fn rigid_pod_step(
     c: &ReposeConfig,
     materials: &MaterialSet,
+    [shell, kernel, steel]: [u16; 3],
     factory: &PodFactory,
     pods: usize,
 ) -> f64 {
-    let (shell, kernel) = pod_materials(materials);
-    let steel = materials
-        .materials
-        .iter()
-        .position(|m| m.name == "steel")
-        .unwrap_or(0) as u16;
     let density = |m: u16| materials.materials[m as usize].density;
     let speed = (c.pour_speed.powi(2) + 2.0 * 9.81 * pour(c, pods).max.y).sqrt();
     let table = materials.table();

@@ -123,10 +123,7 @@ impl CoarseGraining {
             && (rk - self.reference_kernel_radius).abs() < 1e-12;
         // The reference of the template's own size: a factory's first pod is a drawn size,
         // not the nominal one of `params`.
-        let mut reference = *params;
-        reference.shape.length = template.dims.length;
-        reference.shape.width = template.dims.width;
-        reference.shape.thickness = template.dims.thickness;
+        let mut reference = params.sized(&template.dims);
         reference.shell.form = ShellForm::Lattice;
         reference.shell.sphere_radius = self.reference_shell_radius;
         reference.kernels.sphere_radius = self.reference_kernel_radius;

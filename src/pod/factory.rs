@@ -97,13 +97,7 @@ impl PodFactory {
         let templates = dims
             .par_iter()
             .enumerate()
-            .map(|(k, d)| {
-                let mut p = *params;
-                p.shape.length = d.length;
-                p.shape.width = d.width;
-                p.shape.thickness = d.thickness;
-                PodTemplate::build(&p, spec.seed.wrapping_add(k as u64))
-            })
+            .map(|(k, d)| PodTemplate::build(&params.sized(d), spec.seed.wrapping_add(k as u64)))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(PodFactory {
             rng: ChaCha8Rng::seed_from_u64(spec.seed ^ 0x9e37_79b9_7f4a_7c15),
@@ -125,11 +119,8 @@ impl PodFactory {
             .templates
             .par_iter()
             .map(|t| {
-                let mut p = *params;
-                p.shape.length = t.dims.length;
-                p.shape.width = t.dims.width;
-                p.shape.thickness = t.dims.thickness;
-                Ok(crate::rigid::outer_spheres(t, &PodShape::new(&p.shape)?))
+                let shape = PodShape::new(&params.sized(&t.dims).shape)?;
+                Ok(crate::rigid::outer_spheres(t, &shape))
             })
             .collect::<Result<Vec<_>, PodError>>()?;
         self.outer = Some(outer);

@@ -65,6 +65,15 @@ pub struct PodParams {
 }
 
 impl PodParams {
+    /// The same parameters for a pod of outer extents `dims` (a drawn size).
+    pub fn sized(&self, dims: &PodDims) -> PodParams {
+        let mut p = *self;
+        p.shape.length = dims.length;
+        p.shape.width = dims.width;
+        p.shape.thickness = dims.thickness;
+        p
+    }
+
     /// Checks every field and the consistency of shape and shell (the analytic pod).
     pub fn validate(&self) -> Result<(), PodError> {
         self.shape.validate()?;

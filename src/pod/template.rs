@@ -255,12 +255,25 @@ impl PodTemplate {
 
     /// Mass of sphere `i`, kg.
     pub fn sphere_mass(&self, i: usize) -> f64 {
+        self.sphere_mass_at(i, self.shell_density, self.kernel_density)
+    }
+
+    /// Mass of sphere `i` at the shell and kernel densities given (kg/m³; a run's materials,
+    /// which coarse graining may have changed from the template's), kg.
+    pub fn sphere_mass_at(&self, i: usize, shell_density: f64, kernel_density: f64) -> f64 {
         let s = &self.spheres[i];
         let rho = match s.layer {
-            Layer::Kernel => self.kernel_density,
-            _ => self.shell_density,
+            Layer::Kernel => kernel_density,
+            _ => shell_density,
         };
         rho * sphere_volume(s.radius)
+    }
+
+    /// Mass of the whole pod at the shell and kernel densities given (kg/m³), kg.
+    pub fn mass_at(&self, shell_density: f64, kernel_density: f64) -> f64 {
+        (0..self.spheres.len())
+            .map(|i| self.sphere_mass_at(i, shell_density, kernel_density))
+            .sum()
     }
 
     /// Counts, masses, volume and bounds.

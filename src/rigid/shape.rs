@@ -57,25 +57,20 @@ impl RigidShape {
         shell_density: f64,
         kernel_density: f64,
     ) -> Self {
-        let mass_of = |s: &TemplateSphere| {
-            let rho = if s.layer == Layer::Kernel {
-                kernel_density
-            } else {
-                shell_density
-            };
-            rho * 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3)
-        };
-        let mass: f64 = template.spheres.iter().map(mass_of).sum();
+        let mass_of = |i: usize| template.sphere_mass_at(i, shell_density, kernel_density);
+        let mass = template.mass_at(shell_density, kernel_density);
         let centre = template
             .spheres
             .iter()
-            .map(|s| s.position * mass_of(s))
+            .enumerate()
+            .map(|(i, s)| s.position * mass_of(i))
             .sum::<Vec3>()
             / mass;
         let tensor = template
             .spheres
             .iter()
-            .map(|s| sphere_inertia(mass_of(s), s.radius, &(s.position - centre)))
+            .enumerate()
+            .map(|(i, s)| sphere_inertia(mass_of(i), s.radius, &(s.position - centre)))
             .sum::<Matrix3<f64>>();
         let (inertia, frame) = principal_axes(&tensor);
         let to_principal = frame.inverse();
