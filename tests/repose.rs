@@ -65,6 +65,10 @@ fn bad_repose_input_is_named() {
             "pod_pod=Some((restitution: 0.57, friction: -0.1, rolling_friction: 0.62))",
             "pod_pod.friction",
         ),
+        (
+            "pod_steel=Some((restitution: 1.5, friction: 0.38, rolling_friction: 0.22))",
+            "pod_steel.restitution",
+        ),
     ] {
         let e = ReposeConfig::load(&file, &[Override::parse(set).unwrap()])
             .err()
@@ -121,4 +125,42 @@ fn pods_rolled_away_beyond_the_toe_are_not_part_of_the_slope() {
     }
     let (angle, _, _, _) = pile_angle(&p, &r);
     assert!((angle - clean).abs() < 1e-9, "{clean}° became {angle}°");
+}
+
+/// The lift ends `settle_time` after the tube's rim passes above every sphere top, and not
+/// before: a sphere whose top is 1 µm above the rim keeps the run going.
+#[test]
+fn the_lift_ends_a_settling_time_after_the_tube_clears_the_pile() {
+    use arachis::experiments::repose::TubeClearance;
+    use arachis::run::Flow;
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
+    let (c, _) = ReposeConfig::load(&file, &[]).unwrap();
+    let mut rule = TubeClearance::new(&c);
+    let radius = [1e-3, 1e-3];
+    // The rim starts 0.5 mm above the plate; 60 mm into the lift it is at 60.5 mm.
+    let lifted = 0.06;
+    let t = c.fill_time + lifted / c.lift_speed;
+    let high = |top: f64| [Vec3::new(0.0, 0.01, 0.0), Vec3::new(0.0, top - 1e-3, 0.0)];
+    assert_eq!(
+        rule.after_step(0.5 * c.fill_time, 0, &high(0.01), &radius),
+        Flow::Continue
+    );
+    assert_eq!(rule.cleared, None, "before the lift");
+    assert_eq!(
+        rule.after_step(t, 50, &high(0.060_501), &radius),
+        Flow::Continue
+    );
+    assert_eq!(rule.cleared, None, "a sphere top above the rim");
+    assert_eq!(
+        rule.after_step(t, 100, &high(0.060_499), &radius),
+        Flow::Continue
+    );
+    assert_eq!(rule.cleared, Some(t));
+    let before = t + 0.99 * c.settle_time;
+    assert_eq!(
+        rule.after_step(before, 101, &high(0.0), &radius),
+        Flow::Continue
+    );
+    let after = t + c.settle_time;
+    assert_eq!(rule.after_step(after, 102, &high(0.0), &radius), Flow::End);
 }

@@ -39,6 +39,9 @@ use std::path::{Path, PathBuf};
 /// Ring width of the surface profile, m.
 const RING: f64 = 5e-3;
 
+/// Height of the tube's lower rim above the plate before the lift, m.
+const TUBE_RIM: f64 = 0.5e-3;
+
 /// A repose test file (`examples/repose.ron`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Repose")]
@@ -85,7 +88,8 @@ pub struct ReposeConfig {
     pub lift_speed: f64,
     /// Lift height, m.
     pub lift_height: f64,
-    /// Time for the pile to come to rest after the lift, s.
+    /// Time for the pile to come to rest after the tube has cleared it (its rim above every
+    /// sphere top) or, if it never does, after the lift, s.
     pub settle_time: f64,
     /// Rolling damping ratio of the type C rolling model used for the pile.
     #[serde(default = "rolling_damping")]
@@ -101,6 +105,11 @@ pub struct ReposeConfig {
     /// shell on shell separately; docs/validation.md measures the angle with both.
     #[serde(default)]
     pub pod_pod: Option<PodPodContact>,
+    /// Contact values between shell spheres and steel (None: the material file's
+    /// shell–steel values). Table 2 measured intact pods on steel (e 0.41, μs 0.38, μr 0.22)
+    /// apart from shell pieces on steel.
+    #[serde(default)]
+    pub pod_steel: Option<PodPodContact>,
     /// Seed of sizes, places and orientations.
     #[serde(default)]
     pub seed: u64,
@@ -130,6 +139,19 @@ pub struct PodPodContact {
     pub friction: f64,
     /// Coefficient of rolling friction.
     pub rolling_friction: f64,
+}
+
+impl PodPodContact {
+    /// Checks the restitution (0, 1] and the frictions (≥ 0).
+    fn check(&self) -> Checked {
+        within(
+            "restitution",
+            self.restitution,
+            Interval::OpenClosed(0.0, 1.0),
+        )?;
+        zero_or_positive("friction", self.friction)?;
+        zero_or_positive("rolling_friction", self.rolling_friction)
+    }
 }
 
 fn pour_interval() -> f64 {
@@ -163,6 +185,9 @@ pub struct ReposeReport {
     pub peak: f64,
     /// Shell bonds at the start and broken by the end (bonded pods; 0 for rigid ones).
     pub shell_bonds: (usize, usize),
+    /// Height the tube had been lifted when its rim passed above every sphere top, m (None:
+    /// not within the lift, or a pour).
+    pub cleared_at: Option<f64>,
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Files written.
@@ -192,16 +217,10 @@ impl ReposeConfig {
             within("pour_bottom", b, Interval::Open(0.0, top))?;
         }
         zero_or_positive("pour_speed", self.pour_speed)?;
-        if let Some(pp) = &self.pod_pod {
-            let under = |e: FieldError| e.under("pod_pod");
-            within(
-                "restitution",
-                pp.restitution,
-                Interval::OpenClosed(0.0, 1.0),
-            )
-            .map_err(under)?;
-            zero_or_positive("friction", pp.friction).map_err(under)?;
-            zero_or_positive("rolling_friction", pp.rolling_friction).map_err(under)?;
+        for (name, values) in [("pod_pod", &self.pod_pod), ("pod_steel", &self.pod_steel)] {
+            if let Some(v) = values {
+                v.check().map_err(|e| e.under(name))?;
+            }
         }
         self.pod.validate().map_err(FieldError::from).under("pod")
     }
@@ -339,7 +358,11 @@ pub fn run_stage(
         }
     };
     runner.state.label = "repose".into();
-    let run = runner.run_with(mode, &mut |_| Ok(crate::run::Flow::Continue))?;
+    let mut clear = TubeClearance::new(&c);
+    let run = runner.run_with(mode, &mut |sim| {
+        let p = &sim.particles;
+        Ok(clear.after_step(sim.time, sim.steps, &p.position, &p.radius))
+    })?;
     let placed = match &runner.state.feeder {
         Some(f) => f.fed.len(),
         None => counts.0,
@@ -365,6 +388,7 @@ pub fn run_stage(
         quadrants: pile.quadrants,
         peak: pile.peak,
         shell_bonds: (all, all - intact),
+        cleared_at: clear.cleared.map(|t| (t - c.fill_time) * c.lift_speed),
         wall_seconds: run.wall_seconds,
         files: vec![prof, png],
     };
@@ -388,6 +412,72 @@ pub fn run_stage(
     std::fs::write(&summary, text).map_err(|e| Error::io(&summary, e))?;
     report.files.push(summary);
     Ok(report)
+}
+
+/// The end of a lift: once the tube's rim is above every sphere top the tube touches nothing
+/// again, so the run ends `settle_time` later instead of lifting the empty tube to its full
+/// height. (A run continued by `arachis resume` lifts it all the way; nothing else differs.)
+pub struct TubeClearance {
+    /// When the lift starts, s.
+    start: f64,
+    /// Lifting speed, m/s.
+    speed: f64,
+    /// Lift height, m.
+    height: f64,
+    /// Height of the rim above the plate before the lift, m.
+    rim: f64,
+    /// Settling time after clearing, s.
+    settle: f64,
+    /// When the rim passed above every sphere, s.
+    pub cleared: Option<f64>,
+}
+
+impl TubeClearance {
+    /// Steps between two looks at the pile top.
+    const EVERY: u64 = 50;
+
+    /// The clearance rule of a test file's lift.
+    pub fn new(c: &ReposeConfig) -> Self {
+        Self {
+            start: c.fill_time,
+            speed: c.lift_speed,
+            height: c.lift_height,
+            rim: TUBE_RIM,
+            settle: c.settle_time,
+            cleared: None,
+        }
+    }
+
+    /// Notes the clearance after a step ending at `time` (s), the `steps`-th, with spheres at
+    /// `position` of `radius` (m); ends the run `settle` after it.
+    pub fn after_step(
+        &mut self,
+        time: f64,
+        steps: u64,
+        position: &[Vec3],
+        radius: &[f64],
+    ) -> crate::run::Flow {
+        use crate::run::Flow;
+        if let Some(t) = self.cleared {
+            return match time >= t + self.settle {
+                true => Flow::End,
+                false => Flow::Continue,
+            };
+        }
+        let lifted = (time - self.start) * self.speed;
+        if lifted <= 0.0 || lifted >= self.height || !steps.is_multiple_of(Self::EVERY) {
+            return Flow::Continue;
+        }
+        let top = position
+            .iter()
+            .zip(radius)
+            .map(|(p, r)| p.y + r)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if self.rim + lifted > top {
+            self.cleared = Some(time);
+        }
+        Flow::Continue
+    }
 }
 
 /// [`SavedPile`] by reference, for writing.
@@ -466,11 +556,16 @@ fn prepare_pour(c: &ReposeConfig, doc: &Document, overrides: &[Override]) -> Res
         it.rolling = RollingModel::ElasticPlastic {
             damping: c.rolling_damping,
         };
-        let shell_shell = it.materials.0 == "shell" && it.materials.1 == "shell";
-        if let (true, Some(pp)) = (shell_shell, &c.pod_pod) {
-            it.restitution = pp.restitution;
-            it.friction = pp.friction;
-            it.rolling_friction = pp.rolling_friction;
+        let pair = (it.materials.0.as_str(), it.materials.1.as_str());
+        let values = match pair {
+            ("shell", "shell") => c.pod_pod,
+            ("shell", "steel") | ("steel", "shell") => c.pod_steel,
+            _ => None,
+        };
+        if let Some(v) = values {
+            it.restitution = v.restitution;
+            it.friction = v.friction;
+            it.rolling_friction = v.rolling_friction;
         }
     }
     if c.pod_model == PodModel::Rigid {
@@ -565,7 +660,7 @@ fn write_tube(c: &ReposeConfig, doc: &Document, out: &Path) -> Result<f64> {
     MeshBuilder::cylinder_y(
         (0.0, 0.0),
         0.5 * c.inner_diameter,
-        (0.5e-3, c.tube_height),
+        (TUBE_RIM, c.tube_height),
         (0.0, std::f64::consts::TAU),
         96,
     )
@@ -651,12 +746,23 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
         "shell bonds broken: {} of {}",
         r.shell_bonds.1, r.shell_bonds.0
     );
-    if let Some(pp) = &c.pod_pod {
+    if let Some(h) = r.cleared_at {
         let _ = writeln!(
             s,
-            "shell–shell contacts with pod–pod values: e {}, μs {}, μr {}",
-            pp.restitution, pp.friction, pp.rolling_friction
+            "the tube cleared the pile {:.0} mm up ({:.2} s into the lift); the run ended {} s later",
+            h * 1e3,
+            h / c.lift_speed,
+            c.settle_time
         );
+    }
+    for (pair, values) in [("shell–shell", &c.pod_pod), ("shell–steel", &c.pod_steel)] {
+        if let Some(v) = values {
+            let _ = writeln!(
+                s,
+                "{pair} contacts with intact-pod values: e {}, μs {}, μr {}",
+                v.restitution, v.friction, v.rolling_friction
+            );
+        }
     }
     let _ = writeln!(
         s,
