@@ -1,15 +1,18 @@
 //! The cylinder-lifting repose test (`examples/repose.ron`) for three seeds; prints mean ± std
 //! beside the physical 25.47°. Outputs in `out/repose/`.
 //!
-//! `cargo run --release --example repose [-- --seeds 1,4,5 --set pods=Some(40)]`
+//! `cargo run --release --example repose [-- --seeds 1,2,3 --set pods=Some(40)]`
 //!
-//! With `--lift-speeds 0.2,0.1,0.05`, the lift-speed study instead: the first seed's pile is
-//! poured once, then lifted at each speed from that same pile (`--pile DIR`: one poured
-//! before, so that several processes can share the speeds).
+//! With `--lift-speeds 0.1,0.05,0.02`, the lift-speed study instead: each seed's pile is
+//! poured once (`pour_seed_S/`), then lifted at each speed from that same pile
+//! (`lift_V_seed_S/`); `lift_speeds.csv` and `lift_speeds.png` gather the angles. A pile or a
+//! lift already in the output directory is used, not run again (its last snapshot measured
+//! afresh), so a study stopped part way, or shared between processes, goes on where it is.
 
-use arachis::experiments::repose::{pile_profile, run_stage, ReposeReport, Stage};
+use arachis::experiments::repose::{pile_profile, run_stage, PileProfile, ReposeReport, Stage};
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
+use arachis::plot::{chart, Series};
 use clap::Parser;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -17,17 +20,12 @@ use std::process::ExitCode;
 /// The cylinder-lifting test.
 #[derive(Parser)]
 struct Options {
-    /// Seeds (comma-separated). At the default 0.9 mm lattice pods, seeds 2 and 3 are refused
-    /// at construction (a kernel's bonds form separate pieces; docs/validation.md).
-    #[arg(long, value_delimiter = ',', default_value = "1,4,5")]
+    /// Seeds (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
     seeds: Vec<u64>,
-    /// Lift the first seed's pile at each of these speeds, m/s (the lift-speed study).
+    /// Lift each seed's pile at each of these speeds, m/s (the lift-speed study).
     #[arg(long, value_delimiter = ',')]
     lift_speeds: Vec<f64>,
-    /// With `--lift-speeds`: lift the pile an earlier study poured in this directory instead of
-    /// pouring one (to run the speeds in several processes).
-    #[arg(long)]
-    pile: Option<PathBuf>,
     /// Measure the pile of an earlier run's last snapshot (its directory) with this build's
     /// estimator, writing its profile.csv and profile.png again, and run nothing.
     #[arg(long)]
@@ -42,7 +40,7 @@ struct Options {
 
 /// The pile of the last particle snapshot in `dir` (its highest-numbered particles_*.vtu),
 /// measured and plotted into `dir`.
-fn measure(dir: &Path) -> Result<String, String> {
+fn measure(dir: &Path) -> Result<(PathBuf, PileProfile), String> {
     use vtkio::model::{Attribute, DataSet, IOBuffer, Piece, Vtk};
     let last = std::fs::read_dir(dir)
         .map_err(|e| e.to_string())?
@@ -83,16 +81,98 @@ fn measure(dir: &Path) -> Result<String, String> {
     std::fs::write(dir.join("profile.csv"), pile.csv()).map_err(|e| e.to_string())?;
     pile.plot(&dir.join("profile.png"))
         .map_err(|e| e.to_string())?;
-    Ok(format!(
-        "{}: {:.2}° (quadrants {:.1}, {:.1}, {:.1}, {:.1}), peak {:.0} mm",
-        last.display(),
-        pile.angle,
-        pile.quadrants[0],
-        pile.quadrants[1],
-        pile.quadrants[2],
-        pile.quadrants[3],
-        pile.peak * 1e3
-    ))
+    Ok((last, pile))
+}
+
+/// One study row: the seed, the lift speed (m/s) and the pile.
+struct Row {
+    seed: u64,
+    speed: f64,
+    pile: PileProfile,
+}
+
+/// Writes the study's `lift_speeds.csv` and `lift_speeds.png` (angle against the lift speed on
+/// a log scale, each seed and their mean, beside the physical 25.47°) into `out`; returns the
+/// Markdown table.
+fn study_outputs(out: &Path, rows: &[Row]) -> Result<String, String> {
+    if rows.is_empty() {
+        return Err("no seeds to study".into());
+    }
+    let mut csv =
+        String::from("seed,lift_speed_mps,angle_deg,q_px_deg,q_pz_deg,q_mx_deg,q_mz_deg,peak_m\n");
+    for r in rows {
+        let q = r.pile.quadrants;
+        csv += &format!(
+            "{},{},{},{},{},{},{},{}\n",
+            r.seed, r.speed, r.pile.angle, q[0], q[1], q[2], q[3], r.pile.peak
+        );
+    }
+    let path = out.join("lift_speeds.csv");
+    std::fs::write(&path, csv).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut speeds: Vec<f64> = rows.iter().map(|r| r.speed).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let x = |v: f64| v.log10();
+    let scatter: Vec<Series> = seeds
+        .iter()
+        .map(|&s| {
+            let points = rows
+                .iter()
+                .filter(|r| r.seed == s)
+                .map(|r| (x(r.speed), r.pile.angle))
+                .collect();
+            Series::new(format!("seed {s}"), points)
+        })
+        .collect();
+    let mut table = String::from(
+        "| lift speed, m/s | seeds | angle, ° (mean ± std) | each seed, ° |\n|---|---|---|---|\n",
+    );
+    let mut mean = Vec::new();
+    for &v in &speeds {
+        let a: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.speed == v)
+            .map(|r| r.pile.angle)
+            .collect();
+        let (m, sd) = mean_std(&a);
+        mean.push((x(v), m));
+        let each: Vec<String> = a.iter().map(|a| format!("{a:.2}")).collect();
+        table += &format!(
+            "| {v} | {} | {m:.2} ± {sd:.2} | {} |\n",
+            a.len(),
+            each.join(", ")
+        );
+    }
+    let span = (x(speeds[0]), x(speeds[speeds.len() - 1]));
+    let lines = [
+        Series::new("mean over seeds", mean),
+        Series::new("physical 25.47°", vec![(span.0, 25.47), (span.1, 25.47)]),
+    ];
+    let png = out.join("lift_speeds.png");
+    chart(
+        &png,
+        "angle of repose against lift speed",
+        "log10 of the lift speed (m/s)",
+        "angle of repose, °",
+        &scatter,
+        &lines,
+    )
+    .map_err(|e| format!("{}: {e}", png.display()))?;
+    Ok(table)
+}
+
+/// Mean and sample standard deviation (0 for one value).
+fn mean_std(a: &[f64]) -> (f64, f64) {
+    let n = a.len() as f64;
+    let mean = a.iter().sum::<f64>() / n;
+    let std = match a.len() {
+        0 | 1 => 0.0,
+        _ => (a.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt(),
+    };
+    (mean, std)
 }
 
 fn line(name: &str, r: &ReposeReport) -> String {
@@ -128,8 +208,18 @@ fn main() -> ExitCode {
     }
     if let Some(dir) = &o.measure {
         return match measure(dir) {
-            Ok(text) => {
-                println!("{text}");
+            Ok((last, p)) => {
+                let q = p.quadrants;
+                println!(
+                    "{}: {:.2}° (quadrants {:.1}, {:.1}, {:.1}, {:.1}), peak {:.0} mm",
+                    last.display(),
+                    p.angle,
+                    q[0],
+                    q[1],
+                    q[2],
+                    q[3],
+                    p.peak * 1e3
+                );
                 ExitCode::SUCCESS
             }
             Err(e) => {
@@ -157,33 +247,48 @@ fn main() -> ExitCode {
         r.ok()
     };
     if !o.lift_speeds.is_empty() {
-        let seed = format!("seed={}", o.seeds[0]);
-        let pour = format!("pour_seed_{}", o.seeds[0]);
-        let pile = match &o.pile {
-            Some(p) => p.clone(),
-            None => {
-                if run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none() {
-                    return ExitCode::FAILURE;
+        let mut rows = Vec::new();
+        for &s in &o.seeds {
+            let seed = format!("seed={s}");
+            let pour = format!("pour_seed_{s}");
+            let pile = o.out.join(&pour);
+            if !pile.join("pile").is_dir()
+                && run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none()
+            {
+                return ExitCode::FAILURE;
+            }
+            for &v in &o.lift_speeds {
+                let name = format!("lift_{v}_seed_{s}");
+                let dir = o.out.join(&name);
+                if !dir.join("summary.txt").is_file() {
+                    let ov = with(&[seed.clone(), format!("lift_speed={v:e}")]);
+                    if run(&name, &ov, Stage::Lift(&pile)).is_none() {
+                        return ExitCode::FAILURE;
+                    }
                 }
-                o.out.join(&pour)
+                match measure(&dir) {
+                    Ok((_, pile)) => rows.push(Row {
+                        seed: s,
+                        speed: v,
+                        pile,
+                    }),
+                    Err(e) => {
+                        eprintln!("error: {}: {e}", dir.display());
+                        return ExitCode::FAILURE;
+                    }
+                }
+            }
+        }
+        return match study_outputs(&o.out, &rows) {
+            Ok(table) => {
+                println!("{table}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
             }
         };
-        let mut rows = Vec::new();
-        for v in &o.lift_speeds {
-            let ov = with(&[seed.clone(), format!("lift_speed={v:e}")]);
-            let Some(r) = run(&format!("lift_{v}"), &ov, Stage::Lift(&pile)) else {
-                return ExitCode::FAILURE;
-            };
-            rows.push(format!(
-                "| {v} | {:.2} | {:.1}, {:.1}, {:.1}, {:.1} |",
-                r.angle, r.quadrants[0], r.quadrants[1], r.quadrants[2], r.quadrants[3]
-            ));
-        }
-        println!(
-            "| lift speed, m/s | angle, ° | quadrants, ° |\n|---|---|---|\n{}",
-            rows.join("\n")
-        );
-        return ExitCode::SUCCESS;
     }
     let mut angles = Vec::new();
     for s in &o.seeds {
@@ -196,13 +301,7 @@ fn main() -> ExitCode {
             None => return ExitCode::FAILURE,
         }
     }
-    let n = angles.len() as f64;
-    let mean = angles.iter().sum::<f64>() / n;
-    let std = if angles.len() > 1 {
-        (angles.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-    } else {
-        0.0
-    };
+    let (mean, std) = mean_std(&angles);
     println!(
         "angle of repose over {} seeds: {mean:.2} ± {std:.2}° (physical 25.47°, paper's simulation 24.99°)",
         angles.len()
