@@ -127,40 +127,51 @@ fn pods_rolled_away_beyond_the_toe_are_not_part_of_the_slope() {
     assert!((angle - clean).abs() < 1e-9, "{clean}° became {angle}°");
 }
 
-/// The lift ends `settle_time` after the tube's rim passes above every sphere top, and not
-/// before: a sphere whose top is 1 µm above the rim keeps the run going.
+/// The lift ends once the tube's rim has passed above every sphere top, `settle_time` has
+/// gone by since, and the pods are at rest (rms speed under 1 mm/s); not before: a sphere whose
+/// top is 1 µm above the rim keeps the tube lifting, and moving pods keep the run going.
 #[test]
-fn the_lift_ends_a_settling_time_after_the_tube_clears_the_pile() {
-    use arachis::experiments::repose::TubeClearance;
+fn the_lift_ends_with_the_pile_at_rest_after_the_tube_has_cleared_it() {
+    use arachis::experiments::repose::LiftEnd;
     use arachis::run::Flow;
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
     let (c, _) = ReposeConfig::load(&file, &[]).unwrap();
-    let mut rule = TubeClearance::new(&c);
+    let mut rule = LiftEnd::new(&c);
     let radius = [1e-3, 1e-3];
     // The rim starts 0.5 mm above the plate; 60 mm into the lift it is at 60.5 mm.
     let lifted = 0.06;
     let t = c.fill_time + lifted / c.lift_speed;
     let high = |top: f64| [Vec3::new(0.0, 0.01, 0.0), Vec3::new(0.0, top - 1e-3, 0.0)];
+    // 0.4 kg of pods: at rest below 0.5 · 0.4 · (1 mm/s)² = 2e-7 J.
+    let moving = || (3e-7, 0.4);
+    let still = || (1e-7, 0.4);
+    let asked = std::cell::Cell::new(false);
+    let watched = || {
+        asked.set(true);
+        still()
+    };
+    let mut look = |time: f64, steps: u64, top: f64, m: &dyn Fn() -> (f64, f64)| {
+        rule.after_step(time, steps, &high(top), &radius, m)
+    };
+    assert_eq!(look(0.5 * c.fill_time, 0, 0.01, &still), Flow::Continue);
+    assert_eq!(look(t, 50, 0.060_501, &watched), Flow::Continue);
+    assert!(
+        !asked.get(),
+        "the pods' motion is not needed before the clearance"
+    );
+    assert_eq!(look(t, 100, 0.060_499, &still), Flow::Continue);
+    let settled = t + c.settle_time;
     assert_eq!(
-        rule.after_step(0.5 * c.fill_time, 0, &high(0.01), &radius),
+        look(t + 0.99 * c.settle_time, 150, 0.0, &still),
         Flow::Continue
     );
-    assert_eq!(rule.cleared, None, "before the lift");
+    assert_eq!(look(settled, 200, 0.0, &moving), Flow::Continue);
     assert_eq!(
-        rule.after_step(t, 50, &high(0.060_501), &radius),
-        Flow::Continue
+        look(settled, 201, 0.0, &still),
+        Flow::Continue,
+        "between looks"
     );
-    assert_eq!(rule.cleared, None, "a sphere top above the rim");
-    assert_eq!(
-        rule.after_step(t, 100, &high(0.060_499), &radius),
-        Flow::Continue
-    );
+    assert_eq!(look(settled, 250, 0.0, &still), Flow::End);
     assert_eq!(rule.cleared, Some(t));
-    let before = t + 0.99 * c.settle_time;
-    assert_eq!(
-        rule.after_step(before, 101, &high(0.0), &radius),
-        Flow::Continue
-    );
-    let after = t + c.settle_time;
-    assert_eq!(rule.after_step(after, 102, &high(0.0), &radius), Flow::End);
+    assert_eq!(rule.rest, Some(settled));
 }

@@ -88,8 +88,9 @@ pub struct ReposeConfig {
     pub lift_speed: f64,
     /// Lift height, m.
     pub lift_height: f64,
-    /// Time for the pile to come to rest after the tube has cleared it (its rim above every
-    /// sphere top) or, if it never does, after the lift, s.
+    /// Least time the pile is given after the tube has cleared it (its rim above every sphere
+    /// top) before the run ends with the pods at rest ([`LiftEnd`]); also the time after the
+    /// whole lift at which the run ends in any case, s.
     pub settle_time: f64,
     /// Rolling damping ratio of the type C rolling model used for the pile.
     #[serde(default = "rolling_damping")]
@@ -188,6 +189,9 @@ pub struct ReposeReport {
     /// Height the tube had been lifted when its rim passed above every sphere top, m (None:
     /// not within the lift, or a pour).
     pub cleared_at: Option<f64>,
+    /// Time from that clearance until the pods were at rest, s (None: the run ended on its
+    /// duration).
+    pub at_rest: Option<f64>,
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Files written.
@@ -358,21 +362,23 @@ pub fn run_stage(
         }
     };
     runner.state.label = "repose".into();
-    let mut clear = TubeClearance::new(&c);
+    let mut lift = LiftEnd::new(&c);
     let run = runner.run_with(mode, &mut |sim| {
         let p = &sim.particles;
-        Ok(clear.after_step(sim.time, sim.steps, &p.position, &p.radius))
+        let motion = || {
+            (
+                sim.kinetic_energy() + sim.rotational_energy(),
+                pod_mass(sim),
+            )
+        };
+        Ok(lift.after_step(sim.time, sim.steps, &p.position, &p.radius, motion))
     })?;
     let placed = match &runner.state.feeder {
         Some(f) => f.fed.len(),
         None => counts.0,
     };
     let sim = runner.sim();
-    let free_mass: f64 = (0..sim.particles.len())
-        .filter(|&i| !sim.particles.fixity[i].rigid)
-        .map(|i| sim.particles.mass[i])
-        .sum();
-    let mass = free_mass + sim.rigid.mass();
+    let mass = pod_mass(sim);
     let (all, intact) = shell_bond_count(sim);
     let pile = pile_profile(&sim.particles.position, &sim.particles.radius);
     let prof = out.join("profile.csv");
@@ -388,7 +394,8 @@ pub fn run_stage(
         quadrants: pile.quadrants,
         peak: pile.peak,
         shell_bonds: (all, all - intact),
-        cleared_at: clear.cleared.map(|t| (t - c.fill_time) * c.lift_speed),
+        cleared_at: lift.cleared.map(|t| (t - c.fill_time) * c.lift_speed),
+        at_rest: lift.rest.zip(lift.cleared).map(|(r, t)| r - t),
         wall_seconds: run.wall_seconds,
         files: vec![prof, png],
     };
@@ -414,10 +421,13 @@ pub fn run_stage(
     Ok(report)
 }
 
-/// The end of a lift: once the tube's rim is above every sphere top the tube touches nothing
-/// again, so the run ends `settle_time` later instead of lifting the empty tube to its full
-/// height. (A run continued by `arachis resume` lifts it all the way; nothing else differs.)
-pub struct TubeClearance {
+/// The end of a lift. Once the tube's rim is above every sphere top the tube touches nothing
+/// again, so the run does not lift the empty tube to its full height: it ends when, at least
+/// `settle_time` after the clearance, the pods are at rest (their root-mean-square speed,
+/// translation and rotation counted, below [`LiftEnd::REST_SPEED`]). The scenario's duration,
+/// the whole lift and `settle_time`, stays the backstop; a run continued by `arachis resume`
+/// goes to it.
+pub struct LiftEnd {
     /// When the lift starts, s.
     start: f64,
     /// Lifting speed, m/s.
@@ -426,17 +436,21 @@ pub struct TubeClearance {
     height: f64,
     /// Height of the rim above the plate before the lift, m.
     rim: f64,
-    /// Settling time after clearing, s.
+    /// Least settling time after clearing, s.
     settle: f64,
     /// When the rim passed above every sphere, s.
     pub cleared: Option<f64>,
+    /// When the pods were found at rest after that, s.
+    pub rest: Option<f64>,
 }
 
-impl TubeClearance {
-    /// Steps between two looks at the pile top.
+impl LiftEnd {
+    /// Steps between two looks at the pile.
     const EVERY: u64 = 50;
+    /// Root-mean-square speed below which the pile is at rest, m/s.
+    pub const REST_SPEED: f64 = 1e-3;
 
-    /// The clearance rule of a test file's lift.
+    /// The end rule of a test file's lift.
     pub fn new(c: &ReposeConfig) -> Self {
         Self {
             start: c.fill_time,
@@ -445,39 +459,61 @@ impl TubeClearance {
             rim: TUBE_RIM,
             settle: c.settle_time,
             cleared: None,
+            rest: None,
         }
     }
 
-    /// Notes the clearance after a step ending at `time` (s), the `steps`-th, with spheres at
-    /// `position` of `radius` (m); ends the run `settle` after it.
+    /// Looks at the pile after the `steps`-th step, ending at `time` (s), with spheres at
+    /// `position` of `radius` (m); `motion` gives the pods' kinetic energy (J) and their mass
+    /// (kg), asked for only after the clearance.
     pub fn after_step(
         &mut self,
         time: f64,
         steps: u64,
         position: &[Vec3],
         radius: &[f64],
+        motion: impl FnOnce() -> (f64, f64),
     ) -> crate::run::Flow {
         use crate::run::Flow;
-        if let Some(t) = self.cleared {
-            return match time >= t + self.settle {
-                true => Flow::End,
-                false => Flow::Continue,
-            };
-        }
-        let lifted = (time - self.start) * self.speed;
-        if lifted <= 0.0 || lifted >= self.height || !steps.is_multiple_of(Self::EVERY) {
+        if !steps.is_multiple_of(Self::EVERY) {
             return Flow::Continue;
         }
-        let top = position
-            .iter()
-            .zip(radius)
-            .map(|(p, r)| p.y + r)
-            .fold(f64::NEG_INFINITY, f64::max);
-        if self.rim + lifted > top {
-            self.cleared = Some(time);
+        match self.cleared {
+            Some(t) => {
+                let (energy, mass) = motion();
+                let still = energy < 0.5 * mass * Self::REST_SPEED.powi(2);
+                if time >= t + self.settle && still {
+                    self.rest = Some(time);
+                    return Flow::End;
+                }
+            }
+            None => {
+                let lifted = (time - self.start) * self.speed;
+                if lifted <= 0.0 || lifted >= self.height {
+                    return Flow::Continue;
+                }
+                let top = position
+                    .iter()
+                    .zip(radius)
+                    .map(|(p, r)| p.y + r)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                if self.rim + lifted > top {
+                    self.cleared = Some(time);
+                }
+            }
         }
         Flow::Continue
     }
+}
+
+/// Mass of the pods, kg (free spheres and rigid pods; not the members of rigid pods twice).
+fn pod_mass(sim: &crate::solver::Simulation) -> f64 {
+    let p = &sim.particles;
+    let free: f64 = (0..p.len())
+        .filter(|&i| !p.fixity[i].rigid)
+        .map(|i| p.mass[i])
+        .sum();
+    free + sim.rigid.mass()
 }
 
 /// [`SavedPile`] by reference, for writing.
@@ -747,12 +783,15 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
         r.shell_bonds.1, r.shell_bonds.0
     );
     if let Some(h) = r.cleared_at {
+        let end = match r.at_rest {
+            Some(t) => format!("the pods were at rest {t:.2} s later"),
+            None => "the pods were still moving at the end of the run".into(),
+        };
         let _ = writeln!(
             s,
-            "the tube cleared the pile {:.0} mm up ({:.2} s into the lift); the run ended {} s later",
+            "the tube cleared the pile {:.0} mm up ({:.2} s into the lift); {end}",
             h * 1e3,
             h / c.lift_speed,
-            c.settle_time
         );
     }
     for (pair, values) in [("shell–shell", &c.pod_pod), ("shell–steel", &c.pod_steel)] {
