@@ -277,3 +277,35 @@ fn two_rigid_pods_collide_keeping_their_momentum() {
         "kinetic energy {e0} → {e1} J: the pods stuck"
     );
 }
+
+/// The deepest overlap and the duration of a Hertz impact against an independent integration
+/// of m* δ'' = −(4/3) E* √R* δ^1.5 (velocity Verlet, 10⁶ steps over the impact): both closed
+/// forms to 10⁻⁴, at the pour's 4 m/s for a 0.9 g pod on steel through one 1 mm sphere.
+#[test]
+fn the_hertz_impact_closed_forms_match_an_integrated_impact() {
+    use arachis::rigid::{hertz_overlap, hertz_time};
+    let (m, r, e, v) = (0.9e-3, 1e-3, 4.9e7, 4.0);
+    let (deepest, duration) = (hertz_overlap(m, r, e, v), hertz_time(m, r, e, v));
+    let k = 4.0 / 3.0 * e * r.sqrt();
+    let accel = |d: f64| -k * d.max(0.0).powf(1.5) / m;
+    let dt = duration / 1e6;
+    let (mut d, mut u, mut t, mut max) = (0.0_f64, v, 0.0, 0.0_f64);
+    let mut a = accel(d);
+    while d >= 0.0 {
+        u += 0.5 * dt * a;
+        d += dt * u;
+        a = accel(d);
+        u += 0.5 * dt * a;
+        t += dt;
+        max = max.max(d);
+    }
+    assert!(
+        (max / deepest - 1.0).abs() < 1e-4,
+        "{max} against {deepest}"
+    );
+    assert!((t / duration - 1.0).abs() < 1e-4, "{t} against {duration}");
+    assert!(
+        deepest > 0.5 * r,
+        "the soft shell's impact overlap {deepest} is over half a radius"
+    );
+}

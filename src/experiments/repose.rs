@@ -20,6 +20,7 @@ use crate::field_check::{
     at_least_one, positive, within, zero_or_positive, Checked, FieldError, Interval, Nested,
 };
 use crate::geometry::mesh_builder::MeshBuilder;
+use crate::guards::GuardSpec;
 use crate::io::document::{self, Document, Override};
 use crate::io::progress::ProgressMode;
 use crate::model::RollingModel;
@@ -28,7 +29,7 @@ use crate::plot::{chart, Series};
 use crate::pod::{
     pod_step, CoarseGraining, FeedSpec, PodFactory, PodParams, PodTemplate, SizeDistribution,
 };
-use crate::rigid::rigid_step;
+use crate::rigid::{rigid_overlap, rigid_step};
 use crate::run::Runner;
 use crate::scenario::{MaterialSet, Scenario};
 use crate::Vec3;
@@ -322,7 +323,10 @@ pub fn run_stage(
     };
     let (mut runner, materials, counts) = match pile {
         Some(pile) => {
-            let scenario = write_scenario(&c, &doc, &pile.materials, pile.sim.dt, end, out)?;
+            // A lift is slow: the pour's impact overlaps do not recur, the default guard holds.
+            let guard = GuardSpec::default().max_overlap;
+            let scenario =
+                write_scenario(&c, &doc, &pile.materials, (pile.sim.dt, guard), end, out)?;
             let (s, sdoc) = Scenario::load(&scenario, &[])?;
             let mut prep = s.prepare(&sdoc)?;
             let mut sim = pile.sim;
@@ -344,17 +348,20 @@ pub fn run_stage(
                 pods,
                 sample_pods,
             } = prepare_pour(&c, &doc, overrides)?;
-            let dt = match factory.is_rigid() {
+            let (dt, overlap) = match factory.is_rigid() {
                 true => rigid_pod_step(&c, &materials, ids, &factory, pods),
-                false => pod_step(
-                    &factory.templates()[0],
-                    &materials,
-                    ids[0],
-                    ids[1],
-                    c.bond_step_fraction,
+                false => (
+                    pod_step(
+                        &factory.templates()[0],
+                        &materials,
+                        ids[0],
+                        ids[1],
+                        c.bond_step_fraction,
+                    ),
+                    GuardSpec::default().max_overlap,
                 ),
             };
-            let scenario = write_scenario(&c, &doc, &materials, dt, end, out)?;
+            let scenario = write_scenario(&c, &doc, &materials, (dt, overlap), end, out)?;
             let (s, sdoc) = Scenario::load(&scenario, &[])?;
             let mut runner = Runner::new(s.prepare(&sdoc)?, out)?;
             runner.state.feeder = Some(factory);
@@ -629,26 +636,42 @@ pub fn sample_count(masses: &[f64], sample: f64) -> usize {
     masses.len()
 }
 
-/// The step of rigid pods (materials `shell`, `kernel`, `steel`): the shortest over the pods of
-/// [`rigid_step`], for the fastest impact, a pod dropped from the top of the pour onto the
-/// plate.
+/// The step of rigid pods (materials `shell`, `kernel`, `steel`) and the overlap guard of
+/// their pour (fraction of a radius), for the fastest impact, a pod dropped from the top of the
+/// pour onto the plate: the shortest [`rigid_step`] over the pods, and the deepest
+/// [`rigid_overlap`] with [`OVERLAP_MARGIN`], never below the default guard.
 fn rigid_pod_step(
     c: &ReposeConfig,
     materials: &MaterialSet,
     [shell, kernel, steel]: [u16; 3],
     factory: &PodFactory,
     pods: usize,
-) -> f64 {
+) -> (f64, f64) {
     let density = |m: u16| materials.materials[m as usize].density;
     let speed = (c.pour_speed.powi(2) + 2.0 * 9.81 * pour(c, pods).max.y).sqrt();
     let table = materials.table();
-    factory
+    let shapes = factory
         .rigid_shapes(density(shell), density(kernel))
-        .unwrap_or_default()
+        .unwrap_or_default();
+    let pair = (shell, steel);
+    let dt = shapes
         .iter()
-        .map(|s| rigid_step(s, &table, (shell, steel), speed))
-        .fold(f64::INFINITY, f64::min)
+        .map(|s| rigid_step(s, &table, pair, speed))
+        .fold(f64::INFINITY, f64::min);
+    let deepest = shapes
+        .iter()
+        .map(|s| rigid_overlap(s, &table, pair, speed))
+        .fold(0.0, f64::max);
+    (
+        dt,
+        (OVERLAP_MARGIN * deepest).max(GuardSpec::default().max_overlap),
+    )
 }
+
+/// How far the overlap guard of a rigid pour stands above the deepest head-on Hertz overlap
+/// its impacts can reach: a pod struck while pressed by others goes somewhat deeper than a
+/// binary impact, a runaway far deeper.
+const OVERLAP_MARGIN: f64 = 1.5;
 
 /// The pods to pour (`pods` if given) and the pods in the sample mass (counted in mean pods at
 /// the reference resolution; the pour recounts them from the drawn pods' masses), each checked
@@ -716,14 +739,14 @@ fn write_tube(c: &ReposeConfig, doc: &Document, out: &Path) -> Result<f64> {
 }
 
 /// Writes the scenario (`scenario.ron`): the materials, the machine, the plate, step `dt` and
-/// `duration` (s), a checkpoint every 10 minutes (a long lift stopped part way continues with
+/// `duration` (s), the overlap guard (fraction of a radius), a checkpoint every 10 minutes (a long lift stopped part way continues with
 /// `arachis resume DIR`, and `--measure DIR` of the repose example measures its pile); returns
 /// its path.
 fn write_scenario(
     c: &ReposeConfig,
     doc: &Document,
     materials: &MaterialSet,
-    dt: f64,
+    (dt, max_overlap): (f64, f64),
     duration: f64,
     out: &Path,
 ) -> Result<PathBuf> {
@@ -733,7 +756,8 @@ fn write_scenario(
          Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"machine.ron\",\n    \
          walls: [Plane(name: \"plate\", point: (0, 0, 0), normal: (0, 1, 0), material: \"steel\")],\n    \
          gravity: (0, -9.81, 0),\n    step: {dt:e},\n    duration: {duration:e},\n    skin: {:e},\n    \
-         output: (series_every: 5e-3, snapshot_every: {:e}),\n    checkpoint: (every_minutes: Some(10.0)),\n{})\n",
+         output: (series_every: 5e-3, snapshot_every: {:e}),\n    checkpoint: (every_minutes: Some(10.0)),\n    \
+         guards: (max_overlap: {max_overlap:e}),\n{})\n",
         doc.path.display(),
         ron::to_string(&materials.materials).expect("serialisable"),
         ron::to_string(&materials.interactions).expect("serialisable"),

@@ -19,4 +19,4 @@ pub mod step;
 
 pub use bodies::{RigidPod, RigidPods};
 pub use shape::{outer_spheres, RigidShape};
-pub use step::{hertz_time, rigid_step};
+pub use step::{hertz_overlap, hertz_time, rigid_overlap, rigid_step};

@@ -16,6 +16,37 @@ pub fn hertz_time(m_star: f64, r_star: f64, e_star: f64, v: f64) -> f64 {
     2.868 * (m_star * m_star / (r_star * e_star * e_star * v)).powf(0.2)
 }
 
+/// The deepest overlap of a Hertz impact, m: (15 m* v² / (16 E* √R*))^(2/5), where the
+/// approach energy ½ m* v² is all stored in the contact, for the same quantities as
+/// [`hertz_time`].
+pub fn hertz_overlap(m_star: f64, r_star: f64, e_star: f64, v: f64) -> f64 {
+    (15.0 * m_star * v * v / (16.0 * e_star * r_star.sqrt())).powf(0.4)
+}
+
+/// The deepest overlap, as a fraction of the member radius, that pods like `shape` reach
+/// meeting each other or a wall at `speed` (m/s) head on: the whole pod's mass behind one
+/// member sphere (the largest effective mass a contact can see), pod on pod or pod on wall,
+/// whichever is deeper. A soft shell of coarse spheres reaches overlaps far beyond a tenth
+/// of a radius at pouring speeds; this is what the contact law gives, not a runaway.
+pub fn rigid_overlap(
+    shape: &RigidShape,
+    table: &InteractionTable,
+    (pod, wall): (u16, u16),
+    speed: f64,
+) -> f64 {
+    let r = shape
+        .members
+        .iter()
+        .map(|s| s.radius)
+        .fold(f64::INFINITY, f64::min);
+    let pair = table.pair(pod as usize, pod as usize).e_star;
+    let with_wall = table.pair(pod as usize, wall as usize).e_star;
+    let m = shape.mass;
+    let deepest =
+        hertz_overlap(0.5 * m, 0.5 * r, pair, speed).max(hertz_overlap(m, r, with_wall, speed));
+    deepest / r
+}
+
 /// The step (s) for rigid pods like `shape`, of material `pod`, that meet each other and walls
 /// of material `wall` at up to `speed` (m/s): [`HERTZ_FRACTION`] of the shorter contact time,
 /// pod on pod (each with its smallest effective mass, see [`RigidShape::effective_mass`]) or
