@@ -5,9 +5,11 @@
 //!
 //! With `--lift-speeds 0.1,0.05,0.02`, the lift-speed study instead: each seed's pile is
 //! poured once (`pour_seed_S/`), then lifted at each speed from that same pile
-//! (`lift_V_seed_S/`); `lift_speeds.csv` and `lift_speeds.png` gather the angles. A pile or a
-//! lift already in the output directory is used, not run again (its last snapshot measured
-//! afresh), so a study stopped part way, or shared between processes, goes on where it is.
+//! (`lift_V_seed_S/`); `lift_speeds.csv` and `lift_speeds.png` gather the angles. A finished
+//! pile or lift already in the output directory (its `summary.txt` written) is used, not run
+//! again (a lift's last snapshot measured afresh), so a study stopped part way goes on where
+//! it is, and processes given different seeds can share one directory. The reuse goes by the
+//! directory's name: a study with other `--set` values needs its own `--out`.
 
 use arachis::experiments::repose::{pile_profile, run_stage, PileProfile, ReposeReport, Stage};
 use arachis::io::document::Override;
@@ -195,7 +197,21 @@ fn line(name: &str, r: &ReposeReport) -> String {
 
 fn main() -> ExitCode {
     arachis::io::pipe::end_quietly_on_closed_pipe();
-    let o = Options::parse();
+    let mut o = Options::parse();
+    let mut seen = Vec::new();
+    o.seeds.retain(|s| {
+        !seen.contains(s) && {
+            seen.push(*s);
+            true
+        }
+    });
+    let mut seen = Vec::new();
+    o.lift_speeds.retain(|v| {
+        !seen.contains(v) && {
+            seen.push(*v);
+            true
+        }
+    });
     let mut base = Vec::new();
     for t in &o.set {
         match Override::parse(t) {
@@ -252,7 +268,7 @@ fn main() -> ExitCode {
             let seed = format!("seed={s}");
             let pour = format!("pour_seed_{s}");
             let pile = o.out.join(&pour);
-            if !pile.join("pile").is_dir()
+            if !pile.join("summary.txt").is_file()
                 && run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none()
             {
                 return ExitCode::FAILURE;

@@ -55,7 +55,7 @@ fn bad_repose_input_is_named() {
         ("pods=Some(0)", "pods"),
         ("settle_time=-1.0", "settle_time"),
         ("pour_batch=Some(0)", "pour_batch"),
-        ("pour_bottom=Some(0.5)", "pour_bottom"),
+        ("pour_bottom=Some(0.9)", "pour_bottom"),
         ("pour_interval=0.0", "pour_interval"),
         (
             "pod_pod=Some((restitution: 0.0, friction: 0.64, rolling_friction: 0.62))",

@@ -306,6 +306,6 @@ fn the_hertz_impact_closed_forms_match_an_integrated_impact() {
     assert!((t / duration - 1.0).abs() < 1e-4, "{t} against {duration}");
     assert!(
         deepest > 0.5 * r,
-        "the soft shell's impact overlap {deepest} is over half a radius"
+        "the soft shell's impact overlap {deepest} m should exceed half a radius"
     );
 }

@@ -131,7 +131,8 @@ pub enum PodModel {
     Rigid,
 }
 
-/// Contact values for two shell spheres (of two pods, or of one pod after a bond broke).
+/// Contact values of a pair of materials: two shell spheres (of two pods, or of one pod after a
+/// bond broke), or a shell sphere and steel.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PodPodContact {
@@ -190,8 +191,8 @@ pub struct ReposeReport {
     /// Height the tube had been lifted when its rim passed above every sphere top, m (None:
     /// not within the lift, or a pour).
     pub cleared_at: Option<f64>,
-    /// Time from that clearance until the pods were at rest, s (None: the run ended on its
-    /// duration).
+    /// Time from that clearance to the end of the run, the pods at rest, s (None: the run
+    /// ended on its duration).
     pub at_rest: Option<f64>,
     /// Wall time, s.
     pub wall_seconds: f64,
@@ -487,16 +488,19 @@ impl LiftEnd {
         }
         match self.cleared {
             Some(t) => {
+                if time < t + self.settle {
+                    return Flow::Continue;
+                }
                 let (energy, mass) = motion();
-                let still = energy < 0.5 * mass * Self::REST_SPEED.powi(2);
-                if time >= t + self.settle && still {
+                if energy < 0.5 * mass * Self::REST_SPEED.powi(2) {
                     self.rest = Some(time);
                     return Flow::End;
                 }
             }
             None => {
-                let lifted = (time - self.start) * self.speed;
-                if lifted <= 0.0 || lifted >= self.height {
+                // After the lift the tube stays at its full height.
+                let lifted = ((time - self.start) * self.speed).min(self.height);
+                if lifted <= 0.0 {
                     return Flow::Continue;
                 }
                 let top = position
@@ -739,9 +743,9 @@ fn write_tube(c: &ReposeConfig, doc: &Document, out: &Path) -> Result<f64> {
 }
 
 /// Writes the scenario (`scenario.ron`): the materials, the machine, the plate, step `dt` and
-/// `duration` (s), the overlap guard (fraction of a radius), a checkpoint every 10 minutes (a long lift stopped part way continues with
-/// `arachis resume DIR`, and `--measure DIR` of the repose example measures its pile); returns
-/// its path.
+/// `duration` (s), the overlap guard (fraction of a radius), a checkpoint every 10 minutes (a
+/// long lift stopped part way continues with `arachis resume DIR`, and `--measure DIR` of the
+/// repose example measures its pile); returns its path.
 fn write_scenario(
     c: &ReposeConfig,
     doc: &Document,
@@ -808,7 +812,7 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
     );
     if let Some(h) = r.cleared_at {
         let end = match r.at_rest {
-            Some(t) => format!("the pods were at rest {t:.2} s later"),
+            Some(t) => format!("the run ended {t:.2} s later, the pods at rest"),
             None => "the pods were still moving at the end of the run".into(),
         };
         let _ = writeln!(

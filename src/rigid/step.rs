@@ -25,8 +25,9 @@ pub fn hertz_overlap(m_star: f64, r_star: f64, e_star: f64, v: f64) -> f64 {
 
 /// The deepest overlap, as a fraction of the member radius, that pods like `shape` reach
 /// meeting each other or a wall at `speed` (m/s) head on: the whole pod's mass behind one
-/// member sphere (the largest effective mass a contact can see), pod on pod or pod on wall,
-/// whichever is deeper. A soft shell of coarse spheres reaches overlaps far beyond a tenth
+/// member sphere (the largest effective mass a contact can see; a pod striking one the pile
+/// holds still moves the whole of its own mass), pod on pod or pod on wall, whichever is
+/// deeper. A soft shell of coarse spheres reaches overlaps far beyond a tenth
 /// of a radius at pouring speeds; this is what the contact law gives, not a runaway.
 pub fn rigid_overlap(
     shape: &RigidShape,
@@ -42,8 +43,7 @@ pub fn rigid_overlap(
     let pair = table.pair(pod as usize, pod as usize).e_star;
     let with_wall = table.pair(pod as usize, wall as usize).e_star;
     let m = shape.mass;
-    let deepest =
-        hertz_overlap(0.5 * m, 0.5 * r, pair, speed).max(hertz_overlap(m, r, with_wall, speed));
+    let deepest = hertz_overlap(m, 0.5 * r, pair, speed).max(hertz_overlap(m, r, with_wall, speed));
     deepest / r
 }
 
