@@ -852,8 +852,8 @@ fn shell_bond_count(sim: &crate::solver::Simulation) -> (usize, usize) {
 /// The pile's surface as the angle measurement reads it (method: module docs).
 #[derive(Clone, Debug)]
 pub struct PileProfile {
-    /// Highest sphere top in each ring and quadrant (+x, +z, −x, −z), m; ring k spans
-    /// [k, k + 1)·5 mm of radial distance.
+    /// Highest sphere top in each ring and quadrant (+x, +z, −x, −z), m (0: an empty ring);
+    /// ring k spans [k, k + 1)·5 mm of radial distance.
     pub tops: Vec<[f64; 4]>,
     /// Each quadrant's fitted line over its rings between 20 % and 80 % of the peak: slope,
     /// intercept (m) and the radial range fitted (m); None with fewer than three rings.
@@ -890,13 +890,25 @@ impl PileProfile {
         csv
     }
 
-    /// The profile as a PNG: each quadrant's ring tops and its fitted line, in mm.
+    /// The profile as a PNG up to the farthest toe: each quadrant's ring tops and its fitted line,
+    /// in mm.
     pub fn plot(&self, path: &Path) -> Result<()> {
         const NAMES: [&str; 4] = ["+x", "+z", "−x", "−z"];
+        // The pile up to its farthest toe and two rings on; pods rolled far away would
+        // squeeze it into the axis.
+        let toe = (0..4)
+            .map(|q| {
+                self.tops
+                    .iter()
+                    .position(|t| t[q] == 0.0)
+                    .unwrap_or(self.tops.len())
+            })
+            .max()
+            .unwrap_or(0);
+        let shown = &self.tops[..(toe + 2).min(self.tops.len())];
         let tops: Vec<Series> = (0..4)
             .map(|q| {
-                let points = self
-                    .tops
+                let points = shown
                     .iter()
                     .enumerate()
                     .map(|(k, t)| (Self::ring_centre(k) * 1e3, t[q] * 1e3))
