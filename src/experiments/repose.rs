@@ -23,6 +23,7 @@ use crate::geometry::mesh_builder::MeshBuilder;
 use crate::guards::GuardSpec;
 use crate::io::document::{self, Document, Override};
 use crate::io::progress::ProgressMode;
+use crate::model::interaction::check_contact_values;
 use crate::model::RollingModel;
 use crate::particles::Layer;
 use crate::plot::{chart, Series};
@@ -147,13 +148,7 @@ pub struct PodPodContact {
 impl PodPodContact {
     /// Checks the restitution (0, 1] and the frictions (≥ 0).
     fn check(&self) -> Checked {
-        within(
-            "restitution",
-            self.restitution,
-            Interval::OpenClosed(0.0, 1.0),
-        )?;
-        zero_or_positive("friction", self.friction)?;
-        zero_or_positive("rolling_friction", self.rolling_friction)
+        check_contact_values(self.restitution, self.friction, self.rolling_friction)
     }
 }
 

@@ -29,16 +29,18 @@ pub struct Interaction {
     pub bond: Option<BondParams>,
 }
 
+/// Checks a pair's contact values: restitution in (0, 1], frictions ≥ 0 (field names
+/// `restitution`, `friction`, `rolling_friction`).
+pub fn check_contact_values(restitution: f64, friction: f64, rolling_friction: f64) -> Checked {
+    within("restitution", restitution, Interval::OpenClosed(0.0, 1.0))?;
+    zero_or_positive("friction", friction)?;
+    zero_or_positive("rolling_friction", rolling_friction)
+}
+
 impl Interaction {
     /// Checks the values a user gave.
     pub fn validate(&self) -> Checked {
-        within(
-            "restitution",
-            self.restitution,
-            Interval::OpenClosed(0.0, 1.0),
-        )?;
-        zero_or_positive("friction", self.friction)?;
-        zero_or_positive("rolling_friction", self.rolling_friction)?;
+        check_contact_values(self.restitution, self.friction, self.rolling_friction)?;
         self.rolling.validate().under("rolling")?;
         match &self.bond {
             Some(b) => b.validate().under("bond"),
