@@ -28,6 +28,9 @@ struct Options {
     /// Lift each seed's pile at each of these speeds, m/s (the lift-speed study).
     #[arg(long, value_delimiter = ',')]
     lift_speeds: Vec<f64>,
+    /// With `--lift-speeds`: gather the finished lifts among those asked and run nothing.
+    #[arg(long)]
+    collect: bool,
     /// Measure the pile of an earlier run's last snapshot (its directory) with this build's
     /// estimator, writing its profile.csv and profile.png again, and run nothing.
     #[arg(long)]
@@ -268,6 +271,9 @@ fn main() -> ExitCode {
             let seed = format!("seed={s}");
             let pour = format!("pour_seed_{s}");
             let pile = o.out.join(&pour);
+            if o.collect && !pile.join("summary.txt").is_file() {
+                continue;
+            }
             if !pile.join("summary.txt").is_file()
                 && run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none()
             {
@@ -276,7 +282,11 @@ fn main() -> ExitCode {
             for &v in &o.lift_speeds {
                 let name = format!("lift_{v}_seed_{s}");
                 let dir = o.out.join(&name);
-                if !dir.join("summary.txt").is_file() {
+                let done = dir.join("summary.txt").is_file();
+                if o.collect && !done {
+                    continue;
+                }
+                if !done {
                     let ov = with(&[seed.clone(), format!("lift_speed={v:e}")]);
                     if run(&name, &ov, Stage::Lift(&pile)).is_none() {
                         return ExitCode::FAILURE;
