@@ -316,21 +316,32 @@ fn main() -> ExitCode {
             }
         };
     }
-    let mut angles = Vec::new();
+    let (mut angles, mut jammed) = (Vec::new(), Vec::new());
     for s in &o.seeds {
         match run(
             &format!("seed_{s}"),
             &with(&[format!("seed={s}")]),
             Stage::Whole,
         ) {
+            Some(r) if r.held > 0 => {
+                println!(
+                    "seed {s}: {} spheres still held in the tube at the end (the column jammed); left out of the mean",
+                    r.held
+                );
+                jammed.push(*s);
+            }
             Some(r) => angles.push(r.angle),
             None => return ExitCode::FAILURE,
         }
     }
     let (mean, std) = mean_std(&angles);
     println!(
-        "angle of repose over {} seeds: {mean:.2} ± {std:.2}° (physical 25.47°, paper's simulation 24.99°)",
-        angles.len()
+        "angle of repose over {} seeds: {mean:.2} ± {std:.2}° (physical 25.47°, paper's simulation 24.99°){}",
+        angles.len(),
+        match jammed.is_empty() {
+            true => String::new(),
+            false => format!("; jammed in the tube: seed {jammed:?}"),
+        }
     );
     ExitCode::SUCCESS
 }

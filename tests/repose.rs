@@ -175,3 +175,27 @@ fn the_lift_ends_with_the_pile_at_rest_after_the_tube_has_cleared_it() {
     assert_eq!(rule.cleared, Some(t));
     assert_eq!(rule.rest, Some(settled));
 }
+
+/// A column jammed in the tube is seen: spheres inside the bore and wholly above the lifted rim
+/// count as held; a sphere outside the bore, or touching the rim's height, does not.
+#[test]
+fn spheres_carried_up_inside_the_tube_are_counted_as_held() {
+    use arachis::experiments::repose::held_in_tube;
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
+    let (c, _) = ReposeConfig::load(&file, &[]).unwrap();
+    // 0.1 m into the lift the rim is at 100.5 mm.
+    let t = c.fill_time + 0.1 / c.lift_speed;
+    let r = [1e-3; 4];
+    let p = [
+        Vec3::new(0.0, 0.2, 0.0),     // in the bore, high up: held
+        Vec3::new(0.03, 0.1016, 0.0), // in the bore, 0.1 mm clear of the rim: held
+        Vec3::new(0.0, 0.1014, 0.01), // touching the rim's height: not held
+        Vec3::new(0.036, 0.2, 0.0),   // outside the 35 mm bore: not held
+    ];
+    assert_eq!(held_in_tube(&c, t, &p, &r), 2);
+    assert_eq!(
+        held_in_tube(&c, c.fill_time, &p[2..], &r[2..]),
+        1,
+        "before the lift"
+    );
+}

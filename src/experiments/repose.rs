@@ -189,6 +189,9 @@ pub struct ReposeReport {
     /// Time from that clearance to the end of the run, the pods at rest, s (None: the run
     /// ended on its duration).
     pub at_rest: Option<f64>,
+    /// Spheres still inside the tube above its rim at the end of a lift: a column jammed in
+    /// the tube and carried up with it (0 for a pour). With any, the angle is not the pile's.
+    pub held: usize,
     /// Wall time, s.
     pub wall_seconds: f64,
     /// Files written.
@@ -383,6 +386,10 @@ pub fn run_stage(
     let sim = runner.sim();
     let mass = pod_mass(sim);
     let (all, intact) = shell_bond_count(sim);
+    let held = match stage {
+        Stage::Pour => 0,
+        _ => held_in_tube(&c, sim.time, &sim.particles.position, &sim.particles.radius),
+    };
     let pile = pile_profile(&sim.particles.position, &sim.particles.radius);
     let prof = out.join("profile.csv");
     std::fs::write(&prof, pile.csv()).map_err(|e| Error::io(&prof, e))?;
@@ -399,6 +406,7 @@ pub fn run_stage(
         shell_bonds: (all, all - intact),
         cleared_at: lift.cleared.map(|t| (t - c.fill_time) * c.lift_speed),
         at_rest: lift.rest.zip(lift.cleared).map(|(r, t)| r - t),
+        held,
         wall_seconds: run.wall_seconds,
         files: vec![prof, png],
     };
@@ -510,6 +518,18 @@ impl LiftEnd {
         }
         Flow::Continue
     }
+}
+
+/// Spheres at `position` of `radius` (m) inside the tube's bore and wholly above its rim at
+/// `time` (s) of a lift.
+pub fn held_in_tube(c: &ReposeConfig, time: f64, position: &[Vec3], radius: &[f64]) -> usize {
+    let lifted = ((time - c.fill_time) * c.lift_speed).clamp(0.0, c.lift_height);
+    let rim = TUBE_RIM + lifted;
+    position
+        .iter()
+        .zip(radius)
+        .filter(|(x, r)| x.y - *r > rim && x.x.hypot(x.z) < 0.5 * c.inner_diameter)
+        .count()
 }
 
 /// Mass of the pods, kg (free spheres and rigid pods; not the members of rigid pods twice).
@@ -825,6 +845,13 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
                 v.restitution, v.friction, v.rolling_friction
             );
         }
+    }
+    if r.held > 0 {
+        let _ = writeln!(
+            s,
+            "{} spheres were still held in the tube above its rim: the column jammed and rose with the tube, so the angle below is not the pile's",
+            r.held
+        );
     }
     let _ = writeln!(
         s,
