@@ -169,6 +169,16 @@ fn study_outputs(out: &Path, rows: &[Row]) -> Result<String, String> {
     Ok(table)
 }
 
+/// Keeps the first of each repeated value, in order.
+fn first_of_each<T: PartialEq + Copy>(values: &mut Vec<T>) {
+    let mut seen = Vec::new();
+    values.retain(|v| {
+        let new = !seen.contains(v);
+        seen.push(*v);
+        new
+    });
+}
+
 /// Mean and sample standard deviation (0 for one value).
 fn mean_std(a: &[f64]) -> (f64, f64) {
     let n = a.len() as f64;
@@ -201,20 +211,8 @@ fn line(name: &str, r: &ReposeReport) -> String {
 fn main() -> ExitCode {
     arachis::io::pipe::end_quietly_on_closed_pipe();
     let mut o = Options::parse();
-    let mut seen = Vec::new();
-    o.seeds.retain(|s| {
-        !seen.contains(s) && {
-            seen.push(*s);
-            true
-        }
-    });
-    let mut seen = Vec::new();
-    o.lift_speeds.retain(|v| {
-        !seen.contains(v) && {
-            seen.push(*v);
-            true
-        }
-    });
+    first_of_each(&mut o.seeds);
+    first_of_each(&mut o.lift_speeds);
     let mut base = Vec::new();
     for t in &o.set {
         match Override::parse(t) {
@@ -271,12 +269,11 @@ fn main() -> ExitCode {
             let seed = format!("seed={s}");
             let pour = format!("pour_seed_{s}");
             let pile = o.out.join(&pour);
-            if o.collect && !pile.join("summary.txt").is_file() {
+            let poured = pile.join("summary.txt").is_file();
+            if o.collect && !poured {
                 continue;
             }
-            if !pile.join("summary.txt").is_file()
-                && run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none()
-            {
+            if !poured && run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none() {
                 return ExitCode::FAILURE;
             }
             for &v in &o.lift_speeds {

@@ -199,6 +199,12 @@ pub struct ReposeReport {
 }
 
 impl ReposeConfig {
+    /// Height of the tube's lower rim above the plate at `time` (s), m: it rises at the lift
+    /// speed from the end of the fill until the lift height is reached.
+    pub fn rim_height(&self, time: f64) -> f64 {
+        TUBE_RIM + ((time - self.fill_time) * self.lift_speed).clamp(0.0, self.lift_height)
+    }
+
     /// Checks the tube, the lift, the times and the pods; paths are from the file's root.
     fn check(&self) -> Checked {
         positive("inner_diameter", self.inner_diameter)?;
@@ -439,16 +445,8 @@ pub fn run_stage(
 /// the whole lift and `settle_time`, stays the backstop; a run continued by `arachis resume`
 /// goes to it.
 pub struct LiftEnd {
-    /// When the lift starts, s.
-    start: f64,
-    /// Lifting speed, m/s.
-    speed: f64,
-    /// Lift height, m.
-    height: f64,
-    /// Height of the rim above the plate before the lift, m.
-    rim: f64,
-    /// Least settling time after clearing, s.
-    settle: f64,
+    /// The test's lift.
+    config: ReposeConfig,
     /// When the rim passed above every sphere, s.
     pub cleared: Option<f64>,
     /// When the pods were found at rest after that, s.
@@ -464,11 +462,7 @@ impl LiftEnd {
     /// The end rule of a test file's lift.
     pub fn new(c: &ReposeConfig) -> Self {
         Self {
-            start: c.fill_time,
-            speed: c.lift_speed,
-            height: c.lift_height,
-            rim: TUBE_RIM,
-            settle: c.settle_time,
+            config: c.clone(),
             cleared: None,
             rest: None,
         }
@@ -491,7 +485,7 @@ impl LiftEnd {
         }
         match self.cleared {
             Some(t) => {
-                if time < t + self.settle {
+                if time < t + self.config.settle_time {
                     return Flow::Continue;
                 }
                 let (energy, mass) = motion();
@@ -501,9 +495,7 @@ impl LiftEnd {
                 }
             }
             None => {
-                // After the lift the tube stays at its full height.
-                let lifted = ((time - self.start) * self.speed).min(self.height);
-                if lifted <= 0.0 {
+                if time <= self.config.fill_time {
                     return Flow::Continue;
                 }
                 let top = position
@@ -511,7 +503,7 @@ impl LiftEnd {
                     .zip(radius)
                     .map(|(p, r)| p.y + r)
                     .fold(f64::NEG_INFINITY, f64::max);
-                if self.rim + lifted > top {
+                if self.config.rim_height(time) > top {
                     self.cleared = Some(time);
                 }
             }
@@ -523,8 +515,7 @@ impl LiftEnd {
 /// Spheres at `position` of `radius` (m) inside the tube's bore and wholly above its rim at
 /// `time` (s) of a lift.
 pub fn held_in_tube(c: &ReposeConfig, time: f64, position: &[Vec3], radius: &[f64]) -> usize {
-    let lifted = ((time - c.fill_time) * c.lift_speed).clamp(0.0, c.lift_height);
-    let rim = TUBE_RIM + lifted;
+    let rim = c.rim_height(time);
     position
         .iter()
         .zip(radius)
