@@ -176,6 +176,42 @@ fn the_lift_ends_with_the_pile_at_rest_after_the_tube_has_cleared_it() {
     assert_eq!(rule.rest, Some(settled));
 }
 
+/// A pod that landed on the tube's top rim rises with the tube: its spheres, at the tube's
+/// upper end, neither keep the lift going nor count as a jammed column; a sphere inside the
+/// bore just below the riding height still does both.
+#[test]
+fn a_pod_riding_on_the_tubes_upper_end_is_not_part_of_the_pile() {
+    use arachis::experiments::repose::{held_in_tube, LiftEnd};
+    use arachis::run::Flow;
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
+    let (c, _) = ReposeConfig::load(&file, &[]).unwrap();
+    // 0.1 m into the lift: the rim is at 100.5 mm and the upper end at 500 mm.
+    let t = c.fill_time + 0.1 / c.lift_speed;
+    let upper = c.tube_height + 0.1;
+    let riding = upper - 2.0 * c.pod.shape.length;
+    assert!((c.riding_height(t) - riding).abs() < 1e-12);
+    let r = [1e-3; 3];
+    let pile = Vec3::new(0.0, 0.02, 0.0);
+    let rider = [
+        Vec3::new(0.034, upper + 0.9e-3, 0.0), // on the top rim
+        Vec3::new(0.03, upper - 0.01, 0.0),    // a sphere of the same pod, hanging into the bore
+    ];
+    let p = [pile, rider[0], rider[1]];
+    assert_eq!(held_in_tube(&c, t, &p, &r), 0);
+    let mut rule = LiftEnd::new(&c);
+    assert_eq!(
+        rule.after_step(t, 50, &p, &r, || (0.0, 0.4)),
+        Flow::Continue
+    );
+    assert_eq!(rule.cleared, Some(t), "the rider kept the lift going");
+    // Just below the riding height, inside the bore: held, and the rim has not cleared it.
+    let low = [pile, Vec3::new(0.0, riding - 1e-6, 0.0)];
+    assert_eq!(held_in_tube(&c, t, &low, &r[..2]), 1);
+    let mut rule = LiftEnd::new(&c);
+    rule.after_step(t, 50, &low, &r[..2], || (0.0, 0.4));
+    assert_eq!(rule.cleared, None);
+}
+
 /// A column jammed in the tube is seen: spheres inside the bore and wholly above the lifted rim
 /// count as held; a sphere outside the bore, or touching the rim's height, does not.
 #[test]

@@ -205,6 +205,14 @@ impl ReposeConfig {
         TUBE_RIM + ((time - self.fill_time) * self.lift_speed).clamp(0.0, self.lift_height)
     }
 
+    /// Height at `time` (s) above which a sphere's centre is taken as riding on the tube's
+    /// upper end, m: two pod lengths below that end. A pod that landed on the top rim in the
+    /// pour rises with the tube without being part of the pile or of a jammed column, so the
+    /// lift-end rule and the held count leave it out.
+    pub fn riding_height(&self, time: f64) -> f64 {
+        self.rim_height(time) - TUBE_RIM + self.tube_height - 2.0 * self.pod.shape.length
+    }
+
     /// Checks the tube, the lift, the times and the pods; paths are from the file's root.
     fn check(&self) -> Checked {
         positive("inner_diameter", self.inner_diameter)?;
@@ -439,7 +447,8 @@ pub fn run_stage(
 }
 
 /// The end of a lift. Once the tube's rim is above every sphere top the tube touches nothing
-/// again, so the run does not lift the empty tube to its full height: it ends when, at least
+/// again, so the run does not lift the empty tube to its full height (spheres riding on the
+/// tube's upper end, [`ReposeConfig::riding_height`], are not counted): it ends when, at least
 /// `settle_time` after the clearance, the pods are at rest (their root-mean-square speed,
 /// translation and rotation counted, below [`LiftEnd::REST_SPEED`]). The scenario's duration,
 /// the whole lift and `settle_time`, stays the backstop; a run continued by `arachis resume`
@@ -498,9 +507,11 @@ impl LiftEnd {
                 if time <= self.config.fill_time {
                     return Flow::Continue;
                 }
+                let riding = self.config.riding_height(time);
                 let top = position
                     .iter()
                     .zip(radius)
+                    .filter(|(p, _)| p.y < riding)
                     .map(|(p, r)| p.y + r)
                     .fold(f64::NEG_INFINITY, f64::max);
                 if self.config.rim_height(time) > top {
@@ -513,13 +524,14 @@ impl LiftEnd {
 }
 
 /// Spheres at `position` of `radius` (m) inside the tube's bore and wholly above its rim at
-/// `time` (s) of a lift.
+/// `time` (s) of a lift, not counting those riding on its upper end.
 pub fn held_in_tube(c: &ReposeConfig, time: f64, position: &[Vec3], radius: &[f64]) -> usize {
     let rim = c.rim_height(time);
+    let riding = c.riding_height(time);
     position
         .iter()
         .zip(radius)
-        .filter(|(x, r)| x.y - *r > rim && x.x.hypot(x.z) < 0.5 * c.inner_diameter)
+        .filter(|(x, r)| x.y - *r > rim && x.y < riding && x.x.hypot(x.z) < 0.5 * c.inner_diameter)
         .count()
 }
 
