@@ -151,7 +151,7 @@ fn the_lift_ends_with_the_pile_at_rest_after_the_tube_has_cleared_it() {
         still()
     };
     let mut look = |time: f64, steps: u64, top: f64, m: &dyn Fn() -> (f64, f64)| {
-        rule.after_step(time, steps, &high(top), &radius, m)
+        rule.after_step(time, steps, (&high(top), &radius, &[Vec3::zeros(); 2]), m)
     };
     assert_eq!(look(0.5 * c.fill_time, 0, 0.01, &still), Flow::Continue);
     assert_eq!(look(t, 50, 0.060_501, &watched), Flow::Continue);
@@ -199,8 +199,9 @@ fn a_pod_riding_on_the_tubes_upper_end_is_not_part_of_the_pile() {
     let p = [pile, rider[0], rider[1]];
     assert_eq!(held_in_tube(&c, t, &p, &r), 0);
     let mut rule = LiftEnd::new(&c);
+    let still = [Vec3::zeros(); 3];
     assert_eq!(
-        rule.after_step(t, 50, &p, &r, || (0.0, 0.4)),
+        rule.after_step(t, 50, (&p, &r, &still), || (0.0, 0.4)),
         Flow::Continue
     );
     assert_eq!(rule.cleared, Some(t), "the rider kept the lift going");
@@ -208,7 +209,55 @@ fn a_pod_riding_on_the_tubes_upper_end_is_not_part_of_the_pile() {
     let low = [pile, Vec3::new(0.0, riding - 1e-6, 0.0)];
     assert_eq!(held_in_tube(&c, t, &low, &r[..2]), 1);
     let mut rule = LiftEnd::new(&c);
-    rule.after_step(t, 50, &low, &r[..2], || (0.0, 0.4));
+    rule.after_step(t, 50, (&low, &r[..2], &still[..2]), || (0.0, 0.4));
+    assert_eq!(rule.cleared, None);
+}
+
+/// A column held in the tube that rises with it ends the lift as jammed once the tube has
+/// risen two pod lengths with it rising at every look; a column falling through the tube (it
+/// drains) or rising for a while and then falling does not.
+#[test]
+fn a_column_rising_with_the_tube_ends_the_lift_as_jammed() {
+    use arachis::experiments::repose::LiftEnd;
+    use arachis::run::Flow;
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
+    let (c, _) = ReposeConfig::load(&file, &[]).unwrap();
+    let r = [1e-3; 2];
+    // A sphere in the pile and one held in the bore 50 mm above the rim.
+    let at = |t: f64| {
+        [
+            Vec3::new(0.0, 0.01, 0.0),
+            Vec3::new(0.0, c.rim_height(t) + 0.05, 0.0),
+        ]
+    };
+    let rising = [Vec3::zeros(), Vec3::new(0.0, 0.6 * c.lift_speed, 0.0)];
+    let falling = [Vec3::zeros(), Vec3::new(0.0, -0.1, 0.0)];
+    // One look every 50 steps of 10 µs.
+    let every = 5e-4;
+    let jam_time = LiftEnd::JAM_LENGTHS * c.pod.shape.length / c.lift_speed;
+    let mut rule = LiftEnd::new(&c);
+    let mut steps = 0;
+    let mut look = |rule: &mut LiftEnd, t: f64, v: &[Vec3; 2]| {
+        steps += 50;
+        rule.after_step(t, steps, (&at(t), &r, v), || (0.0, 0.4))
+    };
+    // Rising for less than the jam's lift, then falling: never jammed.
+    let start = c.fill_time + 0.5;
+    let mut t = start;
+    while t < start + 0.9 * jam_time {
+        assert_eq!(look(&mut rule, t, &rising), Flow::Continue);
+        t += every;
+    }
+    assert_eq!(look(&mut rule, t, &falling), Flow::Continue);
+    // Rising from the next look on: jammed once the tube has risen two pod lengths.
+    let from = t + every;
+    t = from;
+    while t < from + jam_time - 0.5 * every {
+        assert_eq!(look(&mut rule, t, &rising), Flow::Continue, "at {t} s");
+        t += every;
+    }
+    assert_eq!(look(&mut rule, from + jam_time, &rising), Flow::End);
+    assert_eq!(rule.jammed, Some(from + jam_time));
     assert_eq!(rule.cleared, None);
 }
 

@@ -189,6 +189,9 @@ pub struct ReposeReport {
     /// Time from that clearance to the end of the run, the pods at rest, s (None: the run
     /// ended on its duration).
     pub at_rest: Option<f64>,
+    /// Height the tube had been lifted when its held column was found jammed, the run ended
+    /// there, m (None: no jam).
+    pub jammed_at: Option<f64>,
     /// Spheres still inside the tube above its rim at the end of a lift: a column jammed in
     /// the tube and carried up with it (0 for a pour). With any, the angle is not the pile's.
     pub held: usize,
@@ -391,7 +394,8 @@ pub fn run_stage(
                 pod_mass(sim),
             )
         };
-        Ok(lift.after_step(sim.time, sim.steps, &p.position, &p.radius, motion))
+        let spheres = (&p.position[..], &p.radius[..], &p.velocity[..]);
+        Ok(lift.after_step(sim.time, sim.steps, spheres, motion))
     })?;
     let placed = match &runner.state.feeder {
         Some(f) => f.fed.len(),
@@ -420,6 +424,7 @@ pub fn run_stage(
         shell_bonds: (all, all - intact),
         cleared_at: lift.cleared.map(|t| (t - c.fill_time) * c.lift_speed),
         at_rest: lift.rest.zip(lift.cleared).map(|(r, t)| r - t),
+        jammed_at: lift.jammed.map(|t| (t - c.fill_time) * c.lift_speed),
         held,
         wall_seconds: run.wall_seconds,
         files: vec![prof, png],
@@ -450,9 +455,11 @@ pub fn run_stage(
 /// again, so the run does not lift the empty tube to its full height (spheres riding on the
 /// tube's upper end, [`ReposeConfig::riding_height`], are not counted): it ends when, at least
 /// `settle_time` after the clearance, the pods are at rest (their root-mean-square speed,
-/// translation and rotation counted, below [`LiftEnd::REST_SPEED`]). The scenario's duration,
-/// the whole lift and `settle_time`, stays the backstop; a run continued by `arachis resume`
-/// goes to it.
+/// translation and rotation counted, below [`LiftEnd::REST_SPEED`]). A column jammed in the
+/// tube ends the run too: the spheres held in the bore above the rim rising with the tube (their
+/// mean upward speed over half the lift speed) at every look while the tube rose
+/// [`LiftEnd::JAM_LENGTHS`] pod lengths. The scenario's duration, the whole lift and
+/// `settle_time`, stays the backstop; a run continued by `arachis resume` goes to it.
 pub struct LiftEnd {
     /// The test's lift.
     config: ReposeConfig,
@@ -460,6 +467,10 @@ pub struct LiftEnd {
     pub cleared: Option<f64>,
     /// When the pods were found at rest after that, s.
     pub rest: Option<f64>,
+    /// When the held column had risen with the tube long enough to call it jammed, s.
+    pub jammed: Option<f64>,
+    /// Since when the held spheres have been rising with the tube, s.
+    rising_since: Option<f64>,
 }
 
 impl LiftEnd {
@@ -467,6 +478,8 @@ impl LiftEnd {
     const EVERY: u64 = 50;
     /// Root-mean-square speed below which the pile is at rest, m/s.
     pub const REST_SPEED: f64 = 1e-3;
+    /// Lift, in pod lengths, over which a column held in the tube rising with it is jammed.
+    pub const JAM_LENGTHS: f64 = 2.0;
 
     /// The end rule of a test file's lift.
     pub fn new(c: &ReposeConfig) -> Self {
@@ -474,18 +487,19 @@ impl LiftEnd {
             config: c.clone(),
             cleared: None,
             rest: None,
+            jammed: None,
+            rising_since: None,
         }
     }
 
     /// Looks at the pile after the `steps`-th step, ending at `time` (s), with spheres at
-    /// `position` of `radius` (m); `motion` gives the pods' kinetic energy (J) and their mass
-    /// (kg), asked for only after the clearance.
+    /// `position` of `radius` (m) moving at `velocity` (m/s); `motion` gives the pods' kinetic
+    /// energy (J) and their mass (kg), asked for only after the clearance.
     pub fn after_step(
         &mut self,
         time: f64,
         steps: u64,
-        position: &[Vec3],
-        radius: &[f64],
+        (position, radius, velocity): (&[Vec3], &[f64], &[Vec3]),
         motion: impl FnOnce() -> (f64, f64),
     ) -> crate::run::Flow {
         use crate::run::Flow;
@@ -516,6 +530,19 @@ impl LiftEnd {
                     .fold(f64::NEG_INFINITY, f64::max);
                 if self.config.rim_height(time) > top {
                     self.cleared = Some(time);
+                    return Flow::Continue;
+                }
+                let c = &self.config;
+                let (n, up) = held(c, time, position, radius)
+                    .fold((0usize, 0.0), |(n, up), i| (n + 1, up + velocity[i].y));
+                if n == 0 || up < 0.5 * c.lift_speed * n as f64 {
+                    self.rising_since = None;
+                    return Flow::Continue;
+                }
+                let since = *self.rising_since.get_or_insert(time);
+                if (time - since) * c.lift_speed >= Self::JAM_LENGTHS * c.pod.shape.length {
+                    self.jammed = Some(time);
+                    return Flow::End;
                 }
             }
         }
@@ -523,16 +550,26 @@ impl LiftEnd {
     }
 }
 
+/// Indices of the spheres at `position` of `radius` (m) inside the tube's bore and wholly
+/// above its rim at `time` (s) of a lift, not counting those riding on its upper end.
+fn held<'a>(
+    c: &'a ReposeConfig,
+    time: f64,
+    position: &'a [Vec3],
+    radius: &'a [f64],
+) -> impl Iterator<Item = usize> + 'a {
+    let rim = c.rim_height(time);
+    let riding = c.riding_height(time);
+    (0..position.len()).filter(move |&i| {
+        let x = position[i];
+        x.y - radius[i] > rim && x.y < riding && x.x.hypot(x.z) < 0.5 * c.inner_diameter
+    })
+}
+
 /// Spheres at `position` of `radius` (m) inside the tube's bore and wholly above its rim at
 /// `time` (s) of a lift, not counting those riding on its upper end.
 pub fn held_in_tube(c: &ReposeConfig, time: f64, position: &[Vec3], radius: &[f64]) -> usize {
-    let rim = c.rim_height(time);
-    let riding = c.riding_height(time);
-    position
-        .iter()
-        .zip(radius)
-        .filter(|(x, r)| x.y - *r > rim && x.y < riding && x.x.hypot(x.z) < 0.5 * c.inner_diameter)
-        .count()
+    held(c, time, position, radius).count()
 }
 
 /// Mass of the pods, kg (free spheres and rigid pods; not the members of rigid pods twice).
@@ -848,6 +885,14 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
                 v.restitution, v.friction, v.rolling_friction
             );
         }
+    }
+    if let Some(h) = r.jammed_at {
+        let _ = writeln!(
+            s,
+            "the column held in the tube rose with it for {} pod lengths: jammed, the run ended {:.0} mm into the lift",
+            LiftEnd::JAM_LENGTHS,
+            h * 1e3
+        );
     }
     if r.held > 0 {
         let _ = writeln!(
