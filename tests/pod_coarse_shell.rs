@@ -195,3 +195,61 @@ fn coarse_grained_pods_of_drawn_sizes_weigh_what_their_reference_pods_weigh() {
         );
     }
 }
+
+/// With `keep_rolling_torque`, the rule scales each rolling friction coefficient by the ratio
+/// of the pair's effective radius at the reference to its own (r₀/r for shell pairs and shell
+/// on steel, r_k₀/r_k for kernels, the harmonic radii for shell on kernel), so μr·R* — the
+/// rolling torque's limit per unit normal force — is the reference's; off (the default), the
+/// coefficients are the file's. Sliding friction, restitution and bonds are left alone.
+#[test]
+fn the_rolling_torque_rule_keeps_the_reference_spheres_lever() {
+    use arachis::pod::{CoarseGraining, ShellForm};
+    use arachis::scenario::MaterialSet;
+    use std::path::Path;
+    let mut params = PodParams::default();
+    params.shell.form = ShellForm::Sheet;
+    params.shell.sphere_radius = 1.0e-3;
+    params.kernels.sphere_radius = 0.8e-3;
+    let t = PodTemplate::build(&params, 1).unwrap();
+    let rule = CoarseGraining {
+        keep_rolling_torque: true,
+        ..CoarseGraining::default()
+    };
+    let f = rule.factors(&params, &t, 1).unwrap();
+    let (r0, rk0) = (rule.reference_shell_radius, rule.reference_kernel_radius);
+    let star = |a: f64, b: f64| a * b / (a + b);
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    assert!(close(f.shell_rolling, r0 / 1.0e-3), "{}", f.shell_rolling);
+    assert!(close(f.kernel_rolling, rk0 / 0.8e-3));
+    assert!(close(
+        f.shell_kernel_rolling,
+        star(r0, rk0) / star(1.0e-3, 0.8e-3)
+    ));
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("materials/peanut.ron");
+    let (given, _) = MaterialSet::load(&file, &[]).unwrap();
+    let mut scaled = given.clone();
+    f.apply(&mut scaled, "shell", "kernel");
+    for (a, b) in given.interactions.iter().zip(&scaled.interactions) {
+        let factor = match (a.materials.0.as_str(), a.materials.1.as_str()) {
+            ("shell", "kernel") | ("kernel", "shell") => f.shell_kernel_rolling,
+            ("shell", _) | (_, "shell") => f.shell_rolling,
+            ("kernel", _) | (_, "kernel") => f.kernel_rolling,
+            _ => 1.0,
+        };
+        assert!(
+            close(b.rolling_friction, a.rolling_friction * factor),
+            "{:?}",
+            a.materials
+        );
+        assert_eq!((a.friction, a.restitution), (b.friction, b.restitution));
+    }
+    let off = CoarseGraining::default().factors(&params, &t, 1).unwrap();
+    assert_eq!(
+        (
+            off.shell_rolling,
+            off.kernel_rolling,
+            off.shell_kernel_rolling
+        ),
+        (1.0, 1.0, 1.0)
+    );
+}

@@ -615,6 +615,20 @@ fn prepare_pour(c: &ReposeConfig, doc: &Document, overrides: &[Override]) -> Res
     let ids = [ids[0], ids[1], ids[2]];
     let [shell, kernel, _] = ids;
     let (pods, sample_pods) = pod_count(c, doc)?;
+    // Table 2's intact-pod values where asked, before the coarse-graining rule scales them.
+    for it in &mut materials.interactions {
+        let pair = (it.materials.0.as_str(), it.materials.1.as_str());
+        let values = match pair {
+            ("shell", "shell") => c.pod_pod,
+            ("shell", "steel") | ("steel", "shell") => c.pod_steel,
+            _ => None,
+        };
+        if let Some(v) = values {
+            it.restitution = v.restitution;
+            it.friction = v.friction;
+            it.rolling_friction = v.rolling_friction;
+        }
+    }
     let pod_error = |e: crate::pod::PodError| {
         Error::Input(doc.error(&format!("pod.{}", e.field()), e.to_string()))
     };
@@ -658,17 +672,6 @@ fn prepare_pour(c: &ReposeConfig, doc: &Document, overrides: &[Override]) -> Res
         it.rolling = RollingModel::ElasticPlastic {
             damping: c.rolling_damping,
         };
-        let pair = (it.materials.0.as_str(), it.materials.1.as_str());
-        let values = match pair {
-            ("shell", "shell") => c.pod_pod,
-            ("shell", "steel") | ("steel", "shell") => c.pod_steel,
-            _ => None,
-        };
-        if let Some(v) = values {
-            it.restitution = v.restitution;
-            it.friction = v.friction;
-            it.rolling_friction = v.rolling_friction;
-        }
     }
     if c.pod_model == PodModel::Rigid {
         factory = factory.rigid(&c.pod).map_err(pod_error)?;
@@ -875,6 +878,15 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
             "the tube cleared the pile {:.0} mm up ({:.2} s into the lift); {end}",
             h * 1e3,
             h / c.lift_speed,
+        );
+    }
+    let g = &c.coarse_graining;
+    if g.enabled && g.keep_rolling_torque {
+        let _ = writeln!(
+            s,
+            "rolling friction coefficients of shell contacts × {:.3} (r₀/r: the {} mm reference sphere's rolling torque)",
+            g.reference_shell_radius / c.pod.shell.sphere_radius,
+            g.reference_shell_radius * 1e3
         );
     }
     for (pair, values) in [("shell–shell", &c.pod_pod), ("shell–steel", &c.pod_steel)] {

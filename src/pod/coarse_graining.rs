@@ -21,6 +21,13 @@
 //!   weighs what the reference pod weighs (the kernels' optionally: see
 //!   [`CoarseGraining::match_kernel_mass`]).
 //!
+//! - with [`CoarseGraining::keep_rolling_torque`], rolling friction coefficients × R*₀ / R*,
+//!   the effective radii of the pair at the reference and at this resolution (r₀/r on shell
+//!   pairs and shell–wall, r_k₀/r_k on kernel pairs and kernel–wall): the rolling torque's
+//!   limit is μr·R*·Fn, its lever the sphere's radius, so a coarse sphere with the reference's
+//!   coefficient resists rolling r/r₀ times harder than the reference's spheres did under the
+//!   same force. A pod rolling on its spheres then meets the reference pod's resistance.
+//!
 //! At the reference radii every factor is 1. A sheet shell ([`super::ShellForm::Sheet`]) has no
 //! band: its shell bonds are left as given (calibrated at the sheet's own resolution) and only
 //! the densities are set.
@@ -55,6 +62,10 @@ pub struct CoarseGraining {
     /// punch through the shell (Hertz overlap grows as density^0.4). Machine runs keep the
     /// material density and report the lighter pod.
     pub match_kernel_mass: bool,
+    /// Scale rolling friction coefficients by R*₀ / R* so a coarse sphere's rolling torque per
+    /// unit normal force is the reference sphere's (see the module's notes). Off by default:
+    /// the sheller and the compression test keep the material file's coefficients.
+    pub keep_rolling_torque: bool,
 }
 
 impl Default for CoarseGraining {
@@ -64,6 +75,7 @@ impl Default for CoarseGraining {
             reference_shell_radius: REFERENCE_SHELL_RADIUS,
             reference_kernel_radius: super::kernel::DEFAULT_KERNEL_SPHERE_RADIUS,
             match_kernel_mass: true,
+            keep_rolling_torque: false,
         }
     }
 }
@@ -81,6 +93,20 @@ pub struct ScaleFactors {
     pub shell_density: f64,
     /// Kernel density.
     pub kernel_density: f64,
+    /// Rolling friction coefficients of shell pairs and shell–wall (R*₀/R*).
+    #[serde(default = "one")]
+    pub shell_rolling: f64,
+    /// Rolling friction coefficients of kernel pairs and kernel–wall.
+    #[serde(default = "one")]
+    pub kernel_rolling: f64,
+    /// Rolling friction coefficient of shell–kernel contacts.
+    #[serde(default = "one")]
+    pub shell_kernel_rolling: f64,
+}
+
+/// The default of a factor added after files were written with the others: no change.
+fn one() -> f64 {
+    1.0
 }
 
 impl ScaleFactors {
@@ -91,6 +117,9 @@ impl ScaleFactors {
         kernel_stiffness: 1.0,
         shell_density: 1.0,
         kernel_density: 1.0,
+        shell_rolling: 1.0,
+        kernel_rolling: 1.0,
+        shell_kernel_rolling: 1.0,
     };
 }
 
@@ -143,7 +172,17 @@ impl CoarseGraining {
             // A sheet has no band to scale by: its bonds are calibrated at its resolution.
             ShellForm::Sheet => (1.0, 1.0),
         };
+        // Effective radius of two spheres (a wall: the sphere's own radius).
+        let star = |a: f64, b: f64| a * b / (a + b);
+        let (r0, rk0) = (self.reference_shell_radius, self.reference_kernel_radius);
+        let rolling = |reference: f64, coarse: f64| match self.keep_rolling_torque {
+            true => reference / coarse,
+            false => 1.0,
+        };
         Ok(ScaleFactors {
+            shell_rolling: rolling(r0, r),
+            kernel_rolling: rolling(rk0, rk),
+            shell_kernel_rolling: rolling(star(r0, rk0), star(r, rk)),
             shell_stiffness,
             shell_strength,
             kernel_stiffness: self.reference_kernel_radius / rk,
@@ -169,6 +208,16 @@ impl ScaleFactors {
         }
         for it in &mut set.interactions {
             let (a, b) = (&it.materials.0, &it.materials.1);
+            let (shells, kernels) = (
+                (a == shell) as u8 + (b == shell) as u8,
+                (a == kernel) as u8 + (b == kernel) as u8,
+            );
+            it.rolling_friction *= match (shells, kernels) {
+                (1, 1) => self.shell_kernel_rolling,
+                (_, 0) if shells > 0 => self.shell_rolling,
+                (0, _) if kernels > 0 => self.kernel_rolling,
+                _ => 1.0,
+            };
             let Some(bond) = it.bond.as_mut() else {
                 continue;
             };
