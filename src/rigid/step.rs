@@ -40,8 +40,7 @@ pub fn rigid_overlap(
         .iter()
         .map(|s| s.radius)
         .fold(f64::INFINITY, f64::min);
-    let pair = table.pair(pod as usize, pod as usize).e_star;
-    let with_wall = table.pair(pod as usize, wall as usize).e_star;
+    let (pair, with_wall) = moduli(table, (pod, wall));
     let m = shape.mass;
     let deepest = hertz_overlap(m, 0.5 * r, pair, speed).max(hertz_overlap(m, r, with_wall, speed));
     deepest / r
@@ -63,8 +62,13 @@ pub fn rigid_step(
         .fold((f64::INFINITY, f64::INFINITY), |(m, r), s| {
             (m.min(shape.effective_mass(&s.position)), r.min(s.radius))
         });
-    let pair = table.pair(pod as usize, pod as usize).e_star;
-    let with_wall = table.pair(pod as usize, wall as usize).e_star;
+    let (pair, with_wall) = moduli(table, (pod, wall));
     let t = hertz_time(0.5 * m, 0.5 * r, pair, speed).min(hertz_time(m, r, with_wall, speed));
     HERTZ_FRACTION * t
+}
+
+/// Effective Young's moduli E* (Pa) of pod material `pod` on itself and on `wall`.
+fn moduli(table: &InteractionTable, (pod, wall): (u16, u16)) -> (f64, f64) {
+    let e = |other: u16| table.pair(pod as usize, other as usize).e_star;
+    (e(pod), e(wall))
 }
