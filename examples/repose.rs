@@ -11,7 +11,9 @@
 //! it is, and processes given different seeds can share one directory. The reuse goes by the
 //! directory's name: a study with other `--set` values needs its own `--out`.
 
-use arachis::experiments::repose::{pile_profile, run_stage, PileProfile, ReposeReport, Stage};
+use arachis::experiments::repose::{
+    below_rim, pile_profile, run_stage, PileProfile, ReposeReport, Stage,
+};
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use arachis::plot::{chart, Series};
@@ -43,10 +45,46 @@ struct Options {
     set: Vec<String>,
 }
 
-/// The pile of the last particle snapshot in `dir` (its highest-numbered particles_*.vtu),
-/// measured and plotted into `dir`.
-fn measure(dir: &Path) -> Result<(PathBuf, PileProfile), String> {
+/// Points and (when asked) the `radius` array of an inline unstructured grid (.vtu).
+fn read_vtu(path: &Path, radius: bool) -> Result<(Vec<arachis::Vec3>, Vec<f64>), String> {
     use vtkio::model::{Attribute, DataSet, IOBuffer, Piece, Vtk};
+    let vtk = Vtk::import(path).map_err(|e| format!("{}: {e:?}", path.display()))?;
+    let piece = match vtk.data {
+        DataSet::UnstructuredGrid { pieces, .. } => match pieces.into_iter().next() {
+            Some(Piece::Inline(p)) => *p,
+            _ => return Err(format!("{}: no inline piece", path.display())),
+        },
+        _ => return Err(format!("{}: not an unstructured grid", path.display())),
+    };
+    let f64s = |b: &IOBuffer| match b {
+        IOBuffer::F64(v) => Some(v.clone()),
+        IOBuffer::F32(v) => Some(v.iter().map(|&x| x as f64).collect()),
+        _ => None,
+    };
+    let points = f64s(&piece.points).ok_or("points are not floats")?;
+    let radii = match radius {
+        false => Vec::new(),
+        true => piece
+            .data
+            .point
+            .iter()
+            .find_map(|a| match a {
+                Attribute::DataArray(d) if d.name == "radius" => f64s(&d.data),
+                _ => None,
+            })
+            .ok_or("no radius array")?,
+    };
+    let position = points
+        .chunks(3)
+        .map(|c| arachis::Vec3::new(c[0], c[1], c[2]))
+        .collect();
+    Ok((position, radii))
+}
+
+/// The pile of the last particle snapshot in `dir` (its highest-numbered particles_*.vtu),
+/// measured and plotted into `dir`. When the tube of the same snapshot (parts_*.vtu) has
+/// been lifted, only the spheres below its rim are the pile.
+fn measure(dir: &Path) -> Result<(PathBuf, PileProfile), String> {
     let last = std::fs::read_dir(dir)
         .map_err(|e| e.to_string())?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -56,32 +94,17 @@ fn measure(dir: &Path) -> Result<(PathBuf, PileProfile), String> {
         })
         .max()
         .ok_or("no particles_*.vtu snapshot")?;
-    let vtk = Vtk::import(&last).map_err(|e| format!("{}: {e:?}", last.display()))?;
-    let piece = match vtk.data {
-        DataSet::UnstructuredGrid { pieces, .. } => match pieces.into_iter().next() {
-            Some(Piece::Inline(p)) => *p,
-            _ => return Err(format!("{}: no inline piece", last.display())),
-        },
-        _ => return Err(format!("{}: not an unstructured grid", last.display())),
-    };
-    let f64s = |b: &IOBuffer| match b {
-        IOBuffer::F64(v) => Some(v.clone()),
-        _ => None,
-    };
-    let points = f64s(&piece.points).ok_or("points are not f64")?;
-    let radius = piece
-        .data
-        .point
-        .iter()
-        .find_map(|a| match a {
-            Attribute::DataArray(d) if d.name == "radius" => f64s(&d.data),
-            _ => None,
-        })
-        .ok_or("no radius array")?;
-    let position: Vec<arachis::Vec3> = points
-        .chunks(3)
-        .map(|c| arachis::Vec3::new(c[0], c[1], c[2]))
-        .collect();
+    let (mut position, mut radius) = read_vtu(&last, true)?;
+    let name = last.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let tube = dir.join(name.replacen("particles_", "parts_", 1));
+    if tube.is_file() {
+        let (mesh, _) = read_vtu(&tube, false)?;
+        let rim = mesh.iter().map(|x| x.y).fold(f64::INFINITY, f64::min);
+        // The tube stands 0.5 mm above the plate until it is lifted.
+        if rim > 1e-3 {
+            (position, radius) = below_rim(rim, &position, &radius);
+        }
+    }
     let pile = pile_profile(&position, &radius);
     std::fs::write(dir.join("profile.csv"), pile.csv()).map_err(|e| e.to_string())?;
     pile.plot(&dir.join("profile.png"))

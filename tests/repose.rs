@@ -213,6 +213,23 @@ fn a_pod_riding_on_the_tubes_upper_end_is_not_part_of_the_pile() {
     assert_eq!(rule.cleared, None);
 }
 
+/// After a lift the pile is what lies below the tube's rim: a pod riding on the tube 0.5 m up
+/// would otherwise set the pile's peak, and the slope fits between 20 and 80 % of it would
+/// find no rings.
+#[test]
+fn the_pile_of_a_lift_is_what_lies_below_the_tubes_rim() {
+    use arachis::experiments::repose::below_rim;
+    let r = [1e-3; 3];
+    let p = [
+        Vec3::new(0.0, 0.08, 0.0),   // the pile's peak sphere
+        Vec3::new(0.0, 0.0995, 0.0), // top 0.5 mm above a 0.1 m rim: not the pile
+        Vec3::new(0.034, 0.55, 0.0), // riding on the tube
+    ];
+    let (kept, radius) = below_rim(0.1, &p, &r);
+    assert_eq!(kept, vec![p[0]]);
+    assert_eq!(radius, vec![1e-3]);
+}
+
 /// A column held in the tube that rises with it ends the lift as jammed once the tube has
 /// risen two pod lengths with it rising at every look; a column falling through the tube (it
 /// drains) or rising for a while and then falling does not.

@@ -15,7 +15,8 @@ measure of how much the angle depends on how it is read:
    uses no slope fit at all.
 
 Usage: python3 docs/scripts/repose_estimators.py DIR [DIR ...]
-(each DIR a repose run directory; its highest-numbered particles_*.vtu is read). Needs meshio.
+(each DIR a repose run directory; its highest-numbered particles_*.vtu is read, and of a
+lifted tube only the spheres below its rim). Needs meshio (pip install meshio).
 """
 import glob
 import math
@@ -96,6 +97,15 @@ def main():
     for d in sys.argv[1:]:
         path = last_snapshot(d)
         p, r = spheres(path)
+        # A lifted tube (its parts_*.vtu of the same snapshot): the pile is below its rim.
+        tube = path.replace("particles_", "parts_")
+        try:
+            rim = meshio.read(tube).points[:, 1].min()
+        except OSError:
+            rim = 0.0
+        if rim > 1e-3:
+            keep = p[:, 1] + r < rim
+            p, r = p[keep], r[keep]
         tops = rings(p, r)
         peak = tops.max()
         quads = [to_toe(tops[:, q]) for q in range(4)]

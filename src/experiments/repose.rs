@@ -388,12 +388,7 @@ pub fn run_stage(
     let mut lift = LiftEnd::new(&c);
     let run = runner.run_with(mode, &mut |sim| {
         let p = &sim.particles;
-        let motion = || {
-            (
-                sim.kinetic_energy() + sim.rotational_energy(),
-                pod_mass(sim),
-            )
-        };
+        let motion = || pile_motion(sim, c.riding_height(sim.time));
         let spheres = (&p.position[..], &p.radius[..], &p.velocity[..]);
         Ok(lift.after_step(sim.time, sim.steps, spheres, motion))
     })?;
@@ -408,7 +403,18 @@ pub fn run_stage(
         Stage::Pour => 0,
         _ => held_in_tube(&c, sim.time, &sim.particles.position, &sim.particles.radius),
     };
-    let pile = pile_profile(&sim.particles.position, &sim.particles.radius);
+    let pile = match stage {
+        // The pour's report describes the filled tube.
+        Stage::Pour => pile_profile(&sim.particles.position, &sim.particles.radius),
+        _ => {
+            let (position, radius) = below_rim(
+                c.rim_height(sim.time),
+                &sim.particles.position,
+                &sim.particles.radius,
+            );
+            pile_profile(&position, &radius)
+        }
+    };
     let prof = out.join("profile.csv");
     std::fs::write(&prof, pile.csv()).map_err(|e| Error::io(&prof, e))?;
     let png = out.join("profile.png");
@@ -455,7 +461,8 @@ pub fn run_stage(
 /// again, so the run does not lift the empty tube to its full height (spheres riding on the
 /// tube's upper end, [`ReposeConfig::riding_height`], are not counted): it ends when, at least
 /// `settle_time` after the clearance, the pods are at rest (their root-mean-square speed,
-/// translation and rotation counted, below [`LiftEnd::REST_SPEED`]). A column jammed in the
+/// translation and rotation counted, below [`LiftEnd::REST_SPEED`]; a pod riding on the
+/// tube's upper end is not counted). A column jammed in the
 /// tube ends the run too: the spheres held in the bore above the rim rising with the tube (their
 /// mean upward speed over half the lift speed) at every look while the tube rose
 /// [`LiftEnd::JAM_LENGTHS`] pod lengths. The scenario's duration, the whole lift and
@@ -570,6 +577,43 @@ fn held<'a>(
 /// `time` (s) of a lift, not counting those riding on its upper end.
 pub fn held_in_tube(c: &ReposeConfig, time: f64, position: &[Vec3], radius: &[f64]) -> usize {
     held(c, time, position, radius).count()
+}
+
+/// Kinetic energy, translation and rotation (J), and mass (kg) of the pods whose centres are
+/// below `riding` (m): the pile and the tube's contents, not a pod riding on the tube's upper
+/// end, which moves with the tube whatever the pile does.
+fn pile_motion(sim: &crate::solver::Simulation, riding: f64) -> (f64, f64) {
+    let p = &sim.particles;
+    let free = (0..p.len())
+        .filter(|&i| !p.fixity[i].rigid && p.position[i].y < riding)
+        .map(|i| {
+            let e =
+                p.mass[i] * p.velocity[i].norm_squared() + p.inertia[i] * p.omega[i].norm_squared();
+            (0.5 * e, p.mass[i])
+        });
+    let pods = sim
+        .rigid
+        .pods
+        .iter()
+        .filter(|b| b.position.y < riding)
+        .map(|b| {
+            let e = b.mass * b.velocity.norm_squared() + b.momentum.dot(&b.omega());
+            (0.5 * e, b.mass)
+        });
+    free.chain(pods)
+        .fold((0.0, 0.0), |(e, m), (de, dm)| (e + de, m + dm))
+}
+
+/// The spheres at `position` of `radius` (m) whose tops are below the tube's lower rim at
+/// height `rim` (m): the pile a lift leaves, without a pod riding on the tube or a column held
+/// in it (the lift ends once the rim has passed above every sphere of the pile).
+pub fn below_rim(rim: f64, position: &[Vec3], radius: &[f64]) -> (Vec<Vec3>, Vec<f64>) {
+    position
+        .iter()
+        .zip(radius)
+        .filter(|(x, r)| x.y + *r < rim)
+        .map(|(x, r)| (*x, *r))
+        .unzip()
 }
 
 /// Mass of the pods, kg (free spheres and rigid pods; not the members of rigid pods twice).
