@@ -397,22 +397,18 @@ pub fn run_stage(
         None => counts.0,
     };
     let sim = runner.sim();
-    let mass = pod_mass(sim);
+    let (_, mass) = pile_motion(sim, f64::INFINITY);
     let (all, intact) = shell_bond_count(sim);
-    let held = match stage {
-        Stage::Pour => 0,
-        _ => held_in_tube(&c, sim.time, &sim.particles.position, &sim.particles.radius),
-    };
-    let pile = match stage {
+    let (p, r) = (&sim.particles.position, &sim.particles.radius);
+    let (held, pile) = match stage {
         // The pour's report describes the filled tube.
-        Stage::Pour => pile_profile(&sim.particles.position, &sim.particles.radius),
+        Stage::Pour => (0, pile_profile(p, r)),
         _ => {
-            let (position, radius) = below_rim(
-                c.rim_height(sim.time),
-                &sim.particles.position,
-                &sim.particles.radius,
-            );
-            pile_profile(&position, &radius)
+            let (position, radius) = below_rim(c.rim_height(sim.time), p, r);
+            (
+                held_in_tube(&c, sim.time, p, r),
+                pile_profile(&position, &radius),
+            )
         }
     };
     let prof = out.join("profile.csv");
@@ -581,7 +577,8 @@ pub fn held_in_tube(c: &ReposeConfig, time: f64, position: &[Vec3], radius: &[f6
 
 /// Kinetic energy, translation and rotation (J), and mass (kg) of the pods whose centres are
 /// below `riding` (m): the pile and the tube's contents, not a pod riding on the tube's upper
-/// end, which moves with the tube whatever the pile does.
+/// end, which moves with the tube whatever the pile does (with `f64::INFINITY`: every pod,
+/// free spheres and rigid pods, not the members of rigid pods twice).
 fn pile_motion(sim: &crate::solver::Simulation, riding: f64) -> (f64, f64) {
     let p = &sim.particles;
     let free = (0..p.len())
@@ -614,16 +611,6 @@ pub fn below_rim(rim: f64, position: &[Vec3], radius: &[f64]) -> (Vec<Vec3>, Vec
         .filter(|(x, r)| x.y + *r < rim)
         .map(|(x, r)| (*x, *r))
         .unzip()
-}
-
-/// Mass of the pods, kg (free spheres and rigid pods; not the members of rigid pods twice).
-fn pod_mass(sim: &crate::solver::Simulation) -> f64 {
-    let p = &sim.particles;
-    let free: f64 = (0..p.len())
-        .filter(|&i| !p.fixity[i].rigid)
-        .map(|i| p.mass[i])
-        .sum();
-    free + sim.rigid.mass()
 }
 
 /// [`SavedPile`] by reference, for writing.
