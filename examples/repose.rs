@@ -10,6 +10,11 @@
 //! again (a lift's last snapshot measured afresh), so a study stopped part way goes on where
 //! it is, and processes given different seeds can share one directory. The reuse goes by the
 //! directory's name: a study with other `--set` values needs its own `--out`.
+//!
+//! The seeds run side by side on the machine's threads. A run already finished in the output
+//! directory with the same values returns its stored result; one stopped part way (Ctrl-C
+//! writes a checkpoint; a killed process has one every 10 minutes) continues from its last
+//! checkpoint when the same command is given again.
 
 use arachis::experiments::repose::{
     below_rim, pile_profile, run_stage, PileProfile, ReposeReport, Stage,
@@ -18,8 +23,11 @@ use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use arachis::plot::{chart, Series};
 use clap::Parser;
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// The cylinder-lifting test.
 #[derive(Parser)]
@@ -277,9 +285,23 @@ fn main() -> ExitCode {
     let pool = rayon::ThreadPoolBuilder::new()
         .build()
         .expect("thread pool");
+    // Ctrl-C stops every run with a checkpoint; the same command continues them.
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        if let Err(e) = signal_hook::flag::register(sig, Arc::clone(&stop)) {
+            eprintln!("error: cannot install the signal handler: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
+    // Seeds run side by side on the pool's threads, each with a line of progress now and then.
+    let mode = match o.seeds.len() > 1 && o.lift_speeds.is_empty() {
+        true => ProgressMode::Lines,
+        false => ProgressMode::Auto,
+    };
     let run = |name: &str, ov: &[Override], stage: Stage| {
         let dir = o.out.join(name);
-        let r = pool.install(|| run_stage(&file, ov, &dir, ProgressMode::Auto, stage));
+        let halt = Some(Arc::clone(&stop));
+        let r = pool.install(|| run_stage(&file, ov, &dir, mode, stage, halt));
         match &r {
             Ok(r) => println!("{}", line(name, r)),
             Err(e) => eprintln!("error: {name}: {e}"),
@@ -336,13 +358,19 @@ fn main() -> ExitCode {
             }
         };
     }
+    let reports: Vec<Option<ReposeReport>> = pool.install(|| {
+        o.seeds
+            .par_iter()
+            .with_max_len(1)
+            .map(|s| {
+                let ov = with(&[format!("seed={s}")]);
+                run(&format!("seed_{s}"), &ov, Stage::Whole)
+            })
+            .collect()
+    });
     let (mut angles, mut jammed) = (Vec::new(), Vec::new());
-    for s in &o.seeds {
-        match run(
-            &format!("seed_{s}"),
-            &with(&[format!("seed={s}")]),
-            Stage::Whole,
-        ) {
+    for (s, r) in o.seeds.iter().zip(reports) {
+        match r {
             Some(r) if r.held > 0 => {
                 println!(
                     "seed {s}: {} spheres still held in the tube at the end (the column jammed); left out of the mean",

@@ -79,6 +79,10 @@ pub struct RunState {
     /// Pods still to be fed, when the run has a pod factory.
     #[serde(default)]
     pub feeder: Option<PodFactory>,
+    /// State of the end rule of [`Runner::run_with_state`] (RON text), kept by every
+    /// checkpoint so that a resumed run ends where the uninterrupted one would.
+    #[serde(default)]
+    pub hook_state: Option<String>,
 }
 
 /// A run in progress: its state and its writers.
@@ -170,6 +174,7 @@ impl Runner {
                 snapshots: Vec::new(),
                 parts_rows: 0,
                 feeder: None,
+                hook_state: None,
             },
             out: out.to_path_buf(),
             series,
@@ -328,6 +333,16 @@ impl Runner {
         mode: ProgressMode,
         after_step: &mut dyn FnMut(&mut Simulation) -> Result<Flow>,
     ) -> Result<RunSummary> {
+        self.run_with_state(mode, &mut |sim, _| after_step(sim))
+    }
+
+    /// Runs like [`Runner::run_with`] for an `after_step` that keeps state of its own in
+    /// [`RunState::hook_state`]: every checkpoint saves it and [`Runner::resume`] restores it.
+    pub fn run_with_state(
+        &mut self,
+        mode: ProgressMode,
+        after_step: &mut dyn FnMut(&mut Simulation, &mut Option<String>) -> Result<Flow>,
+    ) -> Result<RunSummary> {
         match self.run_steps(mode, after_step) {
             Err(Error::Io { path, source }) => Err(self.write_failure(&path, &source)),
             other => other,
@@ -359,7 +374,7 @@ impl Runner {
     fn run_steps(
         &mut self,
         mode: ProgressMode,
-        after_step: &mut dyn FnMut(&mut Simulation) -> Result<Flow>,
+        after_step: &mut dyn FnMut(&mut Simulation, &mut Option<String>) -> Result<Flow>,
     ) -> Result<RunSummary> {
         let mut progress = Progress::new(
             mode,
@@ -378,7 +393,7 @@ impl Runner {
                 progress.finish();
                 return Err(error);
             }
-            let flow = after_step(&mut self.state.sim)?;
+            let flow = after_step(&mut self.state.sim, &mut self.state.hook_state)?;
             let k = self.state.sim.steps;
             ended_early = flow == Flow::End && k < self.state.total_steps;
             let last = k == self.state.total_steps || ended_early;

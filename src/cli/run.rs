@@ -1,6 +1,7 @@
 //! `arachis run SCENARIO.ron --out DIR [--set path=value]…` and `arachis resume DIR`.
 
 use arachis::error::{Error, InputError};
+use arachis::experiments::repose_resume::{is_repose_run, resume_repose};
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use arachis::run::{RunSummary, Runner};
@@ -123,6 +124,20 @@ pub fn resume(a: ResumeArgs) -> Result<(), Error> {
         print!("{}", summary_text(&prep, &report));
         for f in &report.files {
             println!("wrote {}", f.display());
+        }
+        return Ok(());
+    }
+    if is_repose_run(&a.out) {
+        eprintln!("resuming the repose run in {}", a.out.display());
+        let report = resume_repose(&a.out, mode(a.quiet), Some(stop_flag()?))?;
+        for f in &report.files {
+            match f.ends_with("summary.txt") {
+                true => print!(
+                    "{}",
+                    std::fs::read_to_string(f).map_err(|e| Error::io(f, e))?
+                ),
+                false => println!("wrote {}", f.display()),
+            }
         }
         return Ok(());
     }

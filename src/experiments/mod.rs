@@ -6,6 +6,7 @@ pub mod compression;
 pub mod compression_config;
 pub mod release;
 pub mod repose;
+pub mod repose_resume;
 pub mod resolution;
 pub mod response;
 pub mod study;

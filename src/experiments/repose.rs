@@ -15,6 +15,8 @@
 //! quadrant's angle is atan(−slope), and the pile's angle the mean over the quadrants with at
 //! least three such rings.
 
+use super::repose_resume::{self, ReposeInvocation, RunProgress};
+use crate::checkpoint::CheckpointSpec;
 use crate::error::{Error, Result};
 use crate::field_check::{
     at_least_one, positive, within, zero_or_positive, Checked, FieldError, Interval, Nested,
@@ -37,6 +39,8 @@ use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// Ring width of the surface profile, m.
 const RING: f64 = 5e-3;
@@ -119,6 +123,10 @@ pub struct ReposeConfig {
     /// Interval of VTK snapshots, s (0: none).
     #[serde(default)]
     pub snapshot_every: f64,
+    /// When the run writes checkpoints (default: every 10 minutes of wall time); a run
+    /// stopped part way continues from its last one when it is run again.
+    #[serde(default)]
+    pub checkpoint: CheckpointSpec,
 }
 
 /// How the repose test models a pod.
@@ -165,7 +173,7 @@ fn bond_fraction() -> f64 {
 }
 
 /// What a repose run measured.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ReposeReport {
     /// Pods placed in the tube.
     pub pods: usize,
@@ -195,7 +203,7 @@ pub struct ReposeReport {
     /// Spheres still inside the tube above its rim at the end of a lift: a column jammed in
     /// the tube and carried up with it (0 for a pour). With any, the angle is not the pile's.
     pub held: usize,
-    /// Wall time, s.
+    /// Wall time of this process's part of the run, s.
     pub wall_seconds: f64,
     /// Files written.
     pub files: Vec<PathBuf>,
@@ -309,18 +317,50 @@ pub fn run_repose(
     out: &Path,
     mode: ProgressMode,
 ) -> Result<ReposeReport> {
-    run_stage(path, overrides, out, mode, Stage::Whole)
+    run_stage(path, overrides, out, mode, Stage::Whole, None)
 }
 
 /// Runs one stage of a repose test (see [`Stage`]); outputs in `out`. The report of a pour
-/// describes the filled tube (its peak is the fill height).
+/// describes the filled tube (its peak is the fill height). A run of the same file, overrides
+/// and stage already in `out` is not started again: a finished one returns its stored report,
+/// a stopped one continues from its last checkpoint (module [`super::repose_resume`]). When
+/// `stop` is raised the run stops with a checkpoint to continue from.
 pub fn run_stage(
     path: &Path,
     overrides: &[Override],
     out: &Path,
     mode: ProgressMode,
     stage: Stage,
+    stop: Option<Arc<AtomicBool>>,
 ) -> Result<ReposeReport> {
+    let invocation = ReposeInvocation::of(path, overrides, &stage);
+    if let Some(r) = repose_resume::stored_report(out, &invocation) {
+        return Ok(r);
+    }
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let (mut runner, progress) = match repose_resume::reopen(out, &invocation)? {
+        Some(reopened) => reopened,
+        None => {
+            let started = start(path, overrides, out, stage)?;
+            invocation.write(out)?;
+            started
+        }
+    };
+    if let Some(f) = stop {
+        runner.stop_on(f);
+    }
+    let report = finish(runner, progress, out, mode, stage)?;
+    repose_resume::store_report(out, &invocation, &report)?;
+    Ok(report)
+}
+
+/// A new run of a stage in `out`, ready to step: its runner and its progress.
+fn start(
+    path: &Path,
+    overrides: &[Override],
+    out: &Path,
+    stage: Stage,
+) -> Result<(Runner, RunProgress)> {
     let (mut c, doc) = ReposeConfig::load(path, overrides)?;
     let pile = match stage {
         Stage::Lift(dir) => {
@@ -331,7 +371,6 @@ pub fn run_stage(
         }
         _ => None,
     };
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let lift_end = write_tube(&c, &doc, out)?;
     let end = match stage {
         Stage::Pour => c.fill_time,
@@ -384,13 +423,49 @@ pub fn run_stage(
             (runner, materials, (0, pods, sample_pods))
         }
     };
-    runner.state.label = "repose".into();
-    let mut lift = LiftEnd::new(&c);
-    let run = runner.run_with(mode, &mut |sim| {
+    let progress = RunProgress {
+        lift: LiftEnd::new(&c),
+        counts,
+        materials,
+    };
+    runner.state.hook_state = Some(progress.text());
+    Ok((runner, progress))
+}
+
+/// Runs a stage's `runner` to its end from where it is, then measures the pile and writes the
+/// profile, the summary and (for a pour) the saved pile in `out`.
+fn finish(
+    mut runner: Runner,
+    progress: RunProgress,
+    out: &Path,
+    mode: ProgressMode,
+    stage: Stage,
+) -> Result<ReposeReport> {
+    let RunProgress {
+        mut lift,
+        counts,
+        materials,
+    } = progress;
+    let c = lift.config.clone();
+    runner.state.label = match out.file_name() {
+        Some(n) => format!("repose {}", n.to_string_lossy()),
+        None => "repose".into(),
+    };
+    let run = runner.run_with_state(mode, &mut |sim, state| {
         let p = &sim.particles;
         let motion = || pile_motion(sim, c.riding_height(sim.time));
         let spheres = (&p.position[..], &p.radius[..], &p.velocity[..]);
-        Ok(lift.after_step(sim.time, sim.steps, spheres, motion))
+        let before = lift.events();
+        let flow = lift.after_step(sim.time, sim.steps, spheres, motion);
+        if lift.events() != before {
+            let now = RunProgress {
+                lift: lift.clone(),
+                counts,
+                materials: materials.clone(),
+            };
+            *state = Some(now.text());
+        }
+        Ok(flow)
     })?;
     let placed = match &runner.state.feeder {
         Some(f) => f.fed.len(),
@@ -462,7 +537,9 @@ pub fn run_stage(
 /// tube ends the run too: the spheres held in the bore above the rim rising with the tube (their
 /// mean upward speed over half the lift speed) at every look while the tube rose
 /// [`LiftEnd::JAM_LENGTHS`] pod lengths. The scenario's duration, the whole lift and
-/// `settle_time`, stays the backstop; a run continued by `arachis resume` goes to it.
+/// `settle_time`, stays the backstop. Its events are kept by the checkpoints, so a continued
+/// run ends where the uninterrupted one would.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LiftEnd {
     /// The test's lift.
     config: ReposeConfig,
@@ -493,6 +570,11 @@ impl LiftEnd {
             jammed: None,
             rising_since: None,
         }
+    }
+
+    /// The times found so far: clearance, rest, jam, and the start of the rise with the tube.
+    fn events(&self) -> [Option<f64>; 4] {
+        [self.cleared, self.rest, self.jammed, self.rising_since]
     }
 
     /// Looks at the pile after the `steps`-th step, ending at `time` (s), with spheres at
@@ -832,9 +914,9 @@ fn write_tube(c: &ReposeConfig, doc: &Document, out: &Path) -> Result<f64> {
 }
 
 /// Writes the scenario (`scenario.ron`): the materials, the machine, the plate, step `dt` and
-/// `duration` (s), the overlap guard (fraction of a radius), a checkpoint every 10 minutes (a
-/// long lift stopped part way continues with `arachis resume DIR`, and `--measure DIR` of the
-/// repose example measures its pile); returns its path.
+/// `duration` (s), the overlap guard (fraction of a radius) and the checkpoints (a run stopped
+/// part way continues when it is run again, or with `arachis resume DIR`, and `--measure DIR`
+/// of the repose example measures its pile); returns its path.
 fn write_scenario(
     c: &ReposeConfig,
     doc: &Document,
@@ -849,13 +931,14 @@ fn write_scenario(
          Scenario(\n    materials: {},\n    interactions: {},\n    machine: \"machine.ron\",\n    \
          walls: [Plane(name: \"plate\", point: (0, 0, 0), normal: (0, 1, 0), material: \"steel\")],\n    \
          gravity: (0, -9.81, 0),\n    step: {dt:e},\n    duration: {duration:e},\n    skin: {:e},\n    \
-         output: (series_every: 5e-3, snapshot_every: {:e}),\n    checkpoint: (every_minutes: Some(10.0)),\n    \
+         output: (series_every: 5e-3, snapshot_every: {:e}),\n    checkpoint: {},\n    \
          guards: (max_overlap: {max_overlap:e}),\n{})\n",
         doc.path.display(),
         ron::to_string(&materials.materials).expect("serialisable"),
         ron::to_string(&materials.interactions).expect("serialisable"),
         0.4 * c.pod.shell.sphere_radius.min(c.pod.kernels.sphere_radius),
         c.snapshot_every,
+        ron::to_string(&c.checkpoint).expect("serialisable"),
         // Rigid pods step at a fraction of their contact time; the step check shortens the
         // steps in which a contact grows stiffer than that.
         match c.pod_model {
