@@ -17,7 +17,7 @@
 //! checkpoint when the same command is given again.
 
 use arachis::experiments::repose::{
-    below_rim, pile_profile, run_stage, PileProfile, ReposeReport, Stage,
+    below_rim, pile_profile, run_stage, PileProfile, ReposeReport, Stage, TUBE_RIM,
 };
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
@@ -108,8 +108,9 @@ fn measure(dir: &Path) -> Result<(PathBuf, PileProfile), String> {
     if tube.is_file() {
         let (mesh, _) = read_vtu(&tube, false)?;
         let rim = mesh.iter().map(|x| x.y).fold(f64::INFINITY, f64::min);
-        // The tube stands 0.5 mm above the plate until it is lifted.
-        if rim > 1e-3 {
+        // The tube stands TUBE_RIM above the plate until it is lifted (a micrometre for the
+        // snapshot's rounding).
+        if rim > TUBE_RIM + 1e-6 {
             (position, radius) = below_rim(rim, &position, &radius);
         }
     }

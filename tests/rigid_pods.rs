@@ -309,3 +309,63 @@ fn the_hertz_impact_closed_forms_match_an_integrated_impact() {
         "the soft shell's impact overlap {deepest} m should exceed half a radius"
     );
 }
+
+/// The repose test's rest check counts a free sphere's ½mv² + ½Iω² and a rigid pod's
+/// ½Mv² + ½ωᵀIω once each (not its member spheres again), and leaves out a pod whose centre is
+/// above the riding height.
+#[test]
+fn the_pile_motion_counts_each_pod_once_and_leaves_out_the_rider() {
+    use arachis::experiments::repose::pile_motion;
+    let it = interaction(0.5, 0.3, 0.0, arachis::model::RollingModel::ConstantTorque);
+    let (i_perp, i3) = (2.0e-8, 5.0e-8);
+    let member = |y: f64| arachis::pod::TemplateSphere {
+        position: Vec3::new(0.0, y, 0.0),
+        radius: 1e-3,
+        layer: Layer::Shell,
+        part: 0,
+    };
+    let shape = RigidShape {
+        members: vec![member(-2e-3), member(2e-3)],
+        mass: 1e-3,
+        inertia: Vec3::new(i_perp, i_perp, i3),
+        centre: Vec3::zeros(),
+        frame: UnitQuaternion::identity(),
+    };
+    let mut sim = empty_sim(&it, vec![], Vec3::zeros(), 1e-5);
+    let free = arachis::particles::Sphere {
+        position: Vec3::new(0.03, 0.002, 0.0),
+        velocity: Vec3::new(0.0, 0.0, 0.004),
+        omega: Vec3::new(3.0, 0.0, 0.0),
+        radius: 1e-3,
+        material: 0,
+        cluster: arachis::particles::NO_CLUSTER,
+        layer: Layer::Shell,
+        part: 0,
+    };
+    sim.particles.push(&free, SHELL_DENSITY);
+    let (m, i) = (sim.particles.mass[0], sim.particles.inertia[0]);
+    let still = UnitQuaternion::identity();
+    let (v, w3) = (Vec3::new(0.01, -0.02, 0.0), 40.0);
+    sim.rigid.add(
+        &mut sim.particles,
+        &shape,
+        0,
+        (Vec3::new(0.0, 0.01, 0.0), still, v),
+        (0, 0),
+    );
+    sim.rigid.pods[0].momentum = Vec3::new(0.0, 0.0, i3 * w3);
+    let rider = (Vec3::new(0.0, 0.4, 0.0), still, Vec3::new(0.0, 0.02, 0.0));
+    sim.rigid.add(&mut sim.particles, &shape, 1, rider, (0, 0));
+    let expected = 0.5 * m * 0.004f64.powi(2)
+        + 0.5 * i * 3.0f64.powi(2)
+        + 0.5 * 1e-3 * v.norm_squared()
+        + 0.5 * i3 * w3 * w3;
+    let (e, mass) = pile_motion(&sim, 0.3);
+    assert!(
+        (e / expected - 1.0).abs() < 1e-12,
+        "{e} J against {expected} J"
+    );
+    assert!((mass - (m + 1e-3)).abs() < 1e-15, "{mass} kg");
+    let (_, all) = pile_motion(&sim, f64::INFINITY);
+    assert!((all - (m + 2e-3)).abs() < 1e-15, "{all} kg with the rider");
+}

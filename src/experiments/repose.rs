@@ -46,7 +46,7 @@ use std::sync::Arc;
 const RING: f64 = 5e-3;
 
 /// Height of the tube's lower rim above the plate before the lift, m.
-const TUBE_RIM: f64 = 0.5e-3;
+pub const TUBE_RIM: f64 = 0.5e-3;
 
 /// A repose test file (`examples/repose.ron`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -661,7 +661,7 @@ pub fn held_in_tube(c: &ReposeConfig, time: f64, position: &[Vec3], radius: &[f6
 /// below `riding` (m): the pile and the tube's contents, not a pod riding on the tube's upper
 /// end, which moves with the tube whatever the pile does (with `f64::INFINITY`: every pod,
 /// free spheres and rigid pods, not the members of rigid pods twice).
-fn pile_motion(sim: &crate::solver::Simulation, riding: f64) -> (f64, f64) {
+pub fn pile_motion(sim: &crate::solver::Simulation, riding: f64) -> (f64, f64) {
     let p = &sim.particles;
     let free = (0..p.len())
         .filter(|&i| !p.fixity[i].rigid && p.position[i].y < riding)
@@ -675,10 +675,7 @@ fn pile_motion(sim: &crate::solver::Simulation, riding: f64) -> (f64, f64) {
         .pods
         .iter()
         .filter(|b| b.position.y < riding)
-        .map(|b| {
-            let e = b.mass * b.velocity.norm_squared() + b.momentum.dot(&b.omega());
-            (0.5 * e, b.mass)
-        });
+        .map(|b| (b.kinetic_energy(), b.mass));
     free.chain(pods)
         .fold((0.0, 0.0), |(e, m), (de, dm)| (e + de, m + dm))
 }
