@@ -5,16 +5,16 @@
 //!
 //! With `--lift-speeds 0.1,0.05,0.02`, the lift-speed study instead: each seed's pile is
 //! poured once (`pour_seed_S/`), then lifted at each speed from that same pile
-//! (`lift_V_seed_S/`); `lift_speeds.csv` and `lift_speeds.png` gather the angles. A finished
-//! pile or lift already in the output directory (its `summary.txt` written) is used, not run
-//! again (a lift's last snapshot measured afresh), so a study stopped part way goes on where
-//! it is, and processes given different seeds can share one directory. The reuse goes by the
-//! directory's name: a study with other `--set` values needs its own `--out`.
+//! (`lift_V_seed_S/`); `lift_speeds.csv` and `lift_speeds.png` gather the angles (a lift's
+//! last snapshot measured afresh). `--collect` gathers the finished lifts and runs nothing.
 //!
-//! The seeds run side by side on the machine's threads. A run already finished in the output
-//! directory with the same values returns its stored result; one stopped part way (Ctrl-C
-//! writes a checkpoint; a killed process has one every 10 minutes) continues from its last
-//! checkpoint when the same command is given again.
+//! The default test's seeds run side by side, one thread each on a two-core machine. A run
+//! already finished in its directory with the same values (the repose file after `--set`, the
+//! material file, the pile a lift starts from) returns its stored result; one stopped part way
+//! (Ctrl-C writes a checkpoint; a killed process has one every 10 minutes) continues from its
+//! last checkpoint when the same command is given again; one with other values starts afresh
+//! in its place. So a study stopped part way goes on where it is, and processes given
+//! different seeds can share one output directory.
 
 use arachis::experiments::repose::{
     below_rim, pile_profile, run_stage, PileProfile, ReposeReport, Stage, TUBE_RIM,
@@ -23,11 +23,10 @@ use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use arachis::plot::{chart, Series};
 use clap::Parser;
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// The cylinder-lifting test.
 #[derive(Parser)]
@@ -286,20 +285,31 @@ fn main() -> ExitCode {
     let pool = rayon::ThreadPoolBuilder::new()
         .build()
         .expect("thread pool");
-    // Ctrl-C stops every run with a checkpoint; the same command continues them.
+    // Ctrl-C stops every run with a checkpoint (a second one ends the process at once); the
+    // same command continues them.
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        if let Err(e) = signal_hook::flag::register(sig, Arc::clone(&stop)) {
+        let installed = signal_hook::flag::register_conditional_shutdown(sig, 1, Arc::clone(&stop))
+            .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&stop)));
+        if let Err(e) = installed {
             eprintln!("error: cannot install the signal handler: {e}");
             return ExitCode::FAILURE;
         }
     }
-    // Seeds run side by side on the pool's threads, each with a line of progress now and then.
-    let mode = match o.seeds.len() > 1 && o.lift_speeds.is_empty() {
+    // The default test's seeds run side by side, each with a line of progress now and then.
+    let cores = pool.current_num_threads().max(1);
+    let side_by_side = match o.lift_speeds.is_empty() {
+        true => o.seeds.len().clamp(1, cores),
+        false => 1,
+    };
+    let mode = match side_by_side > 1 {
         true => ProgressMode::Lines,
         false => ProgressMode::Auto,
     };
-    let run = |name: &str, ov: &[Override], stage: Stage| {
+    let run_on = |pool: &rayon::ThreadPool, name: &str, ov: &[Override], stage: Stage| {
+        if stop.load(Ordering::SeqCst) {
+            return None;
+        }
         let dir = o.out.join(name);
         let halt = Some(Arc::clone(&stop));
         let r = pool.install(|| run_stage(&file, ov, &dir, mode, stage, halt));
@@ -309,27 +319,27 @@ fn main() -> ExitCode {
         }
         r.ok()
     };
+    let run = |name: &str, ov: &[Override], stage: Stage| run_on(&pool, name, ov, stage);
     if !o.lift_speeds.is_empty() {
         let mut rows = Vec::new();
         for &s in &o.seeds {
             let seed = format!("seed={s}");
             let pour = format!("pour_seed_{s}");
             let pile = o.out.join(&pour);
-            let poured = pile.join("summary.txt").is_file();
-            if o.collect && !poured {
+            if o.collect && !pile.join("summary.txt").is_file() {
                 continue;
             }
-            if !poured && run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none() {
+            // A pour or lift already finished with these values returns its stored report.
+            if !o.collect && run(&pour, &with(std::slice::from_ref(&seed)), Stage::Pour).is_none() {
                 return ExitCode::FAILURE;
             }
             for &v in &o.lift_speeds {
                 let name = format!("lift_{v}_seed_{s}");
                 let dir = o.out.join(&name);
-                let done = dir.join("summary.txt").is_file();
-                if o.collect && !done {
+                if o.collect && !dir.join("summary.txt").is_file() {
                     continue;
                 }
-                if !done {
+                if !o.collect {
                     let ov = with(&[seed.clone(), format!("lift_speed={v:e}")]);
                     if run(&name, &ov, Stage::Lift(&pile)).is_none() {
                         return ExitCode::FAILURE;
@@ -359,16 +369,31 @@ fn main() -> ExitCode {
             }
         };
     }
-    let reports: Vec<Option<ReposeReport>> = pool.install(|| {
-        o.seeds
-            .par_iter()
-            .with_max_len(1)
-            .map(|s| {
-                let ov = with(&[format!("seed={s}")]);
-                run(&format!("seed_{s}"), &ov, Stage::Whole)
-            })
-            .collect()
+    // One thread per seed side by side, each with its own pool (a pool shared by the seeds
+    // would let a thread waiting inside one seed's step take up another whole seed).
+    let next = AtomicUsize::new(0);
+    let reports: Vec<Mutex<Option<ReposeReport>>> =
+        o.seeds.iter().map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..side_by_side {
+            scope.spawn(|| {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads((cores / side_by_side).max(1))
+                    .build()
+                    .expect("thread pool");
+                loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(s) = o.seeds.get(k) else { break };
+                    let ov = with(&[format!("seed={s}")]);
+                    let r = run_on(&pool, &format!("seed_{s}"), &ov, Stage::Whole);
+                    *reports[k].lock().expect("no panic while held") = r;
+                }
+            });
+        }
     });
+    let reports = reports
+        .into_iter()
+        .map(|m| m.into_inner().expect("no panic while held"));
     let (mut angles, mut jammed) = (Vec::new(), Vec::new());
     for (s, r) in o.seeds.iter().zip(reports) {
         match r {

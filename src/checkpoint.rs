@@ -114,6 +114,19 @@ pub fn list(out: &Path) -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
+/// The format version of a checkpoint file (its header only).
+pub fn format_of(path: &Path) -> Result<u32> {
+    use std::io::Read;
+    let mut head = [0u8; 12];
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_exact(&mut head))
+        .map_err(|e| Error::io(path, e))?;
+    if &head[..8] != MAGIC {
+        return Err(InputError::file(path, "not an Arachis checkpoint").into());
+    }
+    Ok(u32::from_le_bytes(head[8..12].try_into().unwrap()))
+}
+
 /// Reads a checkpoint file.
 pub fn read<T: DeserializeOwned>(path: &Path) -> Result<T> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;

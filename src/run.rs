@@ -398,7 +398,7 @@ impl Runner {
             ended_early = flow == Flow::End && k < self.state.total_steps;
             let last = k == self.state.total_steps || ended_early;
             self.write_step_outputs(k, last)?;
-            if self.stop_requested() {
+            if !last && self.stop_requested() {
                 let error = self.interruption(k)?;
                 progress.finish();
                 return Err(error);

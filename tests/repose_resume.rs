@@ -2,6 +2,7 @@
 //! where the uninterrupted run ended, to the bit; a finished run is not run again.
 
 use arachis::experiments::repose::{run_stage, ReposeReport, Stage};
+use arachis::experiments::repose_resume::resume_repose;
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use std::path::{Path, PathBuf};
@@ -25,17 +26,13 @@ fn small_test() -> Vec<Override> {
     .collect()
 }
 
+fn file() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron")
+}
+
 fn run(out: &Path) -> ReposeReport {
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/repose.ron");
-    run_stage(
-        &file,
-        &small_test(),
-        out,
-        ProgressMode::Silent,
-        Stage::Whole,
-        None,
-    )
-    .unwrap()
+    let ov = small_test();
+    run_stage(&file(), &ov, out, ProgressMode::Silent, Stage::Whole, None).unwrap()
 }
 
 fn copy_dir(from: &Path, to: &Path) {
@@ -120,5 +117,55 @@ fn a_stopped_repose_run_continues_to_the_same_end() {
     assert_eq!(
         again.wall_seconds, a.wall_seconds,
         "run again instead of read"
+    );
+}
+
+/// A stop asked for before the first step leaves a checkpoint; `arachis resume` continues it
+/// to the unbroken run's end. With nothing to continue, resume is an error, and a run of other
+/// values in the directory starts afresh.
+#[test]
+fn a_repose_run_stopped_by_its_flag_resumes_and_other_values_start_afresh() {
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    let a = run(&whole);
+    let stopped = tmp.path().join("stopped");
+    let flag = Some(Arc::new(AtomicBool::new(true)));
+    let ov = small_test();
+    let r = run_stage(
+        &file(),
+        &ov,
+        &stopped,
+        ProgressMode::Silent,
+        Stage::Whole,
+        flag,
+    );
+    assert!(
+        matches!(r, Err(arachis::error::Error::Interrupted(_))),
+        "{r:?}"
+    );
+    assert_eq!(checkpoints(&stopped).len(), 1);
+    let b = resume_repose(&stopped, ProgressMode::Silent, None).unwrap();
+    assert_eq!(measured(&b), measured(&a));
+    // Nothing to continue: an empty directory is not a run.
+    let empty = tmp.path().join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    assert!(resume_repose(&empty, ProgressMode::Silent, None).is_err());
+    // Other values in the stopped run's place: a fresh run, not the stored report.
+    let mut other = small_test();
+    other.push(Override::parse("seed=2").unwrap());
+    let c = run_stage(
+        &file(),
+        &other,
+        &stopped,
+        ProgressMode::Silent,
+        Stage::Whole,
+        None,
+    );
+    assert_ne!(
+        measured(&c.unwrap()),
+        measured(&a),
+        "seed 2 returned seed 1's report"
     );
 }

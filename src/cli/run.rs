@@ -54,7 +54,9 @@ pub fn overrides(set: &[String]) -> Result<Vec<Override>, Error> {
 pub fn stop_flag() -> Result<Arc<AtomicBool>, Error> {
     let flag = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(sig, Arc::clone(&flag))
+        // A second signal, while the first one's checkpoint is being written, ends at once.
+        signal_hook::flag::register_conditional_shutdown(sig, 1, Arc::clone(&flag))
+            .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&flag)))
             .map_err(|e| Error::Run(format!("cannot install the signal handler: {e}")))?;
     }
     Ok(flag)

@@ -15,7 +15,7 @@
 //! quadrant's angle is atan(−slope), and the pile's angle the mean over the quadrants with at
 //! least three such rings.
 
-use super::repose_resume::{self, ReposeInvocation, RunProgress};
+use super::repose_resume::{self, Found, ReposeInvocation, RunProgress};
 use crate::checkpoint::CheckpointSpec;
 use crate::error::{Error, Result};
 use crate::field_check::{
@@ -251,6 +251,7 @@ impl ReposeConfig {
                 v.check().map_err(|e| e.under(name))?;
             }
         }
+        self.checkpoint.validate().under("checkpoint")?;
         self.pod.validate().map_err(FieldError::from).under("pod")
     }
 
@@ -308,23 +309,13 @@ struct SavedPile {
 }
 
 /// Sub-directory of a pour's output holding its pile.
-const PILE: &str = "pile";
-
-/// Runs a whole repose test; outputs in `out`.
-pub fn run_repose(
-    path: &Path,
-    overrides: &[Override],
-    out: &Path,
-    mode: ProgressMode,
-) -> Result<ReposeReport> {
-    run_stage(path, overrides, out, mode, Stage::Whole, None)
-}
+pub(super) const PILE: &str = "pile";
 
 /// Runs one stage of a repose test (see [`Stage`]); outputs in `out`. The report of a pour
-/// describes the filled tube (its peak is the fill height). A run of the same file, overrides
-/// and stage already in `out` is not started again: a finished one returns its stored report,
-/// a stopped one continues from its last checkpoint (module [`super::repose_resume`]). When
-/// `stop` is raised the run stops with a checkpoint to continue from.
+/// describes the filled tube (its peak is the fill height). A run of the same test already in
+/// `out` is not started again: a finished one returns its stored report, a stopped one
+/// continues from its last checkpoint (module [`super::repose_resume`]). When `stop` is
+/// raised the run stops with a checkpoint to continue from.
 pub fn run_stage(
     path: &Path,
     overrides: &[Override],
@@ -333,17 +324,45 @@ pub fn run_stage(
     stage: Stage,
     stop: Option<Arc<AtomicBool>>,
 ) -> Result<ReposeReport> {
-    let invocation = ReposeInvocation::of(path, overrides, &stage);
+    run_or_continue(path, overrides, out, (mode, stage, stop), Start::Fresh)
+}
+
+/// Whether [`run_or_continue`] may start a run afresh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Start {
+    /// When there is nothing of this test to continue.
+    Fresh,
+    /// Never: only a stored report or a stopped run (`arachis resume`).
+    Never,
+}
+
+/// [`run_stage`], or with [`Start::Never`] only its stored report or its continuation.
+pub fn run_or_continue(
+    path: &Path,
+    overrides: &[Override],
+    out: &Path,
+    (mode, stage, stop): (ProgressMode, Stage, Option<Arc<AtomicBool>>),
+    start_rule: Start,
+) -> Result<ReposeReport> {
+    let (c, doc) = ReposeConfig::load(path, overrides)?;
+    let invocation = ReposeInvocation::of(&c, path, overrides, &stage)?;
     if let Some(r) = repose_resume::stored_report(out, &invocation) {
         return Ok(r);
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let (mut runner, progress) = match repose_resume::reopen(out, &invocation)? {
-        Some(reopened) => reopened,
-        None => {
-            let started = start(path, overrides, out, stage)?;
+        Found::Stopped(reopened) => *reopened,
+        Found::Nothing(replaced) => {
+            if start_rule == Start::Never {
+                let why = replaced.unwrap_or_else(|| "no checkpoint to resume from".into());
+                return Err(Error::Input(crate::error::InputError::file(out, why)));
+            }
+            if let Some(why) = replaced {
+                eprintln!("{why}: starting afresh, its checkpoints replaced");
+            }
+            repose_resume::clear_outputs(out)?;
             invocation.write(out)?;
-            started
+            start((c, doc), overrides, out, stage)?
         }
     };
     if let Some(f) = stop {
@@ -356,12 +375,11 @@ pub fn run_stage(
 
 /// A new run of a stage in `out`, ready to step: its runner and its progress.
 fn start(
-    path: &Path,
+    (mut c, doc): (ReposeConfig, Document),
     overrides: &[Override],
     out: &Path,
     stage: Stage,
 ) -> Result<(Runner, RunProgress)> {
-    let (mut c, doc) = ReposeConfig::load(path, overrides)?;
     let pile = match stage {
         Stage::Lift(dir) => {
             let (pile, _): (SavedPile, PathBuf) = crate::checkpoint::latest(&dir.join(PILE))?;
@@ -452,6 +470,10 @@ fn finish(
         None => "repose".into(),
     };
     let run = runner.run_with_state(mode, &mut |sim, state| {
+        if sim.steps.is_multiple_of(LiftEnd::EVERY) {
+            // The look reads velocities: the closing half kick first.
+            sim.complete_kick();
+        }
         let p = &sim.particles;
         let motion = || pile_motion(sim, c.riding_height(sim.time));
         let spheres = (&p.position[..], &p.radius[..], &p.velocity[..]);
@@ -555,7 +577,7 @@ pub struct LiftEnd {
 
 impl LiftEnd {
     /// Steps between two looks at the pile.
-    const EVERY: u64 = 50;
+    pub const EVERY: u64 = 50;
     /// Root-mean-square speed below which the pile is at rest, m/s.
     pub const REST_SPEED: f64 = 1e-3;
     /// Lift, in pod lengths, over which a column held in the tube rising with it is jammed.
@@ -966,7 +988,7 @@ pub fn summary_text(c: &ReposeConfig, r: &ReposeReport, dt: f64) -> String {
     );
     let _ = writeln!(
         s,
-        "{} pods, shell spheres {:.2} mm, step {dt:.3e} s, wall time {:.0} s",
+        "{} pods, shell spheres {:.2} mm, step {dt:.3e} s, wall time {:.0} s (this process's part of the run)",
         match c.pod_model {
             PodModel::Bonded => "bonded",
             PodModel::Rigid => "rigid",
