@@ -394,7 +394,7 @@ fn main() -> ExitCode {
     let reports = reports
         .into_iter()
         .map(|m| m.into_inner().expect("no panic while held"));
-    let (mut angles, mut jammed) = (Vec::new(), Vec::new());
+    let (mut angles, mut jammed, mut unmeasured) = (Vec::new(), Vec::new(), Vec::new());
     for (s, r) in o.seeds.iter().zip(reports) {
         match r {
             Some(r) if r.held > 0 => {
@@ -403,6 +403,10 @@ fn main() -> ExitCode {
                     r.held
                 );
                 jammed.push(*s);
+            }
+            Some(r) if r.angle.is_nan() => {
+                println!("seed {s}: no angle (fewer than three rings of slope in every quadrant); left out of the mean");
+                unmeasured.push(*s);
             }
             Some(r) => angles.push(r.angle),
             None => return ExitCode::FAILURE,
@@ -415,6 +419,9 @@ fn main() -> ExitCode {
         match jammed.is_empty() {
             true => String::new(),
             false => format!("; jammed in the tube: seed {jammed:?}"),
+        } + &match unmeasured.is_empty() {
+            true => String::new(),
+            false => format!("; no angle: seed {unmeasured:?}"),
         }
     );
     ExitCode::SUCCESS
