@@ -19,13 +19,14 @@
 use arachis::experiments::repose::{
     below_rim, pile_profile, run_stage, PileProfile, ReposeReport, Stage, TUBE_RIM,
 };
+use arachis::experiments::repose_resume::is_finished;
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use arachis::plot::{chart, Series};
 use clap::Parser;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// The cylinder-lifting test.
@@ -287,15 +288,13 @@ fn main() -> ExitCode {
         .expect("thread pool");
     // Ctrl-C stops every run with a checkpoint (a second one ends the process at once); the
     // same command continues them.
-    let stop = Arc::new(AtomicBool::new(false));
-    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        let installed = signal_hook::flag::register_conditional_shutdown(sig, 1, Arc::clone(&stop))
-            .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&stop)));
-        if let Err(e) = installed {
-            eprintln!("error: cannot install the signal handler: {e}");
+    let stop = match arachis::io::stop_signal::stop_flag() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {e}");
             return ExitCode::FAILURE;
         }
-    }
+    };
     // The default test's seeds run side by side, each with a line of progress now and then.
     let cores = pool.current_num_threads().max(1);
     let side_by_side = match o.lift_speeds.is_empty() {
@@ -326,7 +325,7 @@ fn main() -> ExitCode {
             let seed = format!("seed={s}");
             let pour = format!("pour_seed_{s}");
             let pile = o.out.join(&pour);
-            if o.collect && !pile.join("summary.txt").is_file() {
+            if o.collect && !is_finished(&pile) {
                 continue;
             }
             // A pour or lift already finished with these values returns its stored report.
@@ -336,7 +335,7 @@ fn main() -> ExitCode {
             for &v in &o.lift_speeds {
                 let name = format!("lift_{v}_seed_{s}");
                 let dir = o.out.join(&name);
-                if o.collect && !dir.join("summary.txt").is_file() {
+                if o.collect && !is_finished(&dir) {
                     continue;
                 }
                 if !o.collect {

@@ -12,8 +12,6 @@ use arachis::sheller::run::{run_sheller, summary_text};
 use clap::Parser;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 /// The AT60 sheller with 50 pods (examples/sheller.ron).
 #[derive(Parser)]
@@ -80,10 +78,13 @@ fn main() -> ExitCode {
     if o.preview {
         overrides.splice(0..0, preview_overrides());
     }
-    let stop = Arc::new(AtomicBool::new(false));
-    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        let _ = signal_hook::flag::register(sig, Arc::clone(&stop));
-    }
+    let stop = match arachis::io::stop_signal::stop_flag() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
     let mode = if o.quiet {
         ProgressMode::Lines
     } else {

@@ -7,10 +7,13 @@ use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
 use std::path::{Path, PathBuf};
 
-/// Six rigid pods dropped a short way into the paper's tube, lifted fast: a whole test
-/// (pour, lift, clearance, rest) in a few thousand steps, a checkpoint every 1 000 steps.
+/// Six rigid pods of 1.0 mm shell spheres dropped a short way into the paper's tube, lifted
+/// fast: a whole test (pour, lift, clearance, rest) in a few thousand steps, a checkpoint every
+/// 1 000 steps. The resolution is fixed here so that the test's cost does not follow the
+/// default's.
 fn small_test() -> Vec<Override> {
     [
+        "pod.shell.sphere_radius=0.001",
         "pods=Some(6)",
         "pour_height=Some(0.08)",
         "pour_bottom=Some(0.02)",

@@ -4,13 +4,12 @@ use arachis::error::{Error, InputError};
 use arachis::experiments::repose_resume::{is_repose_run, resume_repose};
 use arachis::io::document::Override;
 use arachis::io::progress::ProgressMode;
+use arachis::io::stop_signal::stop_flag;
 use arachis::run::{RunSummary, Runner};
 use arachis::scenario::Scenario;
 use arachis::sheller::run::{is_sheller_run, resume_sheller, summary_text};
 use clap::Args;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 /// Arguments of `arachis run`.
 #[derive(Args)]
@@ -48,18 +47,6 @@ pub fn overrides(set: &[String]) -> Result<Vec<Override>, Error> {
             })
         })
         .collect()
-}
-
-/// A flag raised by SIGINT or SIGTERM, for a graceful stop with a final checkpoint.
-pub fn stop_flag() -> Result<Arc<AtomicBool>, Error> {
-    let flag = Arc::new(AtomicBool::new(false));
-    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        // A second signal, while the first one's checkpoint is being written, ends at once.
-        signal_hook::flag::register_conditional_shutdown(sig, 1, Arc::clone(&flag))
-            .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&flag)))
-            .map_err(|e| Error::Run(format!("cannot install the signal handler: {e}")))?;
-    }
-    Ok(flag)
 }
 
 fn mode(quiet: bool) -> ProgressMode {

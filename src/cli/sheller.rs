@@ -1,8 +1,9 @@
 //! `arachis sheller CONFIG.ron --out DIR [--set path=value]…`: the shelling machine.
 
-use super::run::{overrides, stop_flag};
+use super::run::overrides;
 use arachis::error::Error;
 use arachis::io::progress::ProgressMode;
+use arachis::io::stop_signal::stop_flag;
 use arachis::sheller::config::preview_overrides;
 use arachis::sheller::run::{run_sheller, summary_text};
 use clap::Args;

@@ -165,6 +165,11 @@ pub fn is_repose_run(out: &Path) -> bool {
     out.join(INVOCATION).is_file()
 }
 
+/// Whether `out` holds a finished repose run (its stored report), of whatever values.
+pub fn is_finished(out: &Path) -> bool {
+    out.join(REPORT).is_file()
+}
+
 /// What a repose run's checkpoints keep besides the simulation
 /// ([`crate::run::RunState::hook_state`]).
 #[derive(Serialize, Deserialize)]
