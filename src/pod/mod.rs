@@ -4,6 +4,7 @@
 //! Paper sections 2.1 and 2.2.3, Figures 1 and 3; docs/physics.md §3 and §5. One concept per file:
 //!
 //! - [`shape`]: the analytic two-lobed outer surface ([`PodShape`]), exact extents L × W × T;
+//!   [`nearest`]: the exact nearest of its coarse surface samples;
 //! - [`surface`]: the [`PodSurface`] trait the builders use, so a mesh (STL) surface can
 //!   replace the analytic one;
 //! - [`size`]: pod dimensions and their distribution over a batch;
@@ -28,6 +29,7 @@ pub mod error;
 pub mod factory;
 pub mod kernel;
 pub mod lattice;
+pub mod nearest;
 pub mod shape;
 pub mod sheet;
 pub mod shell;

@@ -42,6 +42,7 @@ use crate::Vec3;
 use serde::{Deserialize, Serialize};
 
 use super::error::{in_range, positive, PodError};
+use super::nearest::NearestPoint;
 use super::size::PodDims;
 use super::surface::{Aabb, PodSurface};
 
@@ -164,7 +165,7 @@ pub struct PodShape {
     /// Largest cross-section radius ρ_max.
     rho_max: f64,
     /// Coarse surface samples (a start for the foot-point iteration of deep points), m.
-    samples: Vec<Vec3>,
+    samples: NearestPoint,
     /// Distance within which the radial start alone is trusted, m.
     radial_trust: f64,
 }
@@ -213,10 +214,10 @@ impl PodShape {
             x_tip,
             x_lobe,
             rho_max,
-            samples: Vec::new(),
+            samples: NearestPoint::new(&[]),
             radial_trust: 0.2 * half.y.min(half.z),
         };
-        shape.samples = shape.surface_samples();
+        shape.samples = NearestPoint::new(&shape.surface_samples());
         Ok(shape)
     }
 
@@ -279,12 +280,7 @@ impl PodShape {
         // Deeper (or farther) points may have several stationary distances (near the medial
         // axis the radial start can even sit on a local maximum): also start from the nearest
         // of the coarse surface samples, and keep the closer result.
-        let start = self
-            .samples
-            .iter()
-            .min_by(|a, b| (p - *a).norm_squared().total_cmp(&(p - *b).norm_squared()))
-            .copied()
-            .unwrap_or(q);
+        let start = self.samples.nearest(p).unwrap_or(q);
         let q2 = self.descend(p, start);
         if (p - q2).norm_squared() < d2 {
             q2
