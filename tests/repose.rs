@@ -57,6 +57,7 @@ fn bad_repose_input_is_named() {
         ("pour_batch=Some(0)", "pour_batch"),
         ("pour_bottom=Some(0.9)", "pour_bottom"),
         ("pour_interval=0.0", "pour_interval"),
+        ("skin=Some(0.0)", "skin"),
         (
             "pod_pod=Some((restitution: 0.0, friction: 0.64, rolling_friction: 0.62))",
             "pod_pod.restitution",

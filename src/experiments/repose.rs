@@ -127,6 +127,11 @@ pub struct ReposeConfig {
     /// stopped part way continues from its last one when it is run again.
     #[serde(default)]
     pub checkpoint: CheckpointSpec,
+    /// Verlet skin of the neighbour lists, m (None: 0.4 × the smaller of the shell and kernel
+    /// sphere radii). A numerical choice: it sets how often the lists are rebuilt, not which
+    /// spheres touch, though a run's last bits follow it.
+    #[serde(default)]
+    pub skin: Option<f64>,
 }
 
 /// How the repose test models a pod.
@@ -252,6 +257,9 @@ impl ReposeConfig {
             }
         }
         self.checkpoint.validate().under("checkpoint")?;
+        if let Some(skin) = self.skin {
+            positive("skin", skin)?;
+        }
         self.pod.validate().map_err(FieldError::from).under("pod")
     }
 
@@ -955,7 +963,8 @@ fn write_scenario(
         doc.path.display(),
         ron::to_string(&materials.materials).expect("serialisable"),
         ron::to_string(&materials.interactions).expect("serialisable"),
-        0.4 * c.pod.shell.sphere_radius.min(c.pod.kernels.sphere_radius),
+        c.skin
+            .unwrap_or(0.4 * c.pod.shell.sphere_radius.min(c.pod.kernels.sphere_radius)),
         c.snapshot_every,
         ron::to_string(&c.checkpoint).expect("serialisable"),
         // Rigid pods step at a fraction of their contact time; the step check shortens the
