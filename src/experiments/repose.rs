@@ -963,8 +963,10 @@ fn write_scenario(
         doc.path.display(),
         ron::to_string(&materials.materials).expect("serialisable"),
         ron::to_string(&materials.interactions).expect("serialisable"),
-        c.skin
-            .unwrap_or(0.4 * c.pod.shell.sphere_radius.min(c.pod.kernels.sphere_radius)),
+        c.skin.unwrap_or(
+            crate::solver::simulation::DEFAULT_SKIN_FRACTION
+                * c.pod.shell.sphere_radius.min(c.pod.kernels.sphere_radius)
+        ),
         c.snapshot_every,
         ron::to_string(&c.checkpoint).expect("serialisable"),
         // Rigid pods step at a fraction of their contact time; the step check shortens the
