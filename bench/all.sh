@@ -14,6 +14,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cargo build --release --quiet
 arachis=$root/target/release/arachis
+. bench/liggghts/inputs.sh
 
 # Whole-process wall time of a command, in seconds (its output kept in $work/last.log).
 timed() {
@@ -32,8 +33,7 @@ rows=()
 row() { rows+=("| $1 | $2 | $3 | $4 |"); }
 
 # settle: LIGGGHTS 1 and 2 processes, Arachis 1 and 2 threads.
-cp bench/liggghts/settle.in "$work/"
-sed 's/^units si$/units si\nprocessors 2 1 1/' bench/liggghts/settle.in > "$work/settle2.in"
+settle_inputs "$root/bench/liggghts" "$work"
 l1=$(cd "$work" && timed liggghts -in settle.in)
 l2=$(cd "$work" && timed mpirun --allow-run-as-root -np 2 liggghts -in settle2.in)
 a1=$(RAYON_NUM_THREADS=1 timed "$arachis" run examples/scenarios/settle.ron --out "$work/s1" --quiet)
@@ -43,8 +43,7 @@ row "settle, 2 threads against 1 process" "LIGGGHTS $l1 s" "$a2 s" "$(ratio "$l1
 row "settle, 2 processes / 2 threads" "LIGGGHTS $l2 s" "$a2 s" "$(ratio "$l2" "$a2") ×"
 
 # The drum with rolling friction: 20 000 settling and 20 000 turning steps.
-(cd "$work" && python3 "$root/bench/liggghts/mkdrum.py" > /dev/null)
-awk '/^run 80000/ {print "run 20000"; exit} {print}' bench/liggghts/drum.in > "$work/drum40k.in"
+drum40k_input "$root/bench/liggghts" "$work"
 ld=$(cd "$work" && timed liggghts -in drum40k.in)
 d1=$(RAYON_NUM_THREADS=1 timed "$arachis" run examples/scenarios/drum.ron --out "$work/d1" --set duration=0.4 --quiet)
 d2=$(RAYON_NUM_THREADS=2 timed "$arachis" run examples/scenarios/drum.ron --out "$work/d2" --set duration=0.4 --quiet)

@@ -9,9 +9,8 @@ cd "$(dirname "$0")/.."
 anchor=$(realpath "${1:-bench/liggghts}")
 work=$(mktemp -d)
 cargo build --release --quiet
-(cd "$work" && python3 "$anchor/mkdrum.py" > /dev/null)
-# Keep everything up to the first turning run, shortened to 20 000 steps.
-awk '/^run 80000/ {print "run 20000"; exit} {print}' "$anchor/drum.in" > "$work/drum40k.in"
+. bench/liggghts/inputs.sh
+drum40k_input "$anchor" "$work"
 (cd "$work" && liggghts -in drum40k.in > log.drum)
 awk '/^Loop time of/ {t += $4} END {printf "LIGGGHTS 1 process: %.2f s loop (40 000 steps)\n", t}' "$work/log.drum"
 RAYON_NUM_THREADS=1 ./target/release/arachis run examples/scenarios/drum.ron --out "$work/a" \

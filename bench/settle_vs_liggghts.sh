@@ -9,8 +9,8 @@ cd "$(dirname "$0")/.."
 anchor=${1:-bench/liggghts}
 work=$(mktemp -d)
 cargo build --release --quiet
-cp "$anchor/settle.in" "$work/"
-sed 's/^units si$/units si\nprocessors 2 1 1/' "$anchor/settle.in" > "$work/settle2.in"
+. bench/liggghts/inputs.sh
+settle_inputs "$(realpath "$anchor")" "$work"
 lig() { # input, procs
   if [ "$2" = 1 ]; then (cd "$work" && liggghts -in "$1" > "log.$1.$2"); else
     (cd "$work" && mpirun --allow-run-as-root -np 2 liggghts -in "$1" > "log.$1.$2"); fi
