@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// File magic.
 const MAGIC: &[u8; 8] = b"ARACHCKP";
 /// Version of the state layout; bump when a serialised type changes.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// Sub-directory of a run's output that holds its checkpoints.
 pub const DIR: &str = "checkpoints";
 

@@ -193,3 +193,53 @@ fn a_paddle_sweeping_a_resting_charge_finds_every_contact_a_full_search_finds() 
     );
     assert!(sim.rebuilds() > 5, "too few rebuilds to exercise the gaps");
 }
+
+#[test]
+fn a_restored_surface_builds_the_same_cell_index_and_stores_none() {
+    // A checkpoint stores the index's margin, not its cells: the encoded surface with an
+    // index is at most a few bytes longer than the one without. Decoded, it must build the
+    // same cells: for 20 000 seeded spheres, bit for bit the same contacts (points, normals,
+    // overlaps) and the same distance bounds as the surface that was encoded.
+    let s = indexed_drum();
+    let config = bincode::config::standard();
+    let bytes = bincode::serde::encode_to_vec(&s, config).unwrap();
+    let bare = MeshSurface::new(&mesh(&drum(0.05, 0.04, 32)), Side::Both);
+    let bare_len = bincode::serde::encode_to_vec(&bare, config).unwrap().len();
+    assert!(
+        bytes.len() <= bare_len + 16,
+        "the encoded index holds {} bytes more than the margin",
+        bytes.len() - bare_len
+    );
+    let (restored, _): (MeshSurface, usize) =
+        bincode::serde::decode_from_slice(&bytes, config).unwrap();
+    let contacts = |surface: &MeshSurface, x: &Vec3, r: f64| {
+        let mut found = Vec::new();
+        surface.for_each_contact(x, r, |c| {
+            found.push([c.point, c.normal, Vec3::repeat(c.overlap)].map(|v| v.map(f64::to_bits)))
+        });
+        found
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut touching = 0;
+    for _ in 0..20_000 {
+        let x = Vec3::new(
+            rng.random_range(-0.055..0.055),
+            rng.random_range(-0.005..0.045),
+            rng.random_range(-0.055..0.055),
+        );
+        let r = rng.random_range(2e-4..1.5e-3);
+        let found = contacts(&s, &x, r);
+        touching += usize::from(!found.is_empty());
+        assert_eq!(
+            found,
+            contacts(&restored, &x, r),
+            "sphere at {x:?}, r = {r}"
+        );
+        assert_eq!(
+            s.distance_lower_bound(&x).to_bits(),
+            restored.distance_lower_bound(&x).to_bits(),
+            "bound at {x:?}"
+        );
+    }
+    assert!(touching > 500, "only {touching} spheres touch the drum");
+}

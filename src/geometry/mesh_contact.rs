@@ -27,6 +27,7 @@ use parry3d_f64::math::{Pose as PPose, Vector as PVec};
 use parry3d_f64::query::PointQueryWithLocation;
 use parry3d_f64::shape::{Cuboid, TriMesh, TrianglePointLocation};
 use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
 
 use super::mesh_import::TriangleMesh;
 
@@ -120,7 +121,7 @@ const NO_CANDIDATE: Candidate = Candidate {
 /// least (k − 1)·h + margin from the mesh: the straight path to its closest point on the mesh
 /// leaves the block of 2k − 1 cells around it, all empty, after at least (k − 1)·h, and from
 /// the block's surface (which belongs to an empty cell) the mesh is farther than the margin.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
 struct CellIndex {
     origin: Vec3,
     inv_h: f64,
@@ -132,8 +133,18 @@ struct CellIndex {
     offsets: Vec<u32>,
     triangles: Vec<u32>,
     /// Clearance of each cell, in cells (0: lists triangles; capped at [`MAX_CLEAR_CELLS`]).
-    #[serde(default)]
     clear: Vec<u8>,
+}
+
+/// A surface's cell index and the margin it is built for. Checkpoints store the margin only:
+/// the cells follow from the mesh and the margin, so a restored surface builds the same
+/// cells again at its first query (tens of megabytes a part not written to every checkpoint).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct IndexSlot {
+    /// Largest sphere radius the cells serve, m.
+    margin: f64,
+    #[serde(skip)]
+    cells: OnceLock<CellIndex>,
 }
 
 impl CellIndex {
@@ -335,7 +346,7 @@ pub struct MeshSurface {
     local_min: Vec3,
     local_max: Vec3,
     /// Cells of the local frame listing the triangles within reach (see [`CellIndex`]).
-    index: Option<CellIndex>,
+    index: Option<IndexSlot>,
     rotation: Matrix3<f64>,
     translation: Vec3,
     world_min: Vec3,
@@ -513,13 +524,22 @@ impl MeshSurface {
     /// still use the BVH).
     pub fn build_index(&mut self, max_radius: f64) {
         if max_radius > 0.0 && max_radius.is_finite() {
-            self.index = Some(CellIndex::build(
-                &self.mesh,
-                self.local_min,
-                self.local_max,
-                max_radius,
-            ));
+            let cells = CellIndex::build(&self.mesh, self.local_min, self.local_max, max_radius);
+            self.index = Some(IndexSlot {
+                margin: max_radius,
+                cells: OnceLock::from(cells),
+            });
         }
+    }
+
+    /// The cell index, built again first if the surface was just restored from a checkpoint.
+    #[inline]
+    fn index(&self) -> Option<&CellIndex> {
+        self.index.as_ref().map(|slot| {
+            slot.cells.get_or_init(|| {
+                CellIndex::build(&self.mesh, self.local_min, self.local_max, slot.margin)
+            })
+        })
     }
 
     /// Builds the cell index (see [`MeshSurface::build_index`]) unless one already serves
@@ -595,7 +615,7 @@ impl MeshSurface {
             .sup(&Vec3::zeros())
             .norm()
             * (1.0 - CLEAR_SAFETY);
-        match &self.index {
+        match self.index() {
             Some(ix) if outside < beat => outside.max(ix.distance_lower_bound(&xl)),
             _ => outside,
         }
@@ -628,7 +648,7 @@ impl MeshSurface {
             return;
         }
         let xl = self.rotation.tr_mul(&(x - self.translation));
-        match &self.index {
+        match self.index() {
             Some(ix) if r <= ix.margin => {
                 let near = ix.near(&xl);
                 if !near.is_empty() {
