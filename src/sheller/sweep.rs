@@ -474,17 +474,18 @@ fn shell_damage(pods_csv: &Path) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
-/// Mean and sample standard deviation (0 for one value; NaN for none).
+/// Mean and sample standard deviation (the deviation NaN for one value; both NaN for none).
 fn mean_std(v: &[f64]) -> (f64, f64) {
     if v.is_empty() {
         return (f64::NAN, f64::NAN);
     }
     let n = v.len() as f64;
     let m = v.iter().sum::<f64>() / n;
+    // One sample has no spread to estimate: NaN, which the table prints as "one seed".
     let s = if v.len() > 1 {
         (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
     } else {
-        0.0
+        f64::NAN
     };
     (m, s)
 }
@@ -492,6 +493,8 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
 fn fmt_ms((m, s): (f64, f64)) -> String {
     if m.is_nan() {
         "—".into()
+    } else if s.is_nan() {
+        format!("{m:.1} (one seed)")
     } else {
         format!("{m:.1} ± {s:.1}")
     }
