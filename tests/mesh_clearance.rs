@@ -1,6 +1,7 @@
 //! The mesh clearance that lets the boundary pass skip the mesh queries of particles far from
-//! every part: its distance bound never exceeds the true distance, a mesh's travel bounds how
-//! far any of its points has moved, and a paddle sweeping a resting charge finds every contact
+//! every part: its distance bound never exceeds the true distance and is that distance near
+//! the part, a mesh's travel bounds how far any of its points has moved (and no more than a
+//! turn moves its farthest vertex), and a paddle sweeping a resting charge finds every contact
 //! that a full search finds.
 
 mod machine_common;
@@ -114,6 +115,72 @@ fn no_point_of_a_moving_mesh_moves_farther_than_its_travel() {
             );
         }
     }
+}
+
+#[test]
+fn the_bound_within_reach_is_the_distance_itself() {
+    // 20 000 seeded points around the turned and moved drum: within 4 mm of its surface,
+    // `distance_lower_bound_within(x, 4 mm)` must be parry's exact point–mesh distance to
+    // 2e-9 of it (the bound's rounding safety is 1e-9; it is what lets a particle near one
+    // part skip the others); farther, it must still not exceed the distance.
+    let mut s = indexed_drum();
+    let rot = UnitQuaternion::from_axis_angle(&Vec3::z_axis(), 0.7);
+    let shift = Vec3::new(-0.03, 0.02, 0.01);
+    s.set_pose(&rot, &shift);
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let reach = 4e-3;
+    let mut near = 0;
+    for _ in 0..20_000 {
+        let local = Vec3::new(
+            rng.random_range(-0.06..0.06),
+            rng.random_range(-0.01..0.05),
+            rng.random_range(-0.06..0.06),
+        );
+        let exact = s
+            .trimesh()
+            .distance_to_local_point(PVec::new(local.x, local.y, local.z), false);
+        let bound = s.distance_lower_bound_within(&(rot * local + shift), reach);
+        assert!(
+            bound <= exact + 1e-15,
+            "at {local:?}: bound {bound} > distance {exact}"
+        );
+        if exact < reach {
+            assert!(
+                exact - bound <= 2e-9 * exact + 1e-15,
+                "at {local:?}: bound {bound}, distance {exact}"
+            );
+            near += 1;
+        }
+    }
+    assert!(near > 1000, "only {near} points within reach");
+}
+
+#[test]
+fn a_turn_about_an_axis_across_the_farthest_vertex_moves_it_by_the_whole_travel() {
+    // The travel bound is ‖ΔR‖₂·reach + |Δt|: for a turn by θ about an axis through the origin
+    // and across the vertex farthest from it, that vertex moves by exactly 2 sin(θ/2)·reach,
+    // so the bound must be within 2e-6 of its displacement (the Frobenius norm would give
+    // √2 times it).
+    let mut s = indexed_drum();
+    let before = s.world_vertices();
+    let far = *before
+        .iter()
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .expect("the drum has vertices");
+    let axis = nalgebra::Unit::new_normalize(far.cross(&Vec3::new(0.3, -0.2, 0.9)));
+    for theta in [1e-7, 1e-4, 0.05, 0.5] {
+        let t0 = s.travel();
+        let turned = UnitQuaternion::from_axis_angle(&axis, theta);
+        s.set_pose(&turned, &Vec3::zeros());
+        let moved = (turned * far - far).norm();
+        let travel = s.travel() - t0;
+        assert!(
+            travel >= moved && travel <= moved * (1.0 + 2e-6),
+            "turn {theta}: travel {travel}, farthest vertex moved {moved}"
+        );
+        s.set_pose(&UnitQuaternion::identity(), &Vec3::zeros());
+    }
+    assert!(s.travel() > 0.0 && before.len() > 3);
 }
 
 #[test]

@@ -1,13 +1,17 @@
-//! How far each particle was from every machine-part mesh at the last neighbour rebuild, so
+//! How far each particle was from each machine-part mesh at the last neighbour rebuild, so
 //! that the boundary pass can skip the mesh queries of the particles that cannot have reached
-//! a mesh since (most of a drum's or a machine's charge, every step).
+//! a mesh since (most of a drum's or a machine's charge, every step), and, for a particle near
+//! one mesh, the queries of the meshes it is far from.
 //!
-//! At a rebuild, particle i stands at its anchor aᵢ, and cᵢ is a lower bound on the gap
-//! between its surface and the nearest mesh. Since then, the particle has moved |xᵢ − aᵢ| and
-//! no point of mesh b has moved farther than its travel Tᵦ (see
+//! At a rebuild, particle i stands at its anchor aᵢ, and cᵢᵦ is a lower bound on the gap
+//! between its surface and mesh b. Since then, the particle has moved |xᵢ − aᵢ| and no point
+//! of mesh b has moved farther than its travel Tᵦ (see
 //! [`MeshSurface::travel`](crate::geometry::MeshSurface::travel)). If
-//! |xᵢ − aᵢ| + maxᵦ Tᵦ < cᵢ, the particle touches no mesh: its queries would find nothing, so
-//! skipping them changes no bit of the run.
+//! |xᵢ − aᵢ| + Tᵦ < cᵢᵦ, the particle touches no point of mesh b: its query would find nothing,
+//! so skipping it changes no bit of the run. The bound is the exact distance where it is
+//! within reach of the next interval (half the skin, which a particle may move before the
+//! next rebuild, plus twice the mesh's travel over the last interval); farther, the bounding
+//! box's and the cell index's coarser bounds do.
 
 use super::{Body, Surface};
 use crate::Vec3;
@@ -15,92 +19,157 @@ use rayon::prelude::*;
 
 /// Relative safety on the particle radius, against rounding in the contact search.
 const RADIUS_SAFETY: f64 = 1e-9;
+/// The most bodies whose meshes a particle can skip one by one (bits of a `u64`); with more
+/// bodies, the gaps are not used.
+const MAX_BODIES: usize = 64;
 
 /// Particle–mesh gaps at the last rebuild and the meshes' travel then.
 #[derive(Clone, Debug, Default)]
 pub struct MeshClearance {
     /// Lower bound on each particle's gap to the nearest mesh at its anchor, m (may be < 0).
     gap: Vec<f64>,
+    /// Lower bound on each particle's gap to each mesh: particle i's gap to mesh k of
+    /// `meshes` is `mesh_gap[i * meshes.len() + k]`, m.
+    mesh_gap: Vec<f64>,
+    /// Body index of each mesh.
+    meshes: Vec<usize>,
     /// Travel of each body's mesh at the rebuild, m (NaN for bodies that are not meshes).
     travel: Vec<f64>,
+    /// How far each mesh has moved since the rebuild (scratch of [`Self::view`]), m.
+    moved: Vec<f64>,
 }
 
 /// What the boundary pass reads: the gaps, less how far the meshes may have moved.
 #[derive(Clone, Copy)]
 pub struct ClearanceView<'a> {
-    /// Each particle's gap at its anchor, m.
-    pub gap: &'a [f64],
+    /// Each particle's gap to the nearest mesh at its anchor, m.
+    gap: &'a [f64],
     /// The farthest any mesh point has moved since, m.
-    pub travel: f64,
+    travel: f64,
+    /// Each particle's gap to each mesh, m (see [`MeshClearance`]).
+    mesh_gap: &'a [f64],
+    /// Body index of each mesh.
+    meshes: &'a [usize],
+    /// How far each mesh has moved since, m.
+    moved: &'a [f64],
 }
 
 impl ClearanceView<'_> {
-    /// Whether particle `i`, `moved2` (m²) from its anchor, is clear of every mesh.
+    /// The bodies whose meshes particle `i`, `moved2` (m²) from its anchor, may touch: bit b
+    /// set for body b (0: clear of every mesh).
     #[inline]
-    pub fn clear(&self, i: usize, moved2: f64) -> bool {
-        let slack = self.gap[i] - self.travel;
-        slack > 0.0 && moved2 < slack * slack
+    pub fn meshes_in_reach(&self, i: usize, moved2: f64) -> u64 {
+        let clear = |gap: f64, travel: f64| {
+            let slack = gap - travel;
+            slack > 0.0 && moved2 < slack * slack
+        };
+        if clear(self.gap[i], self.travel) {
+            return 0;
+        }
+        let k = self.meshes.len();
+        let gaps = &self.mesh_gap[i * k..(i + 1) * k];
+        let mut reach = 0u64;
+        for ((&gap, &moved), &body) in gaps.iter().zip(self.moved).zip(self.meshes) {
+            if !clear(gap, moved) {
+                reach |= 1 << body;
+            }
+        }
+        reach
     }
 }
 
 impl MeshClearance {
     /// Measures the gaps of particles at `positions` with `radii` (the new anchors) to the
-    /// meshes of `bodies` at their current poses. Without meshes, keeps nothing.
-    pub fn measure(&mut self, bodies: &[Body], positions: &[Vec3], radii: &[f64]) {
-        let meshes: Vec<_> = bodies
+    /// meshes of `bodies` at their current poses, for a neighbour list rebuilt when a particle
+    /// has moved `half_skin` (m). Without meshes, or with more than [`MAX_BODIES`] bodies,
+    /// keeps nothing.
+    pub fn measure(&mut self, bodies: &[Body], positions: &[Vec3], radii: &[f64], half_skin: f64) {
+        let same_bodies = self.travel.len() == bodies.len();
+        let meshes: Vec<(usize, &crate::geometry::MeshSurface, f64)> = bodies
             .iter()
-            .filter_map(|b| match &b.surface {
-                Surface::Mesh(m) => Some(m.as_ref()),
+            .enumerate()
+            .filter_map(|(b, body)| match &body.surface {
+                Surface::Mesh(m) => {
+                    // The mesh's travel over the last interval, if it was measured then.
+                    let last = if same_bodies {
+                        m.travel() - self.travel[b]
+                    } else {
+                        0.0
+                    };
+                    let last = if last >= 0.0 { last } else { 0.0 };
+                    Some((b, m.as_ref(), half_skin + 2.0 * last))
+                }
                 Surface::Planes(_) => None,
             })
             .collect();
         self.gap.clear();
+        self.mesh_gap.clear();
+        self.meshes.clear();
         self.travel.clear();
-        if meshes.is_empty() {
+        if meshes.is_empty() || bodies.len() > MAX_BODIES {
             return;
         }
+        self.meshes.extend(meshes.iter().map(|(b, _, _)| *b));
         self.travel.extend(bodies.iter().map(|b| match &b.surface {
             Surface::Mesh(m) => m.travel(),
             Surface::Planes(_) => f64::NAN,
         }));
-        positions
-            .par_iter()
-            .zip(radii)
-            .map(|(x, r)| {
-                // A mesh whose bound cannot come below the nearest so far is not looked up.
-                let d = meshes.iter().fold(f64::INFINITY, |nearest, m| {
-                    nearest.min(m.distance_lower_bound_below(x, nearest))
-                });
-                d - r * (1.0 + RADIUS_SAFETY)
+        let k = meshes.len();
+        self.mesh_gap.resize(positions.len() * k, 0.0);
+        self.mesh_gap
+            .par_chunks_mut(k)
+            .zip(positions.par_iter().zip(radii))
+            .map(|(gaps, (x, r))| {
+                let mut nearest = f64::INFINITY;
+                for (g, (_, m, exact_below)) in gaps.iter_mut().zip(&meshes) {
+                    let r = r * (1.0 + RADIUS_SAFETY);
+                    *g = m.distance_lower_bound_within(x, r + exact_below) - r;
+                    nearest = nearest.min(*g);
+                }
+                nearest
             })
             .collect_into_vec(&mut self.gap);
     }
 
     /// The gaps for a pass over `n` particles among `bodies`, if they were measured for these
     /// particles and bodies.
-    pub fn view(&self, bodies: &[Body], n: usize) -> Option<ClearanceView<'_>> {
+    pub fn view(&mut self, bodies: &[Body], n: usize) -> Option<ClearanceView<'_>> {
         if self.gap.len() != n || self.travel.len() != bodies.len() || n == 0 {
             return None;
         }
-        let mut travel = 0.0f64;
-        for (b, then) in bodies.iter().zip(&self.travel) {
-            if let Surface::Mesh(m) = &b.surface {
-                let moved = m.travel() - then;
-                // A body that became a mesh (NaN) or was replaced (< 0) since voids the gaps.
-                if !(moved >= 0.0) {
-                    return None;
-                }
-                travel = travel.max(moved);
+        self.moved.clear();
+        for &b in &self.meshes {
+            let Surface::Mesh(m) = &bodies[b].surface else {
+                return None;
+            };
+            let moved = m.travel() - self.travel[b];
+            // A body that became a mesh (NaN) or was replaced (< 0) since voids the gaps.
+            if !(moved >= 0.0) {
+                return None;
             }
+            self.moved.push(moved);
+        }
+        // A body that became a mesh since voids the gaps too.
+        let meshes_now = bodies
+            .iter()
+            .filter(|b| matches!(b.surface, Surface::Mesh(_)))
+            .count();
+        if meshes_now != self.meshes.len() {
+            return None;
         }
         Some(ClearanceView {
             gap: &self.gap,
-            travel,
+            travel: self.moved.iter().copied().fold(0.0, f64::max),
+            mesh_gap: &self.mesh_gap,
+            meshes: &self.meshes,
+            moved: &self.moved,
         })
     }
 
     /// Bytes held.
     pub fn memory_bytes(&self) -> usize {
-        (self.gap.capacity() + self.travel.capacity()) * 8
+        (self.gap.capacity() + self.mesh_gap.capacity() + self.travel.capacity()) * 8
+            + self.meshes.capacity() * std::mem::size_of::<usize>()
+            + self.moved.capacity() * 8
     }
 }

@@ -28,6 +28,9 @@ use serde::{Deserialize, Serialize};
 pub const CHUNK: usize = 1024;
 /// A previous contact on the same body passes its history on if the normals agree this well.
 const SAME_CONTACT_COS: f64 = 0.7;
+/// The mesh mask of a particle whose mesh queries cannot be skipped: every body (see
+/// [`ClearanceView::meshes_in_reach`]; bodies from the 65th on are always queried).
+const ALL_MESHES: u64 = u64::MAX;
 /// A contact with a one-sided part that begins deeper than this × the radius is a sphere
 /// passing through from the back, not one arriving at the front: an arriving sphere's first
 /// overlap is one step's approach (µm), a crossing sphere's is about its radius.
@@ -122,8 +125,8 @@ pub struct Drift<'a> {
     /// Positions at the last neighbour rebuild, to measure how far each particle has moved
     /// (`None`: not measured).
     pub anchor: Option<&'a [Vec3]>,
-    /// The particles' gaps to the meshes at the anchor: a particle that cannot have reached
-    /// a mesh since skips the mesh queries (needs `anchor`).
+    /// The particles' gaps to the meshes at the anchor: a particle skips the queries of the
+    /// meshes it cannot have reached since (needs `anchor`).
     pub clearance: Option<ClearanceView<'a>>,
 }
 
@@ -232,7 +235,7 @@ impl BoundaryContacts {
                 for (k, (f, t)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
                     let i = c * CHUNK + k;
                     let (x, v, w) = (&mut xc[k], &mut vc[k], &mut wc[k]);
-                    let mut meshes = true;
+                    let mut meshes = ALL_MESHES;
                     if let Some(d) = &pass.drift {
                         let body = MassProperties {
                             mass: mass[i],
@@ -243,13 +246,15 @@ impl BoundaryContacts {
                         (speed2, moved2) = d.advance(&body, pass.dt, i, speed2, (f, t), (x, v, w));
                         if let Some(m2) = moved2 {
                             moved = moved.max(m2);
-                            meshes = !d.clearance.is_some_and(|c| c.clear(i, m2));
+                            if let Some(c) = &d.clearance {
+                                meshes = c.meshes_in_reach(i, m2);
+                            }
                         }
                     }
                     *f = Vec3::zeros();
                     *t = Vec3::zeros();
                     let r = radius[i];
-                    if !screen.may_touch(x, r, meshes) {
+                    if !screen.may_touch(x, r, meshes != 0) {
                         new.offsets.push(new.list.len() as u32);
                         continue;
                     }
@@ -319,7 +324,7 @@ impl Drift<'_> {
     }
 }
 
-/// The contacts of one sphere (particle `i`) with every body (meshes only when `meshes`),
+/// The contacts of one sphere (particle `i`) with every body (meshes only those in `meshes`),
 /// each taking its history from `history`: forces and torques added to `f` and `t`, the
 /// non-conservative parts to `nc` when energy is tracked, the reactions and contacts to
 /// the chunk's `new`.
@@ -329,7 +334,7 @@ fn sphere_contacts(
     pass: &BoundaryPass,
     sphere: &Sphere,
     history: &[BoundaryContact],
-    meshes: bool,
+    meshes: u64,
     new: &mut ChunkContacts,
     (f, t): (&mut Vec3, &mut Vec3),
     nc: Option<(&SharedMut<'_, Vec3>, &SharedMut<'_, Vec3>)>,
@@ -338,7 +343,7 @@ fn sphere_contacts(
     let r = sphere.r;
     let mut used = 0u64;
     for (b, body) in pass.bodies.iter().enumerate() {
-        if !meshes && matches!(body.surface, Surface::Mesh(_)) {
+        if b < 64 && meshes & (1 << b) == 0 && matches!(body.surface, Surface::Mesh(_)) {
             continue;
         }
         let one_sided = body.surface.one_sided();

@@ -24,7 +24,7 @@ use crate::Vec3;
 use nalgebra::{Matrix3, UnitQuaternion};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::{Pose as PPose, Vector as PVec};
-use parry3d_f64::query::PointQueryWithLocation;
+use parry3d_f64::query::{PointQuery, PointQueryWithLocation};
 use parry3d_f64::shape::{Cuboid, TriMesh, TrianglePointLocation};
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
@@ -46,6 +46,8 @@ const INDEX_HEADROOM: f64 = 1.25;
 const MAX_CLEAR_CELLS: u8 = u8::MAX;
 /// Relative safety on clearance bounds, against rounding in the contact search.
 const CLEAR_SAFETY: f64 = 1e-9;
+/// Relative safety on a pose change's travel bound, against rounding.
+const TRAVEL_SAFETY: f64 = 1e-6;
 
 /// Which side of a mesh particles touch.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -571,9 +573,13 @@ impl MeshSurface {
     /// Places the mesh: world = rotation · local + translation.
     pub fn set_pose(&mut self, rotation: &UnitQuaternion<f64>, translation: &Vec3) {
         let rotation = *rotation.to_rotation_matrix().matrix();
-        // A point p (local) moves by ΔR·p + Δt: at most ‖ΔR‖_F·|p| + |Δt|.
-        self.travel += (translation - self.translation).norm()
-            + (rotation - self.rotation).norm() * self.reach;
+        // A point p (local) moves by ΔR·p + Δt: at most ‖ΔR‖₂·|p| + |Δt|. ΔR = (Q − I)·R
+        // with Q a rotation, whose two nonzero singular values are equal, so ‖ΔR‖₂ is
+        // ‖ΔR‖_F / √2 (the Frobenius norm computed from the difference keeps its accuracy
+        // at small angles; TRAVEL_SAFETY covers its rounding).
+        let spin = (rotation - self.rotation).norm() * std::f64::consts::FRAC_1_SQRT_2;
+        self.travel +=
+            ((translation - self.translation).norm() + spin * self.reach) * (1.0 + TRAVEL_SAFETY);
         self.rotation = rotation;
         self.translation = *translation;
         let (lo, hi) = (self.local_min, self.local_max);
@@ -602,21 +608,40 @@ impl MeshSurface {
     /// A lower bound on the distance from `x` (world) to the surface at its pose, m: from
     /// the cell index's clearances (see [`CellIndex`]) and the local bounding box.
     pub fn distance_lower_bound(&self, x: &Vec3) -> f64 {
-        self.distance_lower_bound_below(x, f64::INFINITY)
+        self.coarse_bound(&self.to_local(x), f64::INFINITY)
     }
 
-    /// [`Self::distance_lower_bound`] where it is below `beat` (m); otherwise some value of at
-    /// least `beat`. The box bound alone settles that, sparing the cell index's lookup (a
-    /// cache miss in a large grid), when it already reaches `beat`.
-    pub fn distance_lower_bound_below(&self, x: &Vec3, beat: f64) -> f64 {
-        let xl = self.rotation.tr_mul(&(x - self.translation));
+    /// A lower bound on the distance from `x` (world) to the surface at its pose, m, that is
+    /// the distance itself (to rounding) where that is below `exact_below` (m). The bounding
+    /// box and the cell index settle the far points; only the near ones pay for the exact
+    /// distance (a descent of the mesh's BVH).
+    pub fn distance_lower_bound_within(&self, x: &Vec3, exact_below: f64) -> f64 {
+        let xl = self.to_local(x);
+        let bound = self.coarse_bound(&xl, exact_below);
+        if !(bound < exact_below) {
+            return bound;
+        }
+        let exact = self.mesh.distance_to_local_point(pv(&xl), false);
+        bound.max(exact * (1.0 - CLEAR_SAFETY))
+    }
+
+    /// The local-frame point of `x` (world).
+    #[inline]
+    fn to_local(&self, x: &Vec3) -> Vec3 {
+        self.rotation.tr_mul(&(x - self.translation))
+    }
+
+    /// The bounding box's bound on the distance from `xl` (local), m, raised by the cell
+    /// index's where the box's is below `beat` (m): the box alone spares the index's lookup
+    /// (a cache miss in a large grid) when it already reaches `beat`.
+    fn coarse_bound(&self, xl: &Vec3, beat: f64) -> f64 {
         let outside = (self.local_min - xl)
             .sup(&(xl - self.local_max))
             .sup(&Vec3::zeros())
             .norm()
             * (1.0 - CLEAR_SAFETY);
         match self.index() {
-            Some(ix) if outside < beat => outside.max(ix.distance_lower_bound(&xl)),
+            Some(ix) if outside < beat => outside.max(ix.distance_lower_bound(xl)),
             _ => outside,
         }
     }
@@ -647,7 +672,7 @@ impl MeshSurface {
         if sphere_outside_box(&self.world_min, &self.world_max, x, r) {
             return;
         }
-        let xl = self.rotation.tr_mul(&(x - self.translation));
+        let xl = self.to_local(x);
         match self.index() {
             Some(ix) if r <= ix.margin => {
                 let near = ix.near(&xl);

@@ -564,6 +564,7 @@ impl Simulation {
                 &self.bodies,
                 &self.particles.position,
                 &self.particles.radius,
+                0.5 * self.skin,
             );
             self.rebuilds += 1;
         }
