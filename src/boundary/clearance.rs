@@ -55,6 +55,13 @@ pub struct ClearanceView<'a> {
 }
 
 impl ClearanceView<'_> {
+    /// Whether a particle whose [`Self::meshes_in_reach`] is `reach` skips the mesh of body
+    /// `body` (bodies past [`MAX_BODIES`] are never skipped).
+    #[inline]
+    pub fn skips(reach: u64, body: usize) -> bool {
+        body < MAX_BODIES && reach & (1 << body) == 0
+    }
+
     /// The bodies whose meshes particle `i`, `moved2` (m²) from its anchor, may touch: bit b
     /// set for body b (0: clear of every mesh).
     #[inline]
@@ -90,13 +97,13 @@ impl MeshClearance {
             .enumerate()
             .filter_map(|(b, body)| match &body.surface {
                 Surface::Mesh(m) => {
-                    // The mesh's travel over the last interval, if it was measured then.
+                    // The mesh's travel over the last interval, if it was measured then (a
+                    // body that was no mesh then, NaN, or a replaced mesh, < 0, counts 0).
                     let last = if same_bodies {
-                        m.travel() - self.travel[b]
+                        (m.travel() - self.travel[b]).max(0.0)
                     } else {
                         0.0
                     };
-                    let last = if last >= 0.0 { last } else { 0.0 };
                     Some((b, m.as_ref(), half_skin + 2.0 * last))
                 }
                 Surface::Planes(_) => None,
@@ -120,9 +127,9 @@ impl MeshClearance {
             .par_chunks_mut(k)
             .zip(positions.par_iter().zip(radii))
             .map(|(gaps, (x, r))| {
+                let r = r * (1.0 + RADIUS_SAFETY);
                 let mut nearest = f64::INFINITY;
                 for (g, (_, m, exact_below)) in gaps.iter_mut().zip(&meshes) {
-                    let r = r * (1.0 + RADIUS_SAFETY);
                     *g = m.distance_lower_bound_within(x, r + exact_below) - r;
                     nearest = nearest.min(*g);
                 }
@@ -143,7 +150,7 @@ impl MeshClearance {
                 return None;
             };
             let moved = m.travel() - self.travel[b];
-            // A body that became a mesh (NaN) or was replaced (< 0) since voids the gaps.
+            // A mesh replaced since (its travel restarted) voids the gaps.
             if !(moved >= 0.0) {
                 return None;
             }

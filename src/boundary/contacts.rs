@@ -28,8 +28,8 @@ use serde::{Deserialize, Serialize};
 pub const CHUNK: usize = 1024;
 /// A previous contact on the same body passes its history on if the normals agree this well.
 const SAME_CONTACT_COS: f64 = 0.7;
-/// The mesh mask of a particle whose mesh queries cannot be skipped: every body (see
-/// [`ClearanceView::meshes_in_reach`]; bodies from the 65th on are always queried).
+/// The meshes in reach of a particle whose mesh queries cannot be skipped: every body's (see
+/// [`ClearanceView::meshes_in_reach`]).
 const ALL_MESHES: u64 = u64::MAX;
 /// A contact with a one-sided part that begins deeper than this × the radius is a sphere
 /// passing through from the back, not one arriving at the front: an arriving sphere's first
@@ -343,7 +343,7 @@ fn sphere_contacts(
     let r = sphere.r;
     let mut used = 0u64;
     for (b, body) in pass.bodies.iter().enumerate() {
-        if b < 64 && meshes & (1 << b) == 0 && matches!(body.surface, Surface::Mesh(_)) {
+        if ClearanceView::skips(meshes, b) && matches!(body.surface, Surface::Mesh(_)) {
             continue;
         }
         let one_sided = body.surface.one_sided();
