@@ -16,6 +16,13 @@ use parry3d_f64::query::PointQuery;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// A point drawn uniformly in the box whose per-axis ranges are `ranges` (x, y, z drawn in that
+/// order), m.
+fn random_point(rng: &mut ChaCha8Rng, ranges: [std::ops::Range<f64>; 3]) -> Vec3 {
+    let [x, y, z] = ranges.map(|r| rng.random_range(r));
+    Vec3::new(x, y, z)
+}
+
 /// The LIGGGHTS-anchor-like drum (R = 50 mm, L = 40 mm, 32 segments) with its cell index for
 /// spheres up to 1.5 mm.
 fn indexed_drum() -> MeshSurface {
@@ -41,11 +48,7 @@ fn the_distance_bound_never_exceeds_the_distance_to_the_mesh() {
     let (m, h) = (1.5e-3, 3e-3);
     let mut useful = 0;
     for _ in 0..20_000 {
-        let local = Vec3::new(
-            rng.random_range(-0.08..0.08),
-            rng.random_range(-0.03..0.07),
-            rng.random_range(-0.08..0.08),
-        );
+        let local = random_point(&mut rng, [-0.08..0.08, -0.03..0.07, -0.08..0.08]);
         let world = rot * local + shift;
         let exact = s
             .trimesh()
@@ -87,17 +90,12 @@ fn no_point_of_a_moving_mesh_moves_farther_than_its_travel() {
     let mut shift = Vec3::zeros();
     let mut history = vec![(s.travel(), s.world_vertices())];
     for _ in 0..200 {
-        let axis = nalgebra::Unit::new_normalize(Vec3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
+        let axis = nalgebra::Unit::new_normalize(random_point(
+            &mut rng,
+            [-1.0..1.0, -1.0..1.0, -1.0..1.0],
         ));
         rot = UnitQuaternion::from_axis_angle(&axis, rng.random_range(0.0..0.2)) * rot;
-        shift += Vec3::new(
-            rng.random_range(-5e-3..5e-3),
-            rng.random_range(-5e-3..5e-3),
-            rng.random_range(-5e-3..5e-3),
-        );
+        shift += random_point(&mut rng, [-5e-3..5e-3, -5e-3..5e-3, -5e-3..5e-3]);
         s.set_pose(&rot, &shift);
         history.push((s.travel(), s.world_vertices()));
     }
@@ -131,11 +129,7 @@ fn the_bound_within_reach_is_the_distance_itself() {
     let reach = 4e-3;
     let mut near = 0;
     for _ in 0..20_000 {
-        let local = Vec3::new(
-            rng.random_range(-0.06..0.06),
-            rng.random_range(-0.01..0.05),
-            rng.random_range(-0.06..0.06),
-        );
+        let local = random_point(&mut rng, [-0.06..0.06, -0.01..0.05, -0.06..0.06]);
         let exact = s
             .trimesh()
             .distance_to_local_point(PVec::new(local.x, local.y, local.z), false);
@@ -289,11 +283,7 @@ fn a_restored_surface_builds_the_same_cell_index_and_stores_none() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let mut touching = 0;
     for _ in 0..20_000 {
-        let x = Vec3::new(
-            rng.random_range(-0.055..0.055),
-            rng.random_range(-0.005..0.045),
-            rng.random_range(-0.055..0.055),
-        );
+        let x = random_point(&mut rng, [-0.055..0.055, -0.005..0.045, -0.055..0.055]);
         let r = rng.random_range(2e-4..1.5e-3);
         let found = contacts(&s, &x, r);
         touching += usize::from(!found.is_empty());

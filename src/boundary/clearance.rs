@@ -145,23 +145,18 @@ impl MeshClearance {
             return None;
         }
         self.moved.clear();
-        for &b in &self.meshes {
-            let Surface::Mesh(m) = &bodies[b].surface else {
-                return None;
-            };
-            let moved = m.travel() - self.travel[b];
-            // A mesh replaced since (its travel restarted) voids the gaps.
-            if !(moved >= 0.0) {
-                return None;
+        for (b, then) in bodies.iter().zip(&self.travel) {
+            if let Surface::Mesh(m) = &b.surface {
+                let moved = m.travel() - then;
+                // A body that became a mesh (NaN) or was replaced (< 0) since voids the gaps.
+                if !(moved >= 0.0) {
+                    return None;
+                }
+                self.moved.push(moved);
             }
-            self.moved.push(moved);
         }
-        // A body that became a mesh since voids the gaps too.
-        let meshes_now = bodies
-            .iter()
-            .filter(|b| matches!(b.surface, Surface::Mesh(_)))
-            .count();
-        if meshes_now != self.meshes.len() {
+        // So does a mesh that is a mesh no more.
+        if self.moved.len() != self.meshes.len() {
             return None;
         }
         Some(ClearanceView {
