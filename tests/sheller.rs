@@ -263,6 +263,28 @@ fn a_sweep_runs_one_point_alone_then_the_rest_then_collects() {
     assert!(files.iter().any(|f| f.ends_with("sweep_shell_damage.png")));
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5, "{csv}");
+    // The lowest-to-highest change of the shelling rate, worked from the CSV alone: the
+    // difference of the means and Welch's standard error of it, as the table prints them.
+    let rate_at = |rpm: &str| -> Vec<f64> {
+        csv.lines()
+            .skip(1)
+            .filter(|l| l.split(',').next() == Some(rpm))
+            .map(|l| 100.0 * l.split(',').nth(3).unwrap().parse::<f64>().unwrap())
+            .collect()
+    };
+    let (lo, hi) = (rate_at("300"), rate_at("400"));
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let var = |v: &[f64]| {
+        let m = mean(v);
+        v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() as f64 - 1.0)
+    };
+    let change = mean(&hi) - mean(&lo);
+    let se = (var(&lo) / lo.len() as f64 + var(&hi) / hi.len() as f64).sqrt();
+    let row = format!("| shelling rate (%) | {change:+.1} | {se:.1} |");
+    assert!(
+        table.contains("From 300 to 400 rpm") && table.contains(&row),
+        "{row} not in\n{table}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

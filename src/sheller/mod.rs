@@ -6,5 +6,6 @@ pub mod end_rule;
 pub mod outcome;
 pub mod run;
 pub mod slurm;
+pub mod speed_trend;
 pub mod sweep;
 pub mod timeline;

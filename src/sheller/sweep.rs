@@ -5,6 +5,7 @@
 //! exist into a table (mean ± sample standard deviation over seeds) and PNG plots.
 
 use super::run::{can_resume, resume_sheller, run_sheller};
+use super::speed_trend::{SpeedTrend, TrendVerdict};
 use crate::error::{Error, InputError, Result};
 use crate::experiments::study::point_signature;
 use crate::field_check::{at_least_one, not_empty, positive, FieldError, Nested};
@@ -400,10 +401,63 @@ fn sweep_md(rows: &[SpeedRow], missing: &[usize]) -> String {
             fmt_ms(pw)
         );
     }
+    let by_speed = |a: &&SpeedRow, b: &&SpeedRow| a.rpm.total_cmp(&b.rpm);
+    if let (Some(lo), Some(hi)) = (rows.iter().min_by(by_speed), rows.iter().max_by(by_speed)) {
+        if lo.rpm != hi.rpm {
+            trend_md(&mut md, lo, hi);
+        }
+    }
     if !missing.is_empty() {
         let _ = writeln!(md, "\nmissing points (not run or failed): {missing:?}");
     }
     md
+}
+
+/// The change of each response from the lowest speed `lo` to the highest `hi`, against twice
+/// its standard error (a line saying why not when either speed has fewer than two seeds).
+fn trend_md(md: &mut String, lo: &SpeedRow, hi: &SpeedRow) {
+    let _ = writeln!(
+        md,
+        "\nFrom {} to {} rpm: the change of the mean against twice its standard error \
+         (Welch, each speed's own seed scatter).\n",
+        lo.rpm, hi.rpm
+    );
+    let names = [
+        "shelling rate (%)",
+        "kernel breakage (%)",
+        "drum power to pods (W)",
+        "broken shell bonds per pod",
+    ];
+    let mut rows = String::new();
+    for (k, name) in names.iter().enumerate() {
+        let at = |r: &SpeedRow| (r.stats[k].0, r.stats[k].1, r.points.len());
+        let Some(t) = SpeedTrend::between(at(lo), at(hi)) else {
+            continue;
+        };
+        let verdict = match t.verdict() {
+            TrendVerdict::Beyond => "beyond 2 SE",
+            TrendVerdict::Within => "within 2 SE",
+            TrendVerdict::NoChange => "no change (every seed the same)",
+        };
+        let _ = writeln!(
+            rows,
+            "| {name} | {:+.1} | {:.1} | {:.1} | {verdict} |",
+            t.change,
+            t.std_error,
+            t.ratio()
+        );
+    }
+    if rows.is_empty() {
+        let _ = writeln!(
+            md,
+            "Not yet: each of the two speeds needs at least two stored seeds ({} and {} now).",
+            lo.points.len(),
+            hi.points.len()
+        );
+    } else {
+        md.push_str("| response | change | standard error | \\|change\\| / SE | verdict |\n|---|---|---|---|---|\n");
+        md.push_str(&rows);
+    }
 }
 
 /// The sweep's plots against drum speed, points per seed and lines through the means:
