@@ -1,0 +1,146 @@
+//! How close the bonds of a stored run come to their strength: reads a checkpoint (a sheller
+//! run's, `OUT/checkpoints/ckpt_*.bin`), runs it on for `--steps` steps and, after every step,
+//! takes each intact bond's load as a fraction of its strength, max(σ/σc, τ/τc) (the bond law's
+//! stresses, docs/physics.md). Prints, per material pair, the bonds watched, the ones that broke
+//! in the window, and the quantiles of the peak fraction over the window of those that held.
+//! A pair with no breakage in a run reads here how far from breaking its bonds stay.
+//!
+//! ```sh
+//! cargo run --release --example bond_margin -- out/sheller/checkpoints/ckpt_000000300000.bin --steps 20000
+//! ```
+
+use arachis::checkpoint;
+use arachis::run::RunState;
+use arachis::solver::Simulation;
+use clap::Parser;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(about = "How close a stored run's bonds come to their strength")]
+struct Cli {
+    /// The checkpoint to run on from.
+    checkpoint: PathBuf,
+    /// Steps to watch.
+    #[arg(long, default_value_t = 20_000)]
+    steps: u64,
+}
+
+/// Every bond's peak load fraction over the window, by bond id.
+struct Watch {
+    /// Material pair of each bond (index into `names`).
+    pair: Vec<usize>,
+    /// Material pairs, by name.
+    names: Vec<(String, String)>,
+    /// Peak fraction of its strength (NaN: not intact at the start, so not watched).
+    peak: Vec<f64>,
+    /// Watched bonds that broke in the window.
+    broke: Vec<bool>,
+}
+
+impl Watch {
+    /// The watch of `sim`'s bonds intact now.
+    fn new(sim: &Simulation) -> Self {
+        let n = sim
+            .bonds
+            .list
+            .iter()
+            .map(|b| b.id as usize + 1)
+            .max()
+            .unwrap_or(0);
+        let mut w = Watch {
+            pair: vec![0; n],
+            names: Vec::new(),
+            peak: vec![f64::NAN; n],
+            broke: vec![false; n],
+        };
+        let p = &sim.particles;
+        for b in &sim.bonds.list {
+            let (mi, mj) = (p.material[b.i as usize], p.material[b.j as usize]);
+            let key = (
+                sim.materials[mi.min(mj) as usize].name.clone(),
+                sim.materials[mi.max(mj) as usize].name.clone(),
+            );
+            let k = w.names.iter().position(|x| *x == key).unwrap_or_else(|| {
+                w.names.push(key);
+                w.names.len() - 1
+            });
+            w.pair[b.id as usize] = k;
+            if b.is_intact() {
+                w.peak[b.id as usize] = 0.0;
+            }
+        }
+        w.update(sim);
+        w
+    }
+
+    /// Raises each watched intact bond's peak to this step's fraction max(σ/σc, τ/τc), and
+    /// marks the watched bonds that are no longer intact.
+    fn update(&mut self, sim: &Simulation) {
+        for b in &sim.bonds.list {
+            let id = b.id as usize;
+            if self.peak[id].is_nan() {
+                continue;
+            }
+            if !b.is_intact() {
+                self.broke[id] = true;
+                continue;
+            }
+            let sec = sim.bonds.section(b);
+            let (sigma, tau) = b.load.stresses(sec);
+            self.peak[id] = self.peak[id].max((sigma / sec.sigma_c).max(tau / sec.tau_c));
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let state: RunState = match checkpoint::read(&cli.checkpoint) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let mut sim = state.sim;
+    sim.restore_schedules();
+    let t0 = sim.time;
+    let mut watch = Watch::new(&sim);
+    for _ in 0..cli.steps {
+        sim.step();
+        watch.update(&sim);
+    }
+    println!(
+        "{} steps from t = {t0:.4} s to {:.4} s ({} spheres)",
+        cli.steps,
+        sim.time,
+        sim.particles.len()
+    );
+    println!(
+        "| bonds | watched | broke | median peak (held) | 99 % peak (held) | largest peak (held) |"
+    );
+    println!("|---|---|---|---|---|---|");
+    for (k, (a, b)) in watch.names.iter().enumerate() {
+        let of_pair = |id: &usize| watch.pair[*id] == k && !watch.peak[*id].is_nan();
+        let ids: Vec<usize> = (0..watch.peak.len()).filter(of_pair).collect();
+        let broke = ids.iter().filter(|&&id| watch.broke[id]).count();
+        let mut peaks: Vec<f64> = ids
+            .iter()
+            .filter(|&&id| !watch.broke[id])
+            .map(|&id| watch.peak[id])
+            .collect();
+        if peaks.is_empty() {
+            continue;
+        }
+        peaks.sort_by(f64::total_cmp);
+        let q = |f: f64| peaks[((peaks.len() - 1) as f64 * f).round() as usize];
+        println!(
+            "| {a}–{b} | {} | {broke} | {:.3} | {:.3} | {:.3} |",
+            ids.len(),
+            q(0.5),
+            q(0.99),
+            q(1.0)
+        );
+    }
+    ExitCode::SUCCESS
+}
