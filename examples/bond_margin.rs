@@ -116,31 +116,58 @@ fn main() -> ExitCode {
         sim.time,
         sim.particles.len()
     );
+    let summaries: Vec<(String, usize, usize, Vec<f64>)> = watch
+        .names
+        .iter()
+        .enumerate()
+        .map(|(k, (a, b))| {
+            let of_pair = |id: &usize| watch.pair[*id] == k && !watch.peak[*id].is_nan();
+            let ids: Vec<usize> = (0..watch.peak.len()).filter(of_pair).collect();
+            let broke = ids.iter().filter(|&&id| watch.broke[id]).count();
+            let mut held: Vec<f64> = ids
+                .iter()
+                .filter(|&&id| !watch.broke[id])
+                .map(|&id| watch.peak[id])
+                .collect();
+            held.sort_by(f64::total_cmp);
+            (format!("{a}–{b}"), ids.len(), broke, held)
+        })
+        .filter(|(_, watched, _, _)| *watched > 0)
+        .collect();
     println!(
         "| bonds | watched | broke | median peak (held) | 99 % peak (held) | largest peak (held) |"
     );
     println!("|---|---|---|---|---|---|");
-    for (k, (a, b)) in watch.names.iter().enumerate() {
-        let of_pair = |id: &usize| watch.pair[*id] == k && !watch.peak[*id].is_nan();
-        let ids: Vec<usize> = (0..watch.peak.len()).filter(of_pair).collect();
-        let broke = ids.iter().filter(|&&id| watch.broke[id]).count();
-        let mut peaks: Vec<f64> = ids
-            .iter()
-            .filter(|&&id| !watch.broke[id])
-            .map(|&id| watch.peak[id])
-            .collect();
-        if peaks.is_empty() {
-            continue;
-        }
-        peaks.sort_by(f64::total_cmp);
-        let q = |f: f64| peaks[((peaks.len() - 1) as f64 * f).round() as usize];
+    for (name, watched, broke, held) in &summaries {
+        let q = |f: f64| {
+            held.get(((held.len().max(1) - 1) as f64 * f).round() as usize)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
         println!(
-            "| {a}–{b} | {} | {broke} | {:.3} | {:.3} | {:.3} |",
-            ids.len(),
+            "| {name} | {watched} | {broke} | {:.3} | {:.3} | {:.3} |",
             q(0.5),
             q(0.99),
             q(1.0)
         );
+    }
+    // How many would have reached a weaker strength: a bond's loads do not depend on its
+    // strength until it breaks, so one whose peak reached a share s of its strength would
+    // have broken (at the latest then) with strengths s times these.
+    println!("\nbonds whose peak reached a share of their strength (broken ones included):");
+    let shares = [0.01, 0.02, 0.05, 0.1, 0.5];
+    let head: Vec<String> = shares
+        .iter()
+        .map(|s| format!("≥ {} %", 100.0 * s))
+        .collect();
+    println!("| bonds | {} |", head.join(" | "));
+    println!("|---|{}", "---|".repeat(shares.len()));
+    for (name, _, broke, held) in &summaries {
+        let reached: Vec<String> = shares
+            .iter()
+            .map(|&s| (broke + held.iter().filter(|&&p| p >= s).count()).to_string())
+            .collect();
+        println!("| {name} | {} |", reached.join(" | "));
     }
     ExitCode::SUCCESS
 }
