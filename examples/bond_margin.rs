@@ -79,7 +79,8 @@ impl Watch {
     fn update(&mut self, sim: &Simulation) {
         for b in &sim.bonds.list {
             let id = b.id as usize;
-            if self.peak[id].is_nan() {
+            // Bonds formed after the start, and those broken before it, are not watched.
+            if self.peak.get(id).is_none_or(|p| p.is_nan()) {
                 continue;
             }
             if !b.is_intact() {
