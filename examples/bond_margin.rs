@@ -3,7 +3,9 @@
 //! takes each intact bond's load as a fraction of its strength, max(σ/σc, τ/τc) (the bond law's
 //! stresses, docs/physics.md). Prints, per material pair, the bonds watched, the ones that broke
 //! in the window, and the quantiles of the peak fraction over the window of those that held.
-//! A pair with no breakage in a run reads here how far from breaking its bonds stay.
+//! A pair with no breakage in a run reads here how far from breaking its bonds stay;
+//! `--strength kernel-kernel=8e5` runs the window with other strengths for one pair and adds
+//! the broken kernels at its start and end.
 //!
 //! ```sh
 //! cargo run --release --example bond_margin -- out/sheller/checkpoints/ckpt_000000300000.bin --steps 20000
@@ -11,6 +13,7 @@
 
 use arachis::checkpoint;
 use arachis::run::RunState;
+use arachis::sheller::outcome;
 use arachis::solver::Simulation;
 use clap::Parser;
 use std::path::PathBuf;
@@ -24,6 +27,63 @@ struct Cli {
     /// Steps to watch.
     #[arg(long, default_value_t = 20_000)]
     steps: u64,
+    /// Give one material pair's bonds other strengths before the window, as
+    /// `MATERIAL-MATERIAL=PA` (σc = τc = PA, Pa; for example `kernel-kernel=8e5`, the low end of
+    /// the paper's kernel range); the report then adds the broken kernels at the start and end.
+    #[arg(long, value_name = "A-B=PA", value_parser = parse_strength)]
+    strength: Option<(String, String, f64)>,
+}
+
+/// `A-B=PA` → (A, B, PA).
+fn parse_strength(text: &str) -> Result<(String, String, f64), String> {
+    let (pair, pa) = text
+        .split_once('=')
+        .ok_or_else(|| format!("`{text}`: expected MATERIAL-MATERIAL=PA"))?;
+    let (a, b) = pair
+        .split_once('-')
+        .ok_or_else(|| format!("`{pair}`: expected MATERIAL-MATERIAL"))?;
+    let pa: f64 = pa
+        .parse()
+        .map_err(|e| format!("`{pa}`: not a stress in Pa ({e})"))?;
+    if !(pa > 0.0 && pa.is_finite()) {
+        return Err(format!("`{pa}`: a strength must be positive"));
+    }
+    Ok((a.to_string(), b.to_string(), pa))
+}
+
+/// Sets σc = τc = `pa` on the sections of the bonds between materials `a` and `b` (either
+/// order); returns how many bonds that is, or an error naming a material the run lacks.
+fn set_strength(sim: &mut Simulation, (a, b, pa): &(String, String, f64)) -> Result<usize, String> {
+    let index = |name: &str| {
+        sim.materials
+            .iter()
+            .position(|m| m.name == name)
+            .ok_or_else(|| format!("the run has no material `{name}`"))
+    };
+    let (ia, ib) = (index(a)? as u16, index(b)? as u16);
+    let p = &sim.particles;
+    let mut sections = std::collections::BTreeSet::new();
+    let mut count = 0;
+    for bond in &sim.bonds.list {
+        let (mi, mj) = (p.material[bond.i as usize], p.material[bond.j as usize]);
+        if (mi, mj) == (ia, ib) || (mi, mj) == (ib, ia) {
+            sections.insert(bond.section as usize);
+            count += 1;
+        }
+    }
+    for k in sections {
+        let sec = &mut sim.bonds.sections[k];
+        (sec.sigma_c, sec.tau_c) = (*pa, *pa);
+    }
+    Ok(count)
+}
+
+/// Broken kernels of the pods present, by the sheller's rule.
+fn broken_kernels(sim: &Simulation) -> usize {
+    outcome::pods_present(sim)
+        .into_iter()
+        .map(|pod| outcome::pod_result(sim, pod, |_| String::new()).kernels_broken)
+        .sum()
 }
 
 /// Every bond's peak load fraction over the window, by bond id.
@@ -105,6 +165,14 @@ fn main() -> ExitCode {
     };
     let mut sim = state.sim;
     sim.restore_schedules();
+    let weakened = match cli.strength.as_ref().map(|s| set_strength(&mut sim, s)) {
+        Some(Err(e)) => {
+            eprintln!("error: --strength: {e}");
+            return ExitCode::FAILURE;
+        }
+        Some(Ok(n)) => Some((n, broken_kernels(&sim))),
+        None => None,
+    };
     let t0 = sim.time;
     let mut watch = Watch::new(&sim);
     for _ in 0..cli.steps {
@@ -169,6 +237,13 @@ fn main() -> ExitCode {
             .map(|&s| (broke + held.iter().filter(|&&p| p >= s).count()).to_string())
             .collect();
         println!("| {name} | {} |", reached.join(" | "));
+    }
+    if let (Some((n, before)), Some((a, b, pa))) = (weakened, &cli.strength) {
+        println!(
+            "\n{n} {a}–{b} bonds at σc = τc = {pa:.3e} Pa: broken kernels {before} at the \
+             start, {} at the end",
+            broken_kernels(&sim)
+        );
     }
     ExitCode::SUCCESS
 }
