@@ -6,7 +6,7 @@
 //! Strip s writes only to particles of strips s and s + 1. The strips are cut into a fixed
 //! number of blocks of about equal work; the blocks run in parallel, each its strips in order
 //! but for its last one, which also writes to the next block's first strip. Those last strips
-//! then run one by one, and after them the rare pairs whose labels are further apart. Within
+//! then run (in parallel where no two are neighbours), and after them the rare pairs whose labels are further apart. Within
 //! a strip, pairs run in index order (or in an order of the caller's,
 //! [`Strips::sort_groups_by_key`]).
 //! Every particle therefore receives its contributions in an order fixed by the geometry of
@@ -221,7 +221,8 @@ impl Strips {
     /// (the cut follows from the schedule alone, not from the number of threads). The blocks
     /// run in parallel, each its strips in order from `T::default()`, but for its last strip:
     /// that one also writes to the next block's first strip, so the last strips of the blocks
-    /// run after them, one by one, then the far group (s = number of strips).
+    /// (the seams) run after them, in parallel when no two are neighbours, and their results
+    /// are added in strip order; then the far group (s = number of strips).
     fn fold_strips<T>(
         &self,
         weight: impl Fn(usize) -> usize,
@@ -249,10 +250,20 @@ impl Strips {
         for p in parts {
             total = total + p;
         }
-        for &(from, to) in &blocks {
-            if to < n_strips && to > from {
-                total = total + run(to - 1, T::default());
-            }
+        let seams: Vec<usize> = blocks
+            .iter()
+            .filter(|&&(from, to)| to < n_strips && to > from)
+            .map(|&(_, to)| to - 1)
+            .collect();
+        // Seam s writes to strips s and s + 1 only: seams at least two strips apart share no
+        // particle and run in parallel; each particle still gets its loads in the same order.
+        let seam_parts: Vec<T> = if seams.windows(2).all(|w| w[1] >= w[0] + 2) {
+            seams.par_iter().map(|&s| run(s, T::default())).collect()
+        } else {
+            seams.iter().map(|&s| run(s, T::default())).collect()
+        };
+        for p in seam_parts {
+            total = total + p;
         }
         run(n_strips, total)
     }
