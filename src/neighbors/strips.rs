@@ -6,7 +6,7 @@
 //! Strip s writes only to particles of strips s and s + 1. The strips are cut into a fixed
 //! number of blocks of about equal work; the blocks run in parallel, each its strips in order
 //! but for its last one, which also writes to the next block's first strip. Those last strips
-//! then run (in parallel where no two are neighbours), and after them the rare pairs whose labels are further apart. Within
+//! then run (in parallel but for neighbouring ones), and after them the rare pairs whose labels are further apart. Within
 //! a strip, pairs run in index order (or in an order of the caller's,
 //! [`Strips::sort_groups_by_key`]).
 //! Every particle therefore receives its contributions in an order fixed by the geometry of
@@ -221,8 +221,8 @@ impl Strips {
     /// (the cut follows from the schedule alone, not from the number of threads). The blocks
     /// run in parallel, each its strips in order from `T::default()`, but for its last strip:
     /// that one also writes to the next block's first strip, so the last strips of the blocks
-    /// (the seams) run after them, in parallel when no two are neighbours, and their results
-    /// are added in strip order; then the far group (s = number of strips).
+    /// (the seams) run after them, neighbouring seams in strip order and the others in
+    /// parallel, their results added in strip order; then the far group (s = number of strips).
     fn fold_strips<T>(
         &self,
         weight: impl Fn(usize) -> usize,
@@ -255,14 +255,22 @@ impl Strips {
             .filter(|&&(from, to)| to < n_strips && to > from)
             .map(|&(_, to)| to - 1)
             .collect();
-        // Seam s writes to strips s and s + 1 only: seams at least two strips apart share no
-        // particle and run in parallel; each particle still gets its loads in the same order.
-        let seam_parts: Vec<T> = if seams.windows(2).all(|w| w[1] >= w[0] + 2) {
-            seams.par_iter().map(|&s| run(s, T::default())).collect()
-        } else {
-            seams.iter().map(|&s| run(s, T::default())).collect()
-        };
-        for p in seam_parts {
+        // Seam s writes to strips s and s + 1 only. Neighbouring seams form a chain that runs
+        // in strip order; chains at least two strips apart share no particle and run in
+        // parallel, so each particle still gets its loads in the same order.
+        let mut chains: Vec<&[usize]> = Vec::new();
+        let mut start = 0;
+        for k in 1..=seams.len() {
+            if k == seams.len() || seams[k] > seams[k - 1] + 1 {
+                chains.push(&seams[start..k]);
+                start = k;
+            }
+        }
+        let chain_parts: Vec<Vec<T>> = chains
+            .par_iter()
+            .map(|chain| chain.iter().map(|&s| run(s, T::default())).collect())
+            .collect();
+        for p in chain_parts.into_iter().flatten() {
             total = total + p;
         }
         run(n_strips, total)
@@ -393,6 +401,62 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn each_particle_gets_its_loads_in_one_order_whatever_the_threads() {
+        // Particles along a line, sparse in the middle strips and dense at the ends, so that
+        // some blocks hold one strip and their seams chain; each pairs with the next two.
+        let mut chained = false;
+        for particles in [9usize, 40, 120, 301] {
+            let labels: Vec<u32> = (0..particles)
+                .map(|p| {
+                    let x = p as f64 / particles as f64 - 0.5;
+                    (20.0 * (0.5 + 0.5 * (3.0 * x).tanh())) as u32
+                })
+                .collect();
+            let pairs: Vec<(usize, usize)> = (1..particles)
+                .flat_map(|p| [(p - 1, p), (p.saturating_sub(2), p)])
+                .filter(|(a, b)| a != b)
+                .collect();
+            let strips = Strips::new(pairs.len(), &labels, |k| pairs[k]);
+            let cuts = block_cuts(strips.n_strips, |s| strips.group(s).len());
+            // A one-strip block after a non-empty one: its seam follows that block's seam.
+            let n = strips.n_strips;
+            chained |= cuts
+                .windows(3)
+                .any(|w| w[1] > w[0] && w[2] == w[1] + 1 && w[2] < n);
+            let order_with = |threads: usize| {
+                let mut seen: Vec<Vec<u32>> = vec![Vec::new(); particles];
+                let shared = SharedMut::new(&mut seen);
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                pool.install(|| {
+                    strips.run(|k| {
+                        let (i, j) = pairs[k];
+                        // SAFETY: the schedule never runs two items sharing a particle at once.
+                        unsafe {
+                            shared.get(i).push(k as u32);
+                            shared.get(j).push(k as u32);
+                        }
+                        1
+                    })
+                });
+                seen
+            };
+            let one = order_with(1);
+            assert_eq!(one.iter().map(Vec::len).sum::<usize>(), 2 * pairs.len());
+            for threads in [2, 3, 8] {
+                assert_eq!(
+                    order_with(threads),
+                    one,
+                    "{particles} particles, {threads} threads"
+                );
+            }
+        }
+        assert!(chained, "no layout chained two seams");
     }
 
     #[test]
