@@ -112,12 +112,16 @@ pub fn rolling_torque(
                 return (Vec3::zeros(), Vec3::zeros());
             }
             let m = mu_r * s.normal_force;
-            // Change of |ω_rel| this torque pair would make in one step, times the contacts
-            // sharing the spin; cap so that together they undo at most |ω_rel|.
-            let spin_down =
-                m * (s.lever_i / s.inertia_i + s.lever_j / s.inertia_j) * dt * s.sharing;
-            let cap = if spin_down > w && capped {
-                w / spin_down
+            let cap = if capped {
+                // Change of |ω_rel| this torque pair would make in one step, times the contacts
+                // sharing the spin; cap so that together they undo at most |ω_rel|.
+                let spin_down =
+                    m * (s.lever_i / s.inertia_i + s.lever_j / s.inertia_j) * dt * s.sharing;
+                if spin_down > w {
+                    w / spin_down
+                } else {
+                    1.0
+                }
             } else {
                 1.0
             };
