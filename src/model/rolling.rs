@@ -87,7 +87,7 @@ pub struct RollingState {
 }
 
 /// Rolling torques on i and on j, N·m. `spring` is the type C rolling spring (history).
-#[inline]
+#[inline(always)]
 pub fn rolling_torque(
     model: RollingModel,
     mu_r: f64,
