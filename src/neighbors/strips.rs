@@ -6,9 +6,9 @@
 //! Strip s writes only to particles of strips s and s + 1. The strips are cut into a fixed
 //! number of blocks of about equal work; the blocks run in parallel, each its strips in order
 //! but for its last one, which also writes to the next block's first strip. Those last strips
-//! then run (in parallel but for neighbouring ones), and after them the rare pairs whose labels are further apart. Within
-//! a strip, pairs run in index order (or in an order of the caller's,
-//! [`Strips::sort_groups_by_key`]).
+//! then run (in parallel, but neighbouring ones in strip order), and after them the rare pairs
+//! whose labels are further apart. Within a strip, pairs run in index order (or in an order
+//! of the caller's, [`Strips::sort_groups_by_key`]).
 //! Every particle therefore receives its contributions in an order fixed by the geometry of
 //! the last rebuild, whatever the number of threads: the sums are bitwise reproducible, and
 //! loads are added straight into the particle arrays with no per-pair buffer.
