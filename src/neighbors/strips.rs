@@ -258,19 +258,12 @@ impl Strips {
         // Seam s writes to strips s and s + 1 only. Neighbouring seams form a chain that runs
         // in strip order; chains at least two strips apart share no particle and run in
         // parallel, so each particle still gets its loads in the same order.
-        let mut chains: Vec<&[usize]> = Vec::new();
-        let mut start = 0;
-        for k in 1..=seams.len() {
-            if k == seams.len() || seams[k] > seams[k - 1] + 1 {
-                chains.push(&seams[start..k]);
-                start = k;
-            }
-        }
-        let chain_parts: Vec<Vec<T>> = chains
+        let chains: Vec<&[usize]> = seams.chunk_by(|a, b| *b == a + 1).collect();
+        let seam_parts: Vec<T> = chains
             .par_iter()
-            .map(|chain| chain.iter().map(|&s| run(s, T::default())).collect())
+            .flat_map_iter(|chain| chain.iter().map(|&s| run(s, T::default())))
             .collect();
-        for p in chain_parts.into_iter().flatten() {
+        for p in seam_parts {
             total = total + p;
         }
         run(n_strips, total)
@@ -416,8 +409,8 @@ mod tests {
                 })
                 .collect();
             let pairs: Vec<(usize, usize)> = (1..particles)
-                .flat_map(|p| [(p - 1, p), (p.saturating_sub(2), p)])
-                .filter(|(a, b)| a != b)
+                .map(|p| (p - 1, p))
+                .chain((2..particles).map(|p| (p - 2, p)))
                 .collect();
             let strips = Strips::new(pairs.len(), &labels, |k| pairs[k]);
             let cuts = block_cuts(strips.n_strips, |s| strips.group(s).len());
