@@ -27,6 +27,7 @@
 //! size (set `shape.length/width/thickness` to the draw) and keep scaling to changes of a
 //! percent or so.
 
+use crate::geometry::space_order::morton_order;
 use crate::union_find::UnionFind;
 use nalgebra::UnitQuaternion;
 use rand::SeedableRng;
@@ -78,7 +79,7 @@ pub struct TemplateBond {
 /// A pod built from spheres and bonds, in the pod frame.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PodTemplate {
-    /// Shell spheres first, then kernel 1, kernel 2, …
+    /// Shell spheres first, then kernel 1, kernel 2, …; each part's in Morton order.
     pub spheres: Vec<TemplateSphere>,
     /// Bonds sorted by (i, j).
     pub bonds: Vec<TemplateBond>,
@@ -227,6 +228,7 @@ impl PodTemplate {
             }));
         }
 
+        let spheres = in_space_order(spheres);
         let suture_plane = surface.suture_plane();
         let bonds = build_bonds(&spheres, params, suture_plane);
         let template = PodTemplate {
@@ -377,6 +379,19 @@ impl PodTemplate {
 /// Volume of a sphere of radius `r`, m³.
 fn sphere_volume(r: f64) -> f64 {
     4.0 / 3.0 * std::f64::consts::PI * r * r * r
+}
+
+/// The spheres of each part (the shell first, then kernel 1, 2, …) in Morton order
+/// ([`morton_order`]). The order is not part of the model; it places bonded and touching
+/// neighbours close in the particle store, where a lattice row by row puts the next layer's
+/// neighbours a whole layer of spheres away.
+fn in_space_order(spheres: Vec<TemplateSphere>) -> Vec<TemplateSphere> {
+    let mut out = Vec::with_capacity(spheres.len());
+    for part in spheres.chunk_by(|a, b| a.part == b.part) {
+        let centres: Vec<Vec3> = part.iter().map(|s| s.position).collect();
+        out.extend(morton_order(&centres).into_iter().map(|k| part[k]));
+    }
+    out
 }
 
 /// All bonds, sorted by (i, j): per part, a cell grid one bond distance wide.
