@@ -183,6 +183,49 @@ fn bonds_follow_the_layered_rule_exactly() {
     assert!(degree.iter().all(|d| (1..=12).contains(d)));
 }
 
+/// The index gaps j − i of the template's bonds, sorted, for the sphere order `order` (the
+/// store index of each template sphere).
+fn bond_gaps(t: &PodTemplate, order: &[usize]) -> Vec<usize> {
+    let mut gaps: Vec<usize> = t
+        .bonds
+        .iter()
+        .map(|b| order[b.i as usize].abs_diff(order[b.j as usize]))
+        .collect();
+    gaps.sort_unstable();
+    gaps
+}
+
+#[test]
+fn bonded_neighbours_are_close_in_the_store() {
+    // The template stores each part in space order, so a bond's two spheres are near in the
+    // store. Compared with the same spheres layer by layer (z, then y, then x, as a lattice
+    // laid out row by row), most bonds' index gap is many times smaller.
+    let t = template();
+    let n = t.spheres.len();
+    let stored: Vec<usize> = (0..n).collect();
+    let mut by_layers: Vec<usize> = (0..n).collect();
+    let key = |k: usize| {
+        let (s, h) = (&t.spheres[k], 0.5 * t.spheres[k].radius);
+        let q = |x: f64| (x / h).round() as i64;
+        (s.part, q(s.position.z), q(s.position.y), q(s.position.x))
+    };
+    by_layers.sort_by_key(|&k| key(k));
+    let mut rank = vec![0usize; n];
+    for (r, &k) in by_layers.iter().enumerate() {
+        rank[k] = r;
+    }
+    let (ours, layers) = (bond_gaps(t, &stored), bond_gaps(t, &rank));
+    let quantile = |g: &[usize], q: f64| g[((g.len() - 1) as f64 * q) as usize];
+    for q in [0.5, 0.75] {
+        assert!(
+            quantile(&ours, q) * 4 <= quantile(&layers, q),
+            "{q} quantile of the bonds' index gaps: {} stored, {} layer by layer",
+            quantile(&ours, q),
+            quantile(&layers, q)
+        );
+    }
+}
+
 #[test]
 fn shell_and_each_kernel_are_one_piece() {
     let t = template();
