@@ -1,7 +1,6 @@
 //! An order of points along a space-filling (Morton, Z-order) curve: points close in space
 //! come close in the order. Particles stored in this order have their bonded and touching
-//! neighbours nearby in memory, so the bond and pair passes read them from the cache instead
-//! of from main memory.
+//! neighbours nearby in memory, so the bond and pair passes find them in a nearer cache.
 
 use crate::Vec3;
 use parry3d_f64::math::Vector as PVec;
