@@ -5,7 +5,6 @@
 pub mod mesh_builder;
 pub mod mesh_contact;
 pub mod mesh_import;
-pub mod space_order;
 
 pub use mesh_contact::{Feature, MeshContact, MeshSurface, Side};
 pub use mesh_import::{load_mesh, mesh_from_triangles, ImportedMesh, MeshError, TriangleMesh};

@@ -258,9 +258,8 @@ impl Strips {
         // Seam s writes to strips s and s + 1 only. Neighbouring seams form a chain that runs
         // in strip order; chains at least two strips apart share no particle and run in
         // parallel, so each particle still gets its loads in the same order.
-        let chains: Vec<&[usize]> = seams.chunk_by(|a, b| *b == a + 1).collect();
-        let seam_parts: Vec<T> = chains
-            .par_iter()
+        let seam_parts: Vec<T> = seams
+            .par_chunk_by(|a, b| *b == a + 1)
             .flat_map_iter(|chain| chain.iter().map(|&s| run(s, T::default())))
             .collect();
         for p in seam_parts {

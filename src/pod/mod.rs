@@ -34,6 +34,7 @@ pub mod shape;
 pub mod sheet;
 pub mod shell;
 pub mod size;
+pub mod space_order;
 pub mod step;
 pub mod surface;
 pub mod template;

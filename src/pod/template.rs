@@ -27,7 +27,6 @@
 //! size (set `shape.length/width/thickness` to the draw) and keep scaling to changes of a
 //! percent or so.
 
-use crate::geometry::space_order::morton_order;
 use crate::union_find::UnionFind;
 use nalgebra::UnitQuaternion;
 use rand::SeedableRng;
@@ -44,6 +43,7 @@ use super::shape::PodShape;
 use super::sheet::SHEET_BOND_REACH;
 use super::shell::{ShellForm, ShellLayer};
 use super::size::PodDims;
+use super::space_order::morton_order;
 use super::surface::{Aabb, PodSurface};
 use super::PodParams;
 use crate::particles::Layer;

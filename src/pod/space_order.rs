@@ -2,6 +2,7 @@
 //! come close in the order. Particles stored in this order have their bonded and touching
 //! neighbours nearby in memory, so the bond and pair passes find them in a nearer cache.
 
+use super::surface::Aabb;
 use crate::Vec3;
 use parry3d_f64::math::Vector as PVec;
 use parry3d_f64::utils::morton::morton_encode_u64_unorm;
@@ -9,13 +10,10 @@ use parry3d_f64::utils::morton::morton_encode_u64_unorm;
 /// The indices of `points` in Morton order over their bounding cube (21 bits an axis); points
 /// in one curve cell keep their order. The order depends on the points only.
 pub fn morton_order(points: &[Vec3]) -> Vec<usize> {
-    let Some(first) = points.first() else {
+    let Some(bounds) = Aabb::of_spheres(points.iter().map(|p| (p, 0.0))) else {
         return Vec::new();
     };
-    let (lo, hi) = points
-        .iter()
-        .fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-    let edge = (hi - lo).max();
+    let (lo, edge) = (bounds.min, bounds.extents().max());
     // Coordinates in [0, 1): the encoder keeps 21 bits of u·2²¹, and u = 1 would wrap to 0.
     let scale = if edge > 0.0 {
         (1.0 - 1e-12) / edge
