@@ -313,10 +313,17 @@ impl Drift<'_> {
         (x, v, w): (&mut Vec3, &mut Vec3, &mut Vec3),
     ) -> (f64, Option<f64>) {
         let mut speed2 = speed2;
+        let scale = body.kick_scale(self.half_step);
         if let Some(close) = &self.close {
-            speed2 = faster(speed2, close.close(body, f, t, v, w));
+            // The deferred kick is the last step's second half, as long as this one's.
+            let close_scale = if close.half_step == self.half_step {
+                scale
+            } else {
+                body.kick_scale(close.half_step)
+            };
+            speed2 = faster(speed2, close.close_by(body, &close_scale, f, t, v, w));
         }
-        body.kick(f, t, v, w, self.half_step);
+        body.kick_by(&scale, f, t, v, w);
         if !body.fixity.rigid {
             *x += *v * dt;
         }

@@ -29,16 +29,40 @@ pub struct MassProperties {
     pub fixity: Fixity,
 }
 
+/// What a kick of `h` seconds gives a particle per unit load: h/m (s/kg) and h/I (s/(kg·m²)).
+/// Worked out once where two kicks of the same length follow each other in one pass (the
+/// same quotients, so the same bits, at half the divisions).
+#[derive(Clone, Copy, Debug)]
+pub struct KickScale {
+    per_force: f64,
+    per_torque: f64,
+}
+
 impl MassProperties {
+    /// The scale of a kick of `h` seconds.
+    #[inline(always)]
+    pub fn kick_scale(&self, h: f64) -> KickScale {
+        KickScale {
+            per_force: h / self.mass,
+            per_torque: h / self.inertia,
+        }
+    }
+
     /// Kicks the velocity `v` and angular velocity `w` by the force `f` and torque `t` over
     /// `h` seconds, leaving prescribed motions as they are.
-    #[inline]
+    #[inline(always)]
     pub fn kick(&self, f: &Vec3, t: &Vec3, v: &mut Vec3, w: &mut Vec3, h: f64) {
+        self.kick_by(&self.kick_scale(h), f, t, v, w);
+    }
+
+    /// [`Self::kick`] with its scale worked out already.
+    #[inline(always)]
+    pub fn kick_by(&self, s: &KickScale, f: &Vec3, t: &Vec3, v: &mut Vec3, w: &mut Vec3) {
         if !self.fixity.translation {
-            *v += *f * (h / self.mass);
+            *v += *f * s.per_force;
         }
         if !self.fixity.rotation {
-            *w += *t * (h / self.inertia);
+            *w += *t * s.per_torque;
         }
     }
 }
@@ -47,10 +71,24 @@ impl BodyForces {
     /// Adds gravity and damping to the force `f` and torque `t` (N, N·m) and kicks the velocity
     /// `v` and angular velocity `w` by the half step. Returns |v|², or NaN when a velocity is
     /// not finite.
-    #[inline]
+    #[inline(always)]
     pub fn close(
         &self,
         b: &MassProperties,
+        f: &mut Vec3,
+        t: &mut Vec3,
+        v: &mut Vec3,
+        w: &mut Vec3,
+    ) -> f64 {
+        self.close_by(b, &b.kick_scale(self.half_step), f, t, v, w)
+    }
+
+    /// [`Self::close`] with the scale of its half step worked out already.
+    #[inline(always)]
+    pub fn close_by(
+        &self,
+        b: &MassProperties,
+        s: &KickScale,
         f: &mut Vec3,
         t: &mut Vec3,
         v: &mut Vec3,
@@ -63,7 +101,7 @@ impl BodyForces {
             *t -= *w * (c * b.inertia);
         }
         if h != 0.0 {
-            b.kick(f, t, v, w, h);
+            b.kick_by(s, f, t, v, w);
         }
         // NaN and infinities propagate through the sum (finite values near f64::MAX, which
         // could overflow it, are far beyond any guard anyway). Positions need no test: a
