@@ -44,6 +44,7 @@ pub mod rigid;
 pub mod run;
 pub mod scenario;
 pub mod sheller;
+pub mod simd;
 pub mod sizing;
 pub mod solver;
 pub mod union_find;

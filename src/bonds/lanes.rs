@@ -6,32 +6,9 @@
 use super::pass::{pair_kinematics, pair_loads};
 use super::Bond;
 use crate::model::bond_law::{series_sin_cos, BondLoad, BondSection, SERIES_LIMIT};
+pub use crate::simd::LANES;
+use crate::simd::{Lane, Lanes3};
 use crate::Vec3;
-
-/// Bonds per batch (eight f64 lanes fill an AVX-512 register, two AVX2 ones).
-pub const LANES: usize = 8;
-
-type Lane = [f64; LANES];
-
-/// A vector per lane, by component.
-#[derive(Clone, Copy, Default)]
-struct Lanes3 {
-    x: Lane,
-    y: Lane,
-    z: Lane,
-}
-
-impl Lanes3 {
-    #[inline(always)]
-    fn get(&self, l: usize) -> Vec3 {
-        Vec3::new(self.x[l], self.y[l], self.z[l])
-    }
-
-    #[inline(always)]
-    fn set(&mut self, l: usize, v: &Vec3) {
-        (self.x[l], self.y[l], self.z[l]) = (v.x, v.y, v.z);
-    }
-}
 
 /// The particles' state a bond reads.
 pub struct PairState<'a> {

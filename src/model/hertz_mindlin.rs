@@ -84,36 +84,43 @@ pub fn hertz_mindlin(
     let fn_damping = DAMPING_FACTOR * c.beta * (sn * s.m_eff).sqrt() * vn;
     let fn_total = fn_elastic + fn_damping;
 
-    // Carry the stored spring into the current tangent plane, keeping its magnitude.
+    // Carry the stored spring into the current tangent plane, keeping its magnitude. Both
+    // sides of every choice are worked out and one is kept (selects, not branches), so that
+    // the law runs on SIMD lanes ([`crate::solver::contact_lanes`]) with the same bits.
     let old_len2 = shear.norm_squared();
-    if old_len2 > 0.0 {
-        let projected = *shear - n * shear.dot(&n);
-        let new_len2 = projected.norm_squared();
-        *shear = if new_len2 > 0.0 {
-            projected * (old_len2 / new_len2).sqrt()
-        } else {
-            Vec3::zeros()
-        };
-    }
-    *shear += vt * dt;
+    let projected = *shear - n * shear.dot(&n);
+    let new_len2 = projected.norm_squared();
+    let turned = select(
+        new_len2 > 0.0,
+        projected * (old_len2 / new_len2).sqrt(),
+        Vec3::zeros(),
+    );
+    *shear = select(old_len2 > 0.0, turned, *shear) + vt * dt;
 
     let gamma_t = DAMPING_FACTOR * c.beta * (st * s.m_eff).sqrt();
-    let mut ft = *shear * (-st) + vt * gamma_t;
+    let trial = *shear * (-st) + vt * gamma_t;
     let limit = c.friction * fn_total.max(0.0);
-    let ft_len2 = ft.norm_squared();
-    if ft_len2 > limit * limit {
-        ft *= limit / ft_len2.sqrt();
-        *shear = if st > 0.0 {
-            ft * (-1.0 / st)
-        } else {
-            Vec3::zeros()
-        };
-    }
+    let ft_len2 = trial.norm_squared();
+    let sliding = ft_len2 > limit * limit;
+    let on_limit = trial * (limit / ft_len2.sqrt());
+    let spring_on_limit = select(st > 0.0, on_limit * (-1.0 / st), Vec3::zeros());
+    let ft = select(sliding, on_limit, trial);
+    *shear = select(sliding, spring_on_limit, *shear);
     ContactForce {
         force: n * fn_total + ft,
         normal_force: fn_total,
         normal_stiffness: sn,
         normal_damping: fn_damping,
+    }
+}
+
+/// `a` where `keep_a`, else `b`: both are already worked out (a select on SIMD lanes).
+#[inline(always)]
+pub fn select(keep_a: bool, a: Vec3, b: Vec3) -> Vec3 {
+    if keep_a {
+        a
+    } else {
+        b
     }
 }
 

@@ -1,6 +1,7 @@
 //! Rolling resistance: EDEM's type A (constant directional torque, Sakaguchi 1993) and the
 //! elastic–plastic spring–dashpot of Ai et al. (2011, Powder Technology 206, model C).
 
+use super::hertz_mindlin::select;
 use crate::field_check::{within, Checked, Interval};
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
@@ -86,6 +87,28 @@ pub struct RollingState {
     pub in_pod: bool,
 }
 
+/// Type A rolling torques on i and on j (N·m), `capped` or not (see [`RollingModel`]). Every
+/// choice is a select, not a branch, so that it runs on SIMD lanes with the same bits.
+#[inline(always)]
+pub fn constant_torque(mu_r: f64, capped: bool, s: &RollingState, dt: f64) -> (Vec3, Vec3) {
+    let w = s.omega_rel.norm();
+    let m = mu_r * s.normal_force;
+    // Change of |ω_rel| this torque pair would make in one step, times the contacts sharing
+    // the spin; capped, together they undo at most |ω_rel|.
+    let spin_down = m * (s.lever_i / s.inertia_i + s.lever_j / s.inertia_j) * dt * s.sharing;
+    let cap = if capped & (spin_down > w) {
+        w / spin_down
+    } else {
+        1.0
+    };
+    let dir = s.omega_rel / w;
+    let spinning = w != 0.0;
+    (
+        select(spinning, dir * (-m * s.lever_i * cap), Vec3::zeros()),
+        select(spinning, dir * (m * s.lever_j * cap), Vec3::zeros()),
+    )
+}
+
 /// Rolling torques on i and on j, N·m. `spring` is the type C rolling spring (history).
 #[inline(always)]
 pub fn rolling_torque(
@@ -107,26 +130,7 @@ pub fn rolling_torque(
                 RollingModel::ConstantTorque => s.in_pod,
                 _ => false,
             };
-            let w = s.omega_rel.norm();
-            if w == 0.0 {
-                return (Vec3::zeros(), Vec3::zeros());
-            }
-            let m = mu_r * s.normal_force;
-            let cap = if capped {
-                // Change of |ω_rel| this torque pair would make in one step, times the contacts
-                // sharing the spin; cap so that together they undo at most |ω_rel|.
-                let spin_down =
-                    m * (s.lever_i / s.inertia_i + s.lever_j / s.inertia_j) * dt * s.sharing;
-                if spin_down > w {
-                    w / spin_down
-                } else {
-                    1.0
-                }
-            } else {
-                1.0
-            };
-            let dir = s.omega_rel / w;
-            (dir * (-m * s.lever_i * cap), dir * (m * s.lever_j * cap))
+            constant_torque(mu_r, capped, s, dt)
         }
         RollingModel::ElasticPlastic { damping } => {
             let n = s.normal;

@@ -1,9 +1,11 @@
 //! Particle–particle contacts, scattered straight into the particles' force and torque arrays
 //! on the strip schedule (deterministic and race-free, see [`crate::neighbors::strips`]).
 
+use super::contact_lanes::{runs_on_lanes, ContactBatch};
 use crate::bonds::lanes::PairState;
 use crate::boundary::BoundaryContacts;
-use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
+use crate::model::hertz_mindlin::{hertz_mindlin, select, ContactState};
+use crate::model::interaction::PairCoefficients;
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::neighbors::strips::{PairLoads, SharedMut};
@@ -160,6 +162,84 @@ impl<'a> PairPass<'a> {
         &self,
         loads: &PairLoads,
         group: &[u32],
+        acc: PairTotals,
+    ) -> PairTotals {
+        if TRACK {
+            self.group_one_by_one::<TRACK>(loads, group, acc)
+        } else {
+            self.group_on_lanes(loads, group, acc)
+        }
+    }
+
+    /// [`Self::group`] with the touching pairs' law on SIMD lanes (no energy tracking).
+    fn group_on_lanes(&self, loads: &PairLoads, group: &[u32], mut acc: PairTotals) -> PairTotals {
+        let mut batch = ContactBatch::default();
+        let kin = &self.kin;
+        for &k in group {
+            let k = k as usize;
+            let (i, j) = (self.owner[k] as usize, self.partner[k] as usize);
+            // SAFETY: as in `group_one_by_one`; a pair's history is its own.
+            unsafe {
+                let Some(t) = kin.touching(i, j) else {
+                    *self.shear.get(k) = Vec3::zeros();
+                    if let Some(roll) = &self.roll {
+                        *roll.get(k) = Vec3::zeros();
+                    }
+                    continue;
+                };
+                let coeffs = self
+                    .table
+                    .pair(kin.material[i] as usize, kin.material[j] as usize);
+                if !runs_on_lanes(coeffs) {
+                    // Its loads go in after the batch's, in the pairs' order.
+                    acc = self.scatter(&mut batch, loads, acc);
+                    acc = self.group_one_by_one::<false>(loads, &[k as u32], acc);
+                    continue;
+                }
+                let t = t.with_rolling(kin, i, j, coeffs);
+                batch.gather((k, i, j), &t, coeffs, self.shear.get(k));
+            }
+            if batch.is_full() {
+                acc = self.scatter(&mut batch, loads, acc);
+            }
+        }
+        self.scatter(&mut batch, loads, acc)
+    }
+
+    /// Runs the batch's law and adds its contacts' loads in order; empties it.
+    #[inline(always)]
+    fn scatter(
+        &self,
+        batch: &mut ContactBatch,
+        loads: &PairLoads,
+        mut acc: PairTotals,
+    ) -> PairTotals {
+        if batch.is_empty() {
+            return acc;
+        }
+        batch.advance(self.dt);
+        for c in batch.drain() {
+            let (k, i, j) = c.pair;
+            // SAFETY: as in `group_one_by_one`.
+            unsafe {
+                *self.shear.get(k) = c.shear;
+                loads.add((i, j), c.force, c.torque_i, c.torque_j);
+            }
+            acc = acc
+                + PairTotals {
+                    contacts: 1,
+                    elastic: 0.0,
+                    worst: c.worst,
+                };
+        }
+        acc
+    }
+
+    /// [`Self::group`] one pair at a time.
+    fn group_one_by_one<const TRACK: bool>(
+        &self,
+        loads: &PairLoads,
+        group: &[u32],
         mut acc: PairTotals,
     ) -> PairTotals {
         for &k in group {
@@ -203,7 +283,7 @@ impl<'a> PairPass<'a> {
 
 /// The non-conservative loads and stored energy of one contact (energy tracking).
 #[derive(Clone, Copy, Debug, Default)]
-struct Tracked {
+pub struct Tracked {
     force: Vec3,
     torque_i: Vec3,
     torque_j: Vec3,
@@ -223,26 +303,122 @@ fn pair_load<const TRACK: bool>(
     roll: &mut Vec3,
     dt: f64,
 ) -> Option<(Vec3, Vec3, Vec3, DeepestOverlap, Tracked)> {
-    let d = p.position[i] - p.position[j];
-    let (ri, rj) = (p.radius[i], p.radius[j]);
-    let r_sum = ri + rj;
-    let dist2 = d.norm_squared();
-    if dist2 >= r_sum * r_sum || dist2 == 0.0 {
+    let Some(t) = p.touching(i, j) else {
         *shear = Vec3::zeros();
         *roll = Vec3::zeros();
         return None;
-    }
+    };
     let coeffs = table.pair(p.material[i] as usize, p.material[j] as usize);
-    let dist = dist2.sqrt();
-    let n = d * (1.0 / dist);
+    let t = t.with_rolling(p, i, j, coeffs);
+    Some(touching_load::<TRACK>(
+        &t,
+        coeffs,
+        shear,
+        dt,
+        |s: &RollingState| rolling_torque(coeffs.rolling, coeffs.rolling_friction, s, roll, dt),
+    ))
+}
+
+/// What the contact law reads of a pair that touches: from the particles' arrays, or from
+/// one lane of a [`super::contact_lanes::ContactBatch`].
+#[derive(Clone, Copy, Debug)]
+pub struct TouchingPair {
+    /// Centre of j to centre of i, m.
+    pub d: Vec3,
+    /// |d|², m² (> 0, below (ri + rj)²).
+    pub dist2: f64,
+    /// Radii of i and j, m.
+    pub radius: (f64, f64),
+    /// Velocities of i and j, m/s.
+    pub velocity: (Vec3, Vec3),
+    /// Angular velocities of i and j, rad/s.
+    pub omega: (Vec3, Vec3),
+    /// Masses of i and j, kg.
+    pub mass: (f64, f64),
+    /// Moments of inertia of i and j, kg·m².
+    pub inertia: (f64, f64),
+    /// Rolling contacts sharing the busier particle's spin (1 where the pair has no rolling
+    /// friction; see [`RollingState::sharing`]).
+    pub sharing: f64,
+    /// Whether i or j belongs to a pod.
+    pub in_pod: bool,
+}
+
+impl Kinematics<'_> {
+    /// Pair (i, j) if its spheres overlap, with its rolling terms not yet read.
+    #[inline(always)]
+    pub fn touching(&self, i: usize, j: usize) -> Option<TouchingPair> {
+        let d = self.position[i] - self.position[j];
+        let (ri, rj) = (self.radius[i], self.radius[j]);
+        let dist2 = d.norm_squared();
+        if !overlaps(dist2, ri + rj) {
+            return None;
+        }
+        Some(TouchingPair {
+            d,
+            dist2,
+            radius: (ri, rj),
+            velocity: (self.velocity[i], self.velocity[j]),
+            omega: (self.omega[i], self.omega[j]),
+            mass: (self.mass[i], self.mass[j]),
+            inertia: (self.inertia[i], self.inertia[j]),
+            sharing: 1.0,
+            in_pod: false,
+        })
+    }
+}
+
+/// Whether spheres whose centres are √`dist2` apart, with radii summing to `r_sum` (m),
+/// overlap (coincident centres do not count: their normal is undefined).
+#[inline(always)]
+fn overlaps(dist2: f64, r_sum: f64) -> bool {
+    !(dist2 >= r_sum * r_sum || dist2 == 0.0)
+}
+
+impl TouchingPair {
+    /// The pair with the terms its rolling law reads, where its coefficients have rolling
+    /// friction.
+    #[inline(always)]
+    pub fn with_rolling(
+        self,
+        p: &Kinematics,
+        i: usize,
+        j: usize,
+        coeffs: &PairCoefficients,
+    ) -> Self {
+        if coeffs.rolling_friction == 0.0 {
+            return self;
+        }
+        TouchingPair {
+            sharing: p.rolling_contacts(i).max(p.rolling_contacts(j)).max(1) as f64,
+            in_pod: p.cluster[i] != NO_CLUSTER || p.cluster[j] != NO_CLUSTER,
+            ..self
+        }
+    }
+}
+
+/// The contact of a touching pair `t`: force on i, torques on i and j, its overlap and
+/// (with `TRACK`) its non-conservative loads; `rolling` is its rolling law. Branch-free
+/// apart from `rolling`, so that it runs on SIMD lanes.
+#[inline(always)]
+pub fn touching_load<const TRACK: bool>(
+    t: &TouchingPair,
+    coeffs: &PairCoefficients,
+    shear: &mut Vec3,
+    dt: f64,
+    rolling: impl FnOnce(&RollingState) -> (Vec3, Vec3),
+) -> (Vec3, Vec3, Vec3, DeepestOverlap, Tracked) {
+    let ((ri, rj), (mi, mj)) = (t.radius, t.mass);
+    let r_sum = ri + rj;
+    let dist = t.dist2.sqrt();
+    let n = t.d * (1.0 / dist);
     let overlap = r_sum - dist;
     let arm_i = ri - 0.5 * overlap;
     let arm_j = rj - 0.5 * overlap;
     let lever_i = n * (-arm_i);
     let lever_j = n * arm_j;
     let v_rel =
-        (p.velocity[i] + p.omega[i].cross(&lever_i)) - (p.velocity[j] + p.omega[j].cross(&lever_j));
-    let (mi, mj) = (p.mass[i], p.mass[j]);
+        (t.velocity.0 + t.omega.0.cross(&lever_i)) - (t.velocity.1 + t.omega.1.cross(&lever_j));
     let state = ContactState {
         overlap,
         normal: n,
@@ -263,39 +439,32 @@ fn pair_load<const TRACK: bool>(
     }
     let mut ti = lever_i.cross(&cf.force);
     let mut tj = lever_j.cross(&(-cf.force));
-    if coeffs.rolling_friction != 0.0 {
-        let roll_state = RollingState {
-            normal: n,
-            omega_rel: p.omega[i] - p.omega[j],
-            normal_force: cf.compressive(),
-            normal_stiffness: cf.normal_stiffness,
-            lever_i: arm_i,
-            lever_j: arm_j,
-            r_eff: state.r_eff,
-            inertia_i: p.inertia[i],
-            inertia_j: p.inertia[j],
-            mass_i: mi,
-            mass_j: mj,
-            sharing: p.rolling_contacts(i).max(p.rolling_contacts(j)).max(1) as f64,
-            in_pod: p.cluster[i] != NO_CLUSTER || p.cluster[j] != NO_CLUSTER,
-        };
-        let (tri, trj) = rolling_torque(
-            coeffs.rolling,
-            coeffs.rolling_friction,
-            &roll_state,
-            roll,
-            dt,
-        );
-        if TRACK {
-            track.torque_i += tri;
-            track.torque_j += trj;
-        }
-        ti += tri;
-        tj += trj;
+    // A law without rolling friction gives no torque (and leaves its spring alone).
+    let with_rolling = coeffs.rolling_friction != 0.0;
+    let (tri, trj) = rolling(&RollingState {
+        normal: n,
+        omega_rel: t.omega.0 - t.omega.1,
+        normal_force: cf.compressive(),
+        normal_stiffness: cf.normal_stiffness,
+        lever_i: arm_i,
+        lever_j: arm_j,
+        r_eff: state.r_eff,
+        inertia_i: t.inertia.0,
+        inertia_j: t.inertia.1,
+        mass_i: mi,
+        mass_j: mj,
+        sharing: t.sharing,
+        in_pod: t.in_pod,
+    });
+    if TRACK {
+        track.torque_i = select(with_rolling, track.torque_i + tri, track.torque_i);
+        track.torque_j = select(with_rolling, track.torque_j + trj, track.torque_j);
     }
+    ti = select(with_rolling, ti + tri, ti);
+    tj = select(with_rolling, tj + trj, tj);
     let worst = DeepestOverlap {
         depth: overlap,
         radius: ri.min(rj),
     };
-    Some((cf.force, ti, tj, worst, track))
+    (cf.force, ti, tj, worst, track)
 }
