@@ -173,7 +173,8 @@ impl<'a> PairPass<'a> {
 
     /// [`Self::group`] with the touching pairs' law on SIMD lanes (no energy tracking).
     fn group_on_lanes(&self, loads: &PairLoads, group: &[u32], mut acc: PairTotals) -> PairTotals {
-        let mut batch = ContactBatch::default();
+        // Made at the group's first touching pair: many groups have none, early in a run.
+        let mut batch: Option<ContactBatch> = None;
         let kin = &self.kin;
         for &k in group {
             let k = k as usize;
@@ -197,10 +198,11 @@ impl<'a> PairPass<'a> {
                     continue;
                 }
                 let t = t.with_rolling(kin, i, j, coeffs);
-                batch.gather((k, i, j), &t, coeffs, self.shear.get(k));
-            }
-            if batch.is_full() {
-                acc = self.scatter(&mut batch, loads, acc);
+                let lanes = batch.get_or_insert_with(ContactBatch::default);
+                lanes.gather((k, i, j), &t, coeffs, self.shear.get(k));
+                if lanes.is_full() {
+                    acc = self.scatter(&mut batch, loads, acc);
+                }
             }
         }
         self.scatter(&mut batch, loads, acc)
@@ -210,13 +212,13 @@ impl<'a> PairPass<'a> {
     #[inline(always)]
     fn scatter(
         &self,
-        batch: &mut ContactBatch,
+        batch: &mut Option<ContactBatch>,
         loads: &PairLoads,
         mut acc: PairTotals,
     ) -> PairTotals {
-        if batch.is_empty() {
+        let Some(batch) = batch.as_mut().filter(|b| !b.is_empty()) else {
             return acc;
-        }
+        };
         batch.advance(self.dt);
         for c in batch.drain() {
             let (k, i, j) = c.pair;
