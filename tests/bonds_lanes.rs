@@ -9,26 +9,8 @@ use arachis::model::bond_law::{BondKinematics, BondLoad, BondParams, BondSection
 use arachis::neighbors::strips::PairLoads;
 use arachis::Vec3;
 
-/// xorshift64*: a fixed sequence in [−1, 1).
-struct Draw(u64);
-
-impl Draw {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let u = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        u as f64 / (1u64 << 52) as f64 - 1.0
-    }
-
-    fn vector(&mut self, scale: f64) -> Vec3 {
-        Vec3::new(self.next(), self.next(), self.next()) * scale
-    }
-
-    fn unit(&mut self) -> Vec3 {
-        (self.vector(1.0) + Vec3::new(0.0, 0.0, 1e-3)).normalize()
-    }
-}
+mod common;
+use common::Draw;
 
 struct Case {
     position: Vec<Vec3>,

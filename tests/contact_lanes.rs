@@ -12,21 +12,8 @@ use arachis::particles::NO_CLUSTER;
 use arachis::solver::pair_forces::{Kinematics, NonConservative, PairPass, PairTotals};
 use arachis::Vec3;
 
-/// xorshift64*: a fixed sequence in [0, 1).
-struct Draw(u64);
-
-impl Draw {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn vector(&mut self, scale: f64) -> Vec3 {
-        Vec3::new(self.next() - 0.5, self.next() - 0.5, self.next() - 0.5) * (2.0 * scale)
-    }
-}
+mod common;
+use common::Draw;
 
 fn material(name: &str, shear_modulus: f64) -> Material {
     Material {
@@ -113,7 +100,7 @@ fn bed() -> Bed {
         roll: vec![],
     };
     for k in 0..n {
-        let r = 1e-3 * (0.8 + 0.4 * draw.next());
+        let r = 1e-3 * (1.0 + 0.2 * draw.next());
         let m = 1100.0 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
         b.position.push(draw.vector(8e-3));
         b.velocity.push(draw.vector(0.5));
@@ -126,7 +113,7 @@ fn bed() -> Bed {
         b.radius.push(r);
         b.mass.push(m);
         b.inertia.push(0.4 * m * r * r);
-        b.material.push((draw.next() * 4.0) as u16);
+        b.material.push(((draw.next() + 1.0) * 2.0) as u16);
         b.cluster.push(if k % 3 == 0 {
             (k / 30) as u32
         } else {
@@ -141,8 +128,8 @@ fn bed() -> Bed {
                 b.degree[i] += 1;
                 b.degree[j] += 1;
                 // Some springs are stored, some not; some near the Coulomb limit.
-                let stored = draw.next() < 0.7;
-                let scale = if draw.next() < 0.3 { 1e-4 } else { 1e-7 };
+                let stored = draw.next() < 0.4;
+                let scale = if draw.next() < -0.4 { 1e-4 } else { 1e-7 };
                 b.shear.push(if stored {
                     draw.vector(scale)
                 } else {

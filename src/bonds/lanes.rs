@@ -7,7 +7,7 @@ use super::pass::{pair_kinematics, pair_loads};
 use super::Bond;
 use crate::model::bond_law::{series_sin_cos, BondLoad, BondSection, SERIES_LIMIT};
 pub use crate::simd::LANES;
-use crate::simd::{Lane, Lanes3};
+use crate::simd::{Lane, Lanes3, PairLanes};
 use crate::Vec3;
 
 /// The particles' state a bond reads.
@@ -100,14 +100,8 @@ impl SectionLanes {
 /// What one batch of bonds reads and what it gives back.
 #[derive(Default)]
 pub struct BondBatch {
-    /// Centre of j to centre of i, m.
-    d: Lanes3,
-    radius_i: Lane,
-    radius_j: Lane,
-    vel_i: Lanes3,
-    vel_j: Lanes3,
-    omega_i: Lanes3,
-    omega_j: Lanes3,
+    /// The two spheres' offset, radii and motions.
+    pair: PairLanes,
     load: LoadLanes,
     section: SectionLanes,
     /// The advanced loads.
@@ -127,12 +121,13 @@ impl BondBatch {
     #[inline(always)]
     pub fn gather(&mut self, l: usize, b: &Bond, sec: &BondSection, p: &PairState) {
         let (i, j) = (b.i as usize, b.j as usize);
-        self.d.set(l, &(p.position[i] - p.position[j]));
-        (self.radius_i[l], self.radius_j[l]) = (p.radius[i], p.radius[j]);
-        self.vel_i.set(l, &p.velocity[i]);
-        self.vel_j.set(l, &p.velocity[j]);
-        self.omega_i.set(l, &p.omega[i]);
-        self.omega_j.set(l, &p.omega[j]);
+        self.pair.set(
+            l,
+            &(p.position[i] - p.position[j]),
+            (p.radius[i], p.radius[j]),
+            (&p.velocity[i], &p.velocity[j]),
+            (&p.omega[i], &p.omega[j]),
+        );
         self.load.set(l, &b.load);
         self.section.set(l, sec);
     }
@@ -141,17 +136,7 @@ impl BondBatch {
     /// not used).
     pub fn pad(&mut self, from: usize) {
         for l in from..LANES {
-            for v in [
-                &mut self.d,
-                &mut self.vel_i,
-                &mut self.vel_j,
-                &mut self.omega_i,
-                &mut self.omega_j,
-            ] {
-                v.set(l, &v.get(0));
-            }
-            self.radius_i[l] = self.radius_i[0];
-            self.radius_j[l] = self.radius_j[0];
+            self.pair.copy_lane(0, l);
             self.load.set(l, &self.load.get(0));
             self.section.set(l, &self.section.get(0));
         }
@@ -162,11 +147,11 @@ impl BondBatch {
     pub fn advance(&mut self, dt: f64) {
         for l in 0..LANES {
             let (kin, lever_i, lever_j) = pair_kinematics(
-                self.d.get(l),
-                self.radius_i[l],
-                self.radius_j[l],
-                (self.vel_i.get(l), self.vel_j.get(l)),
-                (self.omega_i.get(l), self.omega_j.get(l)),
+                self.pair.d.get(l),
+                self.pair.radius(l).0,
+                self.pair.radius(l).1,
+                self.pair.velocity(l),
+                self.pair.omega(l),
             );
             let (sec, load) = (self.section.get(l), self.load.get(l));
             let (next, spin) = load.advanced(&sec, &kin, dt, series_sin_cos);

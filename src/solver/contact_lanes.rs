@@ -11,7 +11,7 @@
 use super::pair_forces::{touching_load, DeepestOverlap, TouchingPair};
 use crate::model::interaction::PairCoefficients;
 use crate::model::rolling::{constant_torque, RollingModel};
-use crate::simd::{Lane, Lanes3, LANES};
+use crate::simd::{Lane, Lanes3, PairLanes, LANES};
 use crate::Vec3;
 
 /// Whether pairs with coefficients `c` run on the lanes (all but type C rolling).
@@ -48,14 +48,9 @@ pub struct ContactBatch {
     len: usize,
     /// Each lane's pair index and particles.
     pair: [(usize, usize, usize); LANES],
-    d: Lanes3,
+    /// The two spheres' offset, radii and motions.
+    motion: PairLanes,
     dist2: Lane,
-    radius_i: Lane,
-    radius_j: Lane,
-    vel_i: Lanes3,
-    vel_j: Lanes3,
-    omega_i: Lanes3,
-    omega_j: Lanes3,
     mass_i: Lane,
     mass_j: Lane,
     inertia_i: Lane,
@@ -100,13 +95,10 @@ impl ContactBatch {
     ) {
         let l = self.len;
         self.pair[l] = (k, i, j);
-        self.d.set(l, &t.d);
+        let (v, w) = (&t.velocity, &t.omega);
+        self.motion
+            .set(l, &t.d, t.radius, (&v.0, &v.1), (&w.0, &w.1));
         self.dist2[l] = t.dist2;
-        (self.radius_i[l], self.radius_j[l]) = t.radius;
-        self.vel_i.set(l, &t.velocity.0);
-        self.vel_j.set(l, &t.velocity.1);
-        self.omega_i.set(l, &t.omega.0);
-        self.omega_j.set(l, &t.omega.1);
         (self.mass_i[l], self.mass_j[l]) = t.mass;
         (self.inertia_i[l], self.inertia_j[l]) = t.inertia;
         self.sharing[l] = t.sharing;
@@ -128,11 +120,11 @@ impl ContactBatch {
         }
         for l in 0..LANES {
             let t = TouchingPair {
-                d: self.d.get(l),
+                d: self.motion.d.get(l),
                 dist2: self.dist2[l],
-                radius: (self.radius_i[l], self.radius_j[l]),
-                velocity: (self.vel_i.get(l), self.vel_j.get(l)),
-                omega: (self.omega_i.get(l), self.omega_j.get(l)),
+                radius: self.motion.radius(l),
+                velocity: self.motion.velocity(l),
+                omega: self.motion.omega(l),
                 mass: (self.mass_i[l], self.mass_j[l]),
                 inertia: (self.inertia_i[l], self.inertia_j[l]),
                 sharing: self.sharing[l],
@@ -163,21 +155,11 @@ impl ContactBatch {
 
     /// Lane `from`'s inputs copied into lane `to`.
     fn copy_lane(&mut self, from: usize, to: usize) {
-        for v in [
-            &mut self.d,
-            &mut self.vel_i,
-            &mut self.vel_j,
-            &mut self.omega_i,
-            &mut self.omega_j,
-            &mut self.shear,
-        ] {
-            v.set(to, &v.get(from));
-        }
+        self.motion.copy_lane(from, to);
+        self.shear.set(to, &self.shear.get(from));
         let cl = &mut self.coeffs;
         for a in [
             &mut self.dist2,
-            &mut self.radius_i,
-            &mut self.radius_j,
             &mut self.mass_i,
             &mut self.mass_j,
             &mut self.inertia_i,

@@ -144,3 +144,24 @@ pub fn assert_same_outputs(a: &[(String, Vec<u8>)], b: &[(String, Vec<u8>)]) {
         assert!(x == y, "{n} differs from the unbroken run");
     }
 }
+
+/// xorshift64*: a fixed sequence in [−1, 1).
+pub struct Draw(pub u64);
+
+impl Draw {
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let u = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
+        u as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    pub fn vector(&mut self, scale: f64) -> Vec3 {
+        Vec3::new(self.next(), self.next(), self.next()) * scale
+    }
+
+    pub fn unit(&mut self) -> Vec3 {
+        (self.vector(1.0) + Vec3::new(0.0, 0.0, 1e-3)).normalize()
+    }
+}
