@@ -1,7 +1,7 @@
 //! The solver: one step = half kick → drift → neighbour update → boundary, pair and bond
 //! loads → half kick (velocity Verlet, symplectic), deterministic whatever the thread count.
 
-pub mod contact_lanes;
+pub(crate) mod contact_lanes;
 pub mod energy;
 pub mod kick;
 pub mod pair_forces;

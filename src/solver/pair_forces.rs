@@ -285,7 +285,7 @@ impl<'a> PairPass<'a> {
 
 /// The non-conservative loads and stored energy of one contact (energy tracking).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Tracked {
+pub(crate) struct Tracked {
     force: Vec3,
     torque_i: Vec3,
     torque_j: Vec3,
@@ -324,7 +324,7 @@ fn pair_load<const TRACK: bool>(
 /// What the contact law reads of a pair that touches: from the particles' arrays, or from
 /// one lane of a [`super::contact_lanes::ContactBatch`].
 #[derive(Clone, Copy, Debug)]
-pub struct TouchingPair {
+pub(crate) struct TouchingPair {
     /// Centre of j to centre of i, m.
     pub d: Vec3,
     /// |d|², m² (> 0, below (ri + rj)²).
@@ -349,7 +349,7 @@ pub struct TouchingPair {
 impl Kinematics<'_> {
     /// Pair (i, j) if its spheres overlap, with its rolling terms not yet read.
     #[inline(always)]
-    pub fn touching(&self, i: usize, j: usize) -> Option<TouchingPair> {
+    pub(crate) fn touching(&self, i: usize, j: usize) -> Option<TouchingPair> {
         let d = self.position[i] - self.position[j];
         let (ri, rj) = (self.radius[i], self.radius[j]);
         let dist2 = d.norm_squared();
@@ -371,7 +371,8 @@ impl Kinematics<'_> {
 }
 
 /// Whether spheres whose centres are √`dist2` apart, with radii summing to `r_sum` (m),
-/// overlap (coincident centres do not count: their normal is undefined).
+/// overlap (coincident centres do not count: their normal is undefined; a NaN distance does,
+/// so that it reaches the forces and the step's guards).
 #[inline(always)]
 fn overlaps(dist2: f64, r_sum: f64) -> bool {
     !(dist2 >= r_sum * r_sum || dist2 == 0.0)
@@ -381,7 +382,7 @@ impl TouchingPair {
     /// The pair with the terms its rolling law reads, where its coefficients have rolling
     /// friction.
     #[inline(always)]
-    pub fn with_rolling(
+    pub(crate) fn with_rolling(
         self,
         p: &Kinematics,
         i: usize,
@@ -403,7 +404,7 @@ impl TouchingPair {
 /// (with `TRACK`) its non-conservative loads; `rolling` is its rolling law. Branch-free
 /// apart from `rolling`, so that it runs on SIMD lanes.
 #[inline(always)]
-pub fn touching_load<const TRACK: bool>(
+pub(crate) fn touching_load<const TRACK: bool>(
     t: &TouchingPair,
     coeffs: &PairCoefficients,
     shear: &mut Vec3,
