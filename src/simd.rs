@@ -98,3 +98,13 @@ impl PairLanes {
         self.set(to, &d, radius, v, w);
     }
 }
+
+/// `a` where `keep_a`, else `b`: both are already worked out (a select on SIMD lanes).
+#[inline(always)]
+pub fn select(keep_a: bool, a: Vec3, b: Vec3) -> Vec3 {
+    if keep_a {
+        a
+    } else {
+        b
+    }
+}

@@ -323,7 +323,7 @@ impl Drift<'_> {
             };
             speed2 = faster(speed2, close.close_by(body, &close_scale, f, t, v, w));
         }
-        body.kick_by(&scale, f, t, v, w);
+        body.kick(&scale, f, t, v, w);
         if !body.fixity.rigid {
             *x += *v * dt;
         }

@@ -2,6 +2,7 @@
 //! spring, as EDEM and LIGGGHTS define it (docs/physics.md, "Particle contact").
 
 use super::interaction::PairCoefficients;
+use crate::simd::select;
 use crate::Vec3;
 
 /// 2√(5/6), the damping prefactor of the Hertz–Mindlin model.
@@ -111,16 +112,6 @@ pub fn hertz_mindlin(
         normal_force: fn_total,
         normal_stiffness: sn,
         normal_damping: fn_damping,
-    }
-}
-
-/// `a` where `keep_a`, else `b`: both are already worked out (a select on SIMD lanes).
-#[inline(always)]
-pub fn select(keep_a: bool, a: Vec3, b: Vec3) -> Vec3 {
-    if keep_a {
-        a
-    } else {
-        b
     }
 }
 

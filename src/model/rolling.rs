@@ -1,8 +1,8 @@
 //! Rolling resistance: EDEM's type A (constant directional torque, Sakaguchi 1993) and the
 //! elastic–plastic spring–dashpot of Ai et al. (2011, Powder Technology 206, model C).
 
-use super::hertz_mindlin::select;
 use crate::field_check::{within, Checked, Interval};
+use crate::simd::select;
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -52,6 +52,17 @@ impl RollingModel {
     /// Whether the model keeps a rolling spring as contact history.
     pub fn has_history(&self) -> bool {
         matches!(self, RollingModel::ElasticPlastic { .. })
+    }
+
+    /// Whether type A is capped for a contact in which a sphere of a pod takes part or not
+    /// (`in_pod`).
+    #[inline]
+    pub fn caps(&self, in_pod: bool) -> bool {
+        match self {
+            RollingModel::ConstantTorqueCapped => true,
+            RollingModel::ConstantTorque => in_pod,
+            _ => false,
+        }
     }
 }
 
@@ -125,12 +136,7 @@ pub fn rolling_torque(
         RollingModel::ConstantTorque
         | RollingModel::ConstantTorqueCapped
         | RollingModel::ConstantTorqueUncapped => {
-            let capped = match model {
-                RollingModel::ConstantTorqueCapped => true,
-                RollingModel::ConstantTorque => s.in_pod,
-                _ => false,
-            };
-            constant_torque(mu_r, capped, s, dt)
+            constant_torque(mu_r, model.caps(s.in_pod), s, dt)
         }
         RollingModel::ElasticPlastic { damping } => {
             let n = s.normal;

@@ -20,17 +20,6 @@ pub fn runs_on_lanes(c: &PairCoefficients) -> bool {
     c.rolling_friction == 0.0 || !c.rolling.has_history()
 }
 
-/// Whether type A rolling friction is capped for a pair with coefficients `c` (`in_pod`:
-/// a sphere of a pod takes part), as [`RollingModel`] defines it.
-#[inline]
-fn capped(c: &PairCoefficients, in_pod: bool) -> bool {
-    match c.rolling {
-        RollingModel::ConstantTorqueCapped => true,
-        RollingModel::ConstantTorque => in_pod,
-        _ => false,
-    }
-}
-
 /// The contact coefficients the law reads, per lane.
 #[derive(Default)]
 struct CoefficientLanes {
@@ -103,7 +92,7 @@ impl ContactBatch {
         (self.inertia_i[l], self.inertia_j[l]) = t.inertia;
         self.sharing[l] = t.sharing;
         self.in_pod[l] = t.in_pod;
-        self.capped[l] = capped(c, t.in_pod);
+        self.capped[l] = c.rolling.caps(t.in_pod);
         let cl = &mut self.coeffs;
         (cl.e_star[l], cl.g_star[l], cl.beta[l]) = (c.e_star, c.g_star, c.beta);
         (cl.friction[l], cl.rolling_friction[l]) = (c.friction, c.rolling_friction);

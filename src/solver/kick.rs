@@ -49,15 +49,9 @@ impl MassProperties {
     }
 
     /// Kicks the velocity `v` and angular velocity `w` by the force `f` and torque `t` over
-    /// `h` seconds, leaving prescribed motions as they are.
+    /// the kick whose scale is `s`, leaving prescribed motions as they are.
     #[inline(always)]
-    pub fn kick(&self, f: &Vec3, t: &Vec3, v: &mut Vec3, w: &mut Vec3, h: f64) {
-        self.kick_by(&self.kick_scale(h), f, t, v, w);
-    }
-
-    /// [`Self::kick`] with its scale worked out already.
-    #[inline(always)]
-    pub fn kick_by(&self, s: &KickScale, f: &Vec3, t: &Vec3, v: &mut Vec3, w: &mut Vec3) {
+    pub fn kick(&self, s: &KickScale, f: &Vec3, t: &Vec3, v: &mut Vec3, w: &mut Vec3) {
         if !self.fixity.translation {
             *v += *f * s.per_force;
         }
@@ -101,7 +95,7 @@ impl BodyForces {
             *t -= *w * (c * b.inertia);
         }
         if h != 0.0 {
-            b.kick_by(s, f, t, v, w);
+            b.kick(s, f, t, v, w);
         }
         // NaN and infinities propagate through the sum (finite values near f64::MAX, which
         // could overflow it, are far beyond any guard anyway). Positions need no test: a

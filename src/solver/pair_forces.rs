@@ -4,12 +4,13 @@
 use super::contact_lanes::{runs_on_lanes, ContactBatch};
 use crate::bonds::lanes::PairState;
 use crate::boundary::BoundaryContacts;
-use crate::model::hertz_mindlin::{hertz_mindlin, select, ContactState};
+use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::interaction::PairCoefficients;
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::neighbors::strips::{PairLoads, SharedMut};
 use crate::particles::NO_CLUSTER;
+use crate::simd::select;
 use crate::Vec3;
 
 /// Read-only particle state the contact law needs.
