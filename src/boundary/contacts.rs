@@ -18,7 +18,7 @@ use crate::model::hertz_mindlin::{hertz_mindlin, ContactState};
 use crate::model::rolling::{rolling_torque, RollingState};
 use crate::model::InteractionTable;
 use crate::neighbors::strips::SharedMut;
-use crate::particles::{Particles, NO_CLUSTER};
+use crate::particles::{Fixity, Particles, NO_CLUSTER};
 use crate::solver::kick::{faster, BodyForces, MassProperties};
 use crate::Vec3;
 use rayon::prelude::*;
@@ -230,34 +230,51 @@ impl BoundaryContacts {
                 new.reset(nb);
                 let empty = ChunkContacts::default();
                 let old = old.get(c).unwrap_or(&empty);
-                let mut moved = 0.0f64;
-                let mut speed2 = 0.0f64;
-                for (k, (f, t)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
-                    let i = c * CHUNK + k;
-                    let (x, v, w) = (&mut xc[k], &mut vc[k], &mut wc[k]);
-                    let mut meshes = ALL_MESHES;
-                    if let Some(d) = &pass.drift {
-                        let body = MassProperties {
-                            mass: mass[i],
-                            inertia: inertia[i],
-                            fixity: fixity[i],
-                        };
-                        let moved2;
-                        (speed2, moved2) = d.advance(&body, pass.dt, i, speed2, (f, t), (x, v, w));
-                        if let Some(m2) = moved2 {
-                            moved = moved.max(m2);
-                            if let Some(c) = &d.clearance {
-                                meshes = c.meshes_in_reach(i, m2);
-                            }
-                        }
+                let first = c * CHUNK;
+                // The drift of the whole chunk first, in a loop short enough for the core to
+                // overlap many particles' chains of dependent steps; then the contacts.
+                let mut moved2 = [0.0f64; CHUNK];
+                let (moved, speed2) = match &pass.drift {
+                    Some(d) => {
+                        let body = (mass.as_slice(), inertia.as_slice(), fixity.as_slice());
+                        let state = ((&mut *fc, &mut *tc), (&mut *xc, &mut *vc, &mut *wc));
+                        d.advance(first, body, pass.dt, state, &mut moved2)
                     }
-                    *f = Vec3::zeros();
-                    *t = Vec3::zeros();
+                    None => {
+                        fc.fill(Vec3::zeros());
+                        tc.fill(Vec3::zeros());
+                        (0.0, 0.0)
+                    }
+                };
+                // Then the screen, which most particles of a bed or a machine fail: the
+                // particles that may touch a body, with the meshes in their reach.
+                let n = fc.len();
+                let (mut near, mut reach) = ([0u16; CHUNK], [0u64; CHUNK]);
+                let mut count = 0;
+                for k in 0..n {
+                    let i = first + k;
+                    let meshes = match &pass.drift {
+                        Some(Drift {
+                            anchor: Some(_),
+                            clearance: Some(c),
+                            ..
+                        }) => c.meshes_in_reach(i, moved2[k]),
+                        _ => ALL_MESHES,
+                    };
+                    (near[count], reach[count]) = (k as u16, meshes);
+                    count += usize::from(screen.may_touch(&xc[k], radius[i], meshes != 0));
+                }
+                let mut done = 0;
+                for (&k, &meshes) in near[..count].iter().zip(&reach[..count]) {
+                    let k = usize::from(k);
+                    // Particles `done..k` touch nothing.
+                    let rows = std::iter::repeat_n(new.list.len() as u32, k - done);
+                    new.offsets.extend(rows);
+                    done = k + 1;
+                    let i = first + k;
+                    let (f, t) = (&mut fc[k], &mut tc[k]);
+                    let (x, v, w) = (&xc[k], &vc[k], &wc[k]);
                     let r = radius[i];
-                    if !screen.may_touch(x, r, meshes != 0) {
-                        new.offsets.push(new.list.len() as u32);
-                        continue;
-                    }
                     let history = old.row(k);
                     let pairs = pass.pair_degree.get(i).copied().unwrap_or(0) as usize;
                     let sphere = Sphere {
@@ -275,6 +292,8 @@ impl BoundaryContacts {
                     sphere_contacts(pass, &sphere, history, meshes, new, (f, t), nc, i);
                     new.offsets.push(new.list.len() as u32);
                 }
+                let rows = std::iter::repeat_n(new.list.len() as u32, n - done);
+                new.offsets.extend(rows);
                 (moved, speed2)
             })
             .reduce(
@@ -298,36 +317,67 @@ fn body_loads(chunks: &[ChunkContacts], bodies: usize) -> Vec<BodyLoad> {
     loads
 }
 
+/// One chunk's loads (force, torque) and motion (position, velocity, angular velocity).
+type ChunkState<'c> = (
+    (&'c mut [Vec3], &'c mut [Vec3]),
+    (&'c mut [Vec3], &'c mut [Vec3], &'c mut [Vec3]),
+);
+
 impl Drift<'_> {
-    /// Particle `i`'s share of the drift: the deferred closing kick of the last step (its
-    /// squared speed folded into `speed2`), the opening half kick, and the move over `dt`
-    /// (s). Returns `speed2` and the squared distance from the anchor (m², when measured).
+    /// A chunk's share of the drift, for the particles from `first` on whose loads and
+    /// motion are `f`, `t`, `x`, `v` and `w` (every particle's mass, inertia and fixity in
+    /// `body`): to each, the deferred closing kick of the last step, the opening half kick,
+    /// and the move over `dt` (s); its loads are then cleared for the contacts. With the
+    /// anchors, each particle's squared distance from its anchor goes to `moved2`, m².
+    /// Returns the largest squared distance (0 without anchors) and the largest squared
+    /// speed after the closing kick (NaN when a velocity is not finite; 0 without one).
     #[inline(always)]
     fn advance(
         &self,
-        body: &MassProperties,
+        first: usize,
+        (mass, inertia, fixity): (&[f64], &[f64], &[Fixity]),
         dt: f64,
-        i: usize,
-        speed2: f64,
-        (f, t): (&mut Vec3, &mut Vec3),
-        (x, v, w): (&mut Vec3, &mut Vec3, &mut Vec3),
-    ) -> (f64, Option<f64>) {
-        let mut speed2 = speed2;
-        let scale = body.kick_scale(self.half_step);
-        if let Some(close) = &self.close {
-            // The deferred kick is the last step's second half, as long as this one's.
-            let close_scale = if close.half_step == self.half_step {
-                scale
-            } else {
-                body.kick_scale(close.half_step)
+        ((f, t), (x, v, w)): ChunkState,
+        moved2: &mut [f64; CHUNK],
+    ) -> (f64, f64) {
+        let n = f.len();
+        let rows = first..first + n;
+        let (mass, inertia) = (&mass[rows.clone()], &inertia[rows.clone()]);
+        let fixity = &fixity[rows.clone()];
+        let anchor = self.anchor.map(|a| &a[rows]);
+        let (t, x, v, w) = (&mut t[..n], &mut x[..n], &mut v[..n], &mut w[..n]);
+        // The deferred kick is the last step's second half; as long as this one's, the two
+        // kicks share their scale.
+        let close = self.close.map(|c| (c, c.half_step == self.half_step));
+        let mut speed2 = 0.0f64;
+        for k in 0..n {
+            let body = MassProperties {
+                mass: mass[k],
+                inertia: inertia[k],
+                fixity: fixity[k],
             };
-            speed2 = faster(speed2, close.close_by(body, &close_scale, f, t, v, w));
+            let scale = body.kick_scale(self.half_step);
+            let (f, t, v, w) = (&mut f[k], &mut t[k], &mut v[k], &mut w[k]);
+            match close {
+                Some((c, true)) => speed2 = faster(speed2, c.close_by(&body, &scale, f, t, v, w)),
+                Some((c, false)) => speed2 = faster(speed2, c.close(&body, f, t, v, w)),
+                None => {}
+            }
+            body.kick(&scale, f, t, v, w);
+            if !body.fixity.rigid {
+                x[k] += *v * dt;
+            }
+            *f = Vec3::zeros();
+            *t = Vec3::zeros();
         }
-        body.kick(&scale, f, t, v, w);
-        if !body.fixity.rigid {
-            *x += *v * dt;
+        let mut moved = 0.0f64;
+        if let Some(anchor) = anchor {
+            for ((m2, x), a) in moved2.iter_mut().zip(x.iter()).zip(anchor) {
+                *m2 = (x - a).norm_squared();
+                moved = moved.max(*m2);
+            }
         }
-        (speed2, self.anchor.map(|a| (*x - a[i]).norm_squared()))
+        (moved, speed2)
     }
 }
 

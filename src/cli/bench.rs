@@ -169,15 +169,17 @@ fn bench_checkpoint(path: &std::path::Path, steps: u64, warmup: u64) -> Result<(
     sim.restore_schedules();
     sim.run_steps(warmup);
     sim.time_phases();
+    let rebuilds = sim.rebuilds();
     let start = Instant::now();
     sim.run_steps(steps);
     let wall = start.elapsed().as_secs_f64();
     let n = sim.particles.len();
     println!(
         "BENCH checkpoint particles={n} bonds_intact={} pair_contacts={} steps={steps} \
-         dt={:.3e} threads={} wall={wall:.3} s particle_steps_per_s={:.3e}",
+         rebuilds={} dt={:.3e} threads={} wall={wall:.3} s particle_steps_per_s={:.3e}",
         sim.bonds.intact(),
         sim.pair_contacts(),
+        sim.rebuilds() - rebuilds,
         sim.dt,
         rayon::current_num_threads(),
         n as f64 * steps as f64 / wall
