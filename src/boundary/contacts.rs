@@ -210,6 +210,12 @@ impl BoundaryContacts {
         next.resize_with(n_chunks, ChunkContacts::default);
         let old = &self.chunks;
         let screen = Screen::new(pass.bodies);
+        // The gaps to the meshes, where the drift measures the distances from the anchors.
+        let clearance = pass
+            .drift
+            .as_ref()
+            .filter(|d| d.anchor.is_some())
+            .and_then(|d| d.clearance);
         let (radius, mass, inertia, material, fixity, cluster) = (
             &p.radius,
             &p.mass,
@@ -253,14 +259,7 @@ impl BoundaryContacts {
                 let mut count = 0;
                 for k in 0..n {
                     let i = first + k;
-                    let meshes = match &pass.drift {
-                        Some(Drift {
-                            anchor: Some(_),
-                            clearance: Some(c),
-                            ..
-                        }) => c.meshes_in_reach(i, moved2[k]),
-                        _ => ALL_MESHES,
-                    };
+                    let meshes = clearance.map_or(ALL_MESHES, |c| c.meshes_in_reach(i, moved2[k]));
                     (near[count], reach[count]) = (k as u16, meshes);
                     count += usize::from(screen.may_touch(&xc[k], radius[i], meshes != 0));
                 }
