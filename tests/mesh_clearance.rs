@@ -116,6 +116,35 @@ fn no_point_of_a_moving_mesh_moves_farther_than_its_travel() {
 }
 
 #[test]
+fn the_bounds_of_a_block_of_points_are_those_of_each_point_alone() {
+    // 5 000 seeded points around the turned drum, each with its own reach from 0 to 20 mm
+    // (so that some take the box's bound alone, some the cell index's, some the exact
+    // distance), on the indexed drum and on one without an index: the batch of
+    // `distance_lower_bounds_within` must give every point the bits of
+    // `distance_lower_bound_within` (the 5 000 points span many blocks and a short last one).
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let rot = UnitQuaternion::from_axis_angle(&Vec3::y_axis(), 0.4);
+    let shift = Vec3::new(0.01, -0.02, 0.03);
+    let mut plain = MeshSurface::new(&mesh(&drum(0.05, 0.04, 32)), Side::Both);
+    let mut indexed = indexed_drum();
+    let points: Vec<Vec3> = (0..5_000)
+        .map(|_| rot * random_point(&mut rng, [-0.09..0.09, -0.05..0.09, -0.09..0.09]) + shift)
+        .collect();
+    let reach: Vec<f64> = (0..points.len())
+        .map(|_| rng.random_range(0.0..0.02))
+        .collect();
+    for s in [&mut plain, &mut indexed] {
+        s.set_pose(&rot, &shift);
+        let mut batch = vec![0.0; points.len()];
+        s.distance_lower_bounds_within(&points, |q| reach[q], &mut batch);
+        for ((x, r), b) in points.iter().zip(&reach).zip(&batch) {
+            let alone = s.distance_lower_bound_within(x, *r);
+            assert_eq!(b.to_bits(), alone.to_bits(), "at {x:?}, reach {r}");
+        }
+    }
+}
+
+#[test]
 fn the_bound_within_reach_is_the_distance_itself() {
     // 20 000 seeded points around the turned and moved drum: within 4 mm of its surface,
     // `distance_lower_bound_within(x, 4 mm)` must be parry's exact point–mesh distance to

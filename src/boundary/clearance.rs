@@ -22,6 +22,8 @@ const RADIUS_SAFETY: f64 = 1e-9;
 /// The most bodies whose meshes a particle can skip one by one (bits of a `u64`); with more
 /// bodies, the gaps are not used.
 const MAX_BODIES: usize = 64;
+/// Particles whose gaps are measured together, mesh by mesh.
+const BLOCK: usize = 256;
 
 /// Particle–mesh gaps at the last rebuild and the meshes' travel then.
 #[derive(Clone, Debug, Default)]
@@ -122,20 +124,29 @@ impl MeshClearance {
             Surface::Planes(_) => f64::NAN,
         }));
         let k = meshes.len();
-        self.mesh_gap.resize(positions.len() * k, 0.0);
+        let n = positions.len();
+        self.mesh_gap.resize(n * k, 0.0);
+        self.gap.resize(n, 0.0);
+        // A block of particles at a time, mesh by mesh (each mesh reads its cells for the
+        // whole block at once), then each particle's nearest gap in mesh order.
         self.mesh_gap
-            .par_chunks_mut(k)
-            .zip(positions.par_iter().zip(radii))
-            .map(|(gaps, (x, r))| {
-                let r = r * (1.0 + RADIUS_SAFETY);
-                let mut nearest = f64::INFINITY;
-                for (g, (_, m, exact_below)) in gaps.iter_mut().zip(&meshes) {
-                    *g = m.distance_lower_bound_within(x, r + exact_below) - r;
-                    nearest = nearest.min(*g);
+            .par_chunks_mut(BLOCK * k)
+            .zip(self.gap.par_chunks_mut(BLOCK))
+            .zip(positions.par_chunks(BLOCK).zip(radii.par_chunks(BLOCK)))
+            .for_each(|((gaps, nearest), (xs, radii))| {
+                let r = |q: usize| radii[q] * (1.0 + RADIUS_SAFETY);
+                let mut bounds = [0.0; BLOCK];
+                let bounds = &mut bounds[..xs.len()];
+                for (m, (_, mesh, exact_below)) in meshes.iter().enumerate() {
+                    mesh.distance_lower_bounds_within(xs, |q| r(q) + exact_below, bounds);
+                    for (q, bound) in bounds.iter().enumerate() {
+                        gaps[q * k + m] = bound - r(q);
+                    }
                 }
-                nearest
-            })
-            .collect_into_vec(&mut self.gap);
+                for (near, gaps) in nearest.iter_mut().zip(gaps.chunks(k)) {
+                    *near = gaps.iter().fold(f64::INFINITY, |a, &g| a.min(g));
+                }
+            });
     }
 
     /// The gaps for a pass over `n` particles among `bodies`, if they were measured for these

@@ -253,6 +253,14 @@ impl CellIndex {
     /// P(x) on the grid's box: the mesh lies in that box, so for every mesh point q,
     /// |x − q|² ≥ |x − P(x)|² + |P(x) − q|².
     fn distance_lower_bound(&self, x: &Vec3) -> f64 {
+        let (p, clear) = self.cell_clearance(x);
+        self.bound_from(x, &p, clear)
+    }
+
+    /// The point P(`x`) of the grid's box nearest `x` (local), and the clearance of the cell
+    /// holding it, as stored (in cells plus one; 0: the cell lists triangles).
+    #[inline(always)]
+    fn cell_clearance(&self, x: &Vec3) -> (Vec3, u8) {
         let h = 1.0 / self.inv_h;
         let hi = self.origin
             + Vec3::new(
@@ -264,9 +272,17 @@ impl CellIndex {
         let f = (p - self.origin) * self.inv_h;
         let [i, j, k] = [0, 1, 2].map(|a| (f[a].max(0.0) as usize).min(self.dims[a] - 1));
         let cell = i + self.dims[0] * (j + self.dims[1] * k);
-        let inside = match self.clear.get(cell) {
-            Some(&c) if c > 0 => f64::from(c - 1) * h + self.margin,
-            _ => 0.0,
+        (p, self.clear.get(cell).copied().unwrap_or(0))
+    }
+
+    /// [`Self::distance_lower_bound`] from `x`, its P(x) and that cell's `clear`.
+    #[inline(always)]
+    fn bound_from(&self, x: &Vec3, p: &Vec3, clear: u8) -> f64 {
+        let h = 1.0 / self.inv_h;
+        let inside = if clear > 0 {
+            f64::from(clear - 1) * h + self.margin
+        } else {
+            0.0
         };
         ((x - p).norm_squared() + inside * inside).sqrt() * (1.0 - CLEAR_SAFETY)
     }
@@ -618,10 +634,54 @@ impl MeshSurface {
     pub fn distance_lower_bound_within(&self, x: &Vec3, exact_below: f64) -> f64 {
         let xl = self.to_local(x);
         let bound = self.coarse_bound(&xl, exact_below);
+        self.exact_within(&xl, bound, exact_below)
+    }
+
+    /// [`Self::distance_lower_bound_within`] of each point of `xs` (world), point q's exact
+    /// distance below `exact_below(q)`, into `out`: the same bits, but the cell clearances of
+    /// a block of points are read first, in a short loop whose cache misses overlap (a large
+    /// part's cells are tens of megabytes), and the bounds worked out after.
+    pub fn distance_lower_bounds_within(
+        &self,
+        xs: &[Vec3],
+        exact_below: impl Fn(usize) -> f64,
+        out: &mut [f64],
+    ) {
+        const BLOCK: usize = 64;
+        let index = self.index();
+        for (b, (xs, out)) in xs.chunks(BLOCK).zip(out.chunks_mut(BLOCK)).enumerate() {
+            // Per point: its local position, the box's bound, and (where the box's bound is
+            // below the point's `exact_below`) P(x) and its cell's clearance.
+            let mut cells = [(Vec3::zeros(), 0.0, None); BLOCK];
+            for (q, (x, cell)) in xs.iter().zip(&mut cells).enumerate() {
+                let xl = self.to_local(x);
+                let outside = self.box_bound(&xl);
+                let lookup = match index {
+                    Some(ix) if outside < exact_below(b * BLOCK + q) => {
+                        Some(ix.cell_clearance(&xl))
+                    }
+                    _ => None,
+                };
+                *cell = (xl, outside, lookup);
+            }
+            for (q, (o, (xl, outside, lookup))) in out.iter_mut().zip(&cells).enumerate() {
+                let bound = match (index, lookup) {
+                    (Some(ix), Some((p, clear))) => outside.max(ix.bound_from(xl, p, *clear)),
+                    _ => *outside,
+                };
+                *o = self.exact_within(xl, bound, exact_below(b * BLOCK + q));
+            }
+        }
+    }
+
+    /// `bound` (m) from the coarse bounds at `xl` (local), or the exact distance where that
+    /// is below `exact_below` (m).
+    #[inline(always)]
+    fn exact_within(&self, xl: &Vec3, bound: f64, exact_below: f64) -> f64 {
         if !(bound < exact_below) {
             return bound;
         }
-        let exact = self.mesh.distance_to_local_point(pv(&xl), false);
+        let exact = self.mesh.distance_to_local_point(pv(xl), false);
         bound.max(exact * (1.0 - CLEAR_SAFETY))
     }
 
@@ -633,17 +693,25 @@ impl MeshSurface {
 
     /// The bounding box's bound on the distance from `xl` (local), m, raised by the cell
     /// index's where the box's is below `beat` (m): the box alone spares the index's lookup
-    /// (a cache miss in a large grid) when it already reaches `beat`.
+    /// (a cache miss in a large grid) when it already reaches `beat`. Inlined: called for
+    /// every particle and mesh at each neighbour rebuild.
+    #[inline(always)]
     fn coarse_bound(&self, xl: &Vec3, beat: f64) -> f64 {
-        let outside = (self.local_min - xl)
-            .sup(&(xl - self.local_max))
-            .sup(&Vec3::zeros())
-            .norm()
-            * (1.0 - CLEAR_SAFETY);
+        let outside = self.box_bound(xl);
         match self.index() {
             Some(ix) if outside < beat => outside.max(ix.distance_lower_bound(xl)),
             _ => outside,
         }
+    }
+
+    /// The local bounding box's bound on the distance from `xl` (local), m.
+    #[inline(always)]
+    fn box_bound(&self, xl: &Vec3) -> f64 {
+        (self.local_min - xl)
+            .sup(&(xl - self.local_max))
+            .sup(&Vec3::zeros())
+            .norm()
+            * (1.0 - CLEAR_SAFETY)
     }
 
     /// World-frame bounding box of the mesh at its pose (conservative), m.
