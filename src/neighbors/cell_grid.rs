@@ -161,6 +161,16 @@ impl CellGrid {
         }
     }
 
+    /// Number of particles in the 27 cells around particle `i`'s cell (`i` included): the
+    /// calls [`CellGrid::for_each_candidate`] makes.
+    #[inline]
+    pub fn candidate_count(&self, i: usize) -> usize {
+        self.rows[self.cell_of[i] as usize]
+            .iter()
+            .map(|&(start, end)| (end - start) as usize)
+            .sum()
+    }
+
     /// Particle indices in cell order (neighbouring particles close together).
     pub fn order(&self) -> Vec<u32> {
         self.entries.iter().map(|e| e.1).collect()

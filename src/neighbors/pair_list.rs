@@ -220,17 +220,21 @@ impl<F: Fn(usize, usize) -> bool> RowSearch<'_, F> {
     /// Particle `i`'s partners j > i within the cut-off that `accept` lets through, sorted,
     /// into `row`.
     fn partners_of(&self, i: usize, row: &mut Vec<u32>) {
-        row.clear();
         let (pi, ri) = (self.positions[i], self.radii[i]);
+        // Every candidate is written and kept only if it is a partner (no branch: whether a
+        // candidate is, is close to a coin toss); `accept` then sees the few that are.
+        row.clear();
+        row.resize(self.grid.candidate_count(i), 0);
+        let mut kept = 0;
         self.grid.for_each_candidate(i, |j| {
             let ju = j as usize;
-            if ju > i {
-                let cut = ri + self.radii[ju] + self.skin;
-                if (self.positions[ju] - pi).norm_squared() < cut * cut && (self.accept)(i, ju) {
-                    row.push(j);
-                }
-            }
+            let cut = ri + self.radii[ju] + self.skin;
+            let near = (self.positions[ju] - pi).norm_squared() < cut * cut;
+            row[kept] = j;
+            kept += usize::from((ju > i) & near);
         });
+        row.truncate(kept);
+        row.retain(|&j| (self.accept)(i, j as usize));
         row.sort_unstable();
     }
 }
