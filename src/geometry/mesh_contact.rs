@@ -253,14 +253,13 @@ impl CellIndex {
     /// P(x) on the grid's box: the mesh lies in that box, so for every mesh point q,
     /// |x − q|² ≥ |x − P(x)|² + |P(x) − q|².
     fn distance_lower_bound(&self, x: &Vec3) -> f64 {
-        let (p, clear) = self.cell_clearance(x);
-        self.bound_from(x, &p, clear)
+        let (p, cell) = self.locate(x);
+        self.bound_from(x, &p, self.clearance_at(cell))
     }
 
-    /// The point P(`x`) of the grid's box nearest `x` (local), and the clearance of the cell
-    /// holding it, as stored (in cells plus one; 0: the cell lists triangles).
+    /// The point P(`x`) of the grid's box nearest `x` (local), and the cell holding it.
     #[inline(always)]
-    fn cell_clearance(&self, x: &Vec3) -> (Vec3, u8) {
+    fn locate(&self, x: &Vec3) -> (Vec3, usize) {
         let h = 1.0 / self.inv_h;
         let hi = self.origin
             + Vec3::new(
@@ -271,8 +270,13 @@ impl CellIndex {
         let p = x.sup(&self.origin).inf(&hi);
         let f = (p - self.origin) * self.inv_h;
         let [i, j, k] = [0, 1, 2].map(|a| (f[a].max(0.0) as usize).min(self.dims[a] - 1));
-        let cell = i + self.dims[0] * (j + self.dims[1] * k);
-        (p, self.clear.get(cell).copied().unwrap_or(0))
+        (p, i + self.dims[0] * (j + self.dims[1] * k))
+    }
+
+    /// The clearance of `cell` as stored (in cells plus one; 0: the cell lists triangles).
+    #[inline(always)]
+    fn clearance_at(&self, cell: usize) -> u8 {
+        self.clear.get(cell).copied().unwrap_or(0)
     }
 
     /// [`Self::distance_lower_bound`] from `x`, its P(x) and that cell's `clear`.
@@ -651,22 +655,30 @@ impl MeshSurface {
         let index = self.index();
         for (b, (xs, out)) in xs.chunks(BLOCK).zip(out.chunks_mut(BLOCK)).enumerate() {
             // Per point: its local position, the box's bound, and (where the box's bound is
-            // below the point's `exact_below`) P(x) and its cell's clearance.
+            // below the point's `exact_below`) P(x) and the cell holding it.
             let mut cells = [(Vec3::zeros(), 0.0, None); BLOCK];
             for (q, (x, cell)) in xs.iter().zip(&mut cells).enumerate() {
                 let xl = self.to_local(x);
                 let outside = self.box_bound(&xl);
                 let lookup = match index {
-                    Some(ix) if outside < exact_below(b * BLOCK + q) => {
-                        Some(ix.cell_clearance(&xl))
-                    }
+                    Some(ix) if outside < exact_below(b * BLOCK + q) => Some(ix.locate(&xl)),
                     _ => None,
                 };
                 *cell = (xl, outside, lookup);
             }
-            for (q, (o, (xl, outside, lookup))) in out.iter_mut().zip(&cells).enumerate() {
+            // The cells' clearances alone: a loop of a few instructions a point, so that many
+            // of their cache misses are in flight at once.
+            let mut clear = [0u8; BLOCK];
+            if let Some(ix) = index {
+                for (c, (_, _, lookup)) in clear.iter_mut().zip(&cells) {
+                    *c = lookup.map_or(0, |(_, cell)| ix.clearance_at(cell));
+                }
+            }
+            for (q, (o, ((xl, outside, lookup), c))) in
+                out.iter_mut().zip(cells.iter().zip(clear)).enumerate()
+            {
                 let bound = match (index, lookup) {
-                    (Some(ix), Some((p, clear))) => outside.max(ix.bound_from(xl, p, *clear)),
+                    (Some(ix), Some((p, _))) => outside.max(ix.bound_from(xl, p, c)),
                     _ => *outside,
                 };
                 *o = self.exact_within(xl, bound, exact_below(b * BLOCK + q));
