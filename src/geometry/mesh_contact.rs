@@ -705,9 +705,7 @@ impl MeshSurface {
 
     /// The bounding box's bound on the distance from `xl` (local), m, raised by the cell
     /// index's where the box's is below `beat` (m): the box alone spares the index's lookup
-    /// (a cache miss in a large grid) when it already reaches `beat`. Inlined: called for
-    /// every particle and mesh at each neighbour rebuild.
-    #[inline(always)]
+    /// (a cache miss in a large grid) when it already reaches `beat`.
     fn coarse_bound(&self, xl: &Vec3, beat: f64) -> f64 {
         let outside = self.box_bound(xl);
         match self.index() {
