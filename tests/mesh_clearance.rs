@@ -136,7 +136,7 @@ fn the_bounds_of_a_block_of_points_are_those_of_each_point_alone() {
     for s in [&mut plain, &mut indexed] {
         s.set_pose(&rot, &shift);
         let mut batch = vec![0.0; points.len()];
-        s.distance_lower_bounds_within(&points, |q| reach[q], &mut batch);
+        s.distance_lower_bounds_within(&points, &reach, &mut batch);
         for ((x, r), b) in points.iter().zip(&reach).zip(&batch) {
             let alone = s.distance_lower_bound_within(x, *r);
             assert_eq!(b.to_bits(), alone.to_bits(), "at {x:?}, reach {r}");

@@ -134,13 +134,19 @@ impl MeshClearance {
             .zip(self.gap.par_chunks_mut(BLOCK))
             .zip(positions.par_chunks(BLOCK).zip(radii.par_chunks(BLOCK)))
             .for_each(|((gaps, nearest), (xs, radii))| {
-                let r = |q: usize| radii[q] * (1.0 + RADIUS_SAFETY);
-                let mut bounds = [0.0; BLOCK];
-                let bounds = &mut bounds[..xs.len()];
+                let n = xs.len();
+                let (mut r, mut beat, mut bound) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+                let (r, beat, bound) = (&mut r[..n], &mut beat[..n], &mut bound[..n]);
+                for (r, radius) in r.iter_mut().zip(radii) {
+                    *r = radius * (1.0 + RADIUS_SAFETY);
+                }
                 for (m, (_, mesh, exact_below)) in meshes.iter().enumerate() {
-                    mesh.distance_lower_bounds_within(xs, |q| r(q) + exact_below, bounds);
-                    for (q, bound) in bounds.iter().enumerate() {
-                        gaps[q * k + m] = bound - r(q);
+                    for (b, r) in beat.iter_mut().zip(r.iter()) {
+                        *b = r + exact_below;
+                    }
+                    mesh.distance_lower_bounds_within(xs, beat, bound);
+                    for (q, (bound, r)) in bound.iter().zip(r.iter()).enumerate() {
+                        gaps[q * k + m] = bound - r;
                     }
                 }
                 for (near, gaps) in nearest.iter_mut().zip(gaps.chunks(k)) {

@@ -642,26 +642,22 @@ impl MeshSurface {
     }
 
     /// [`Self::distance_lower_bound_within`] of each point of `xs` (world), point q's exact
-    /// distance below `exact_below(q)`, into `out`: the same bits, but the cell clearances of
-    /// a block of points are read first, in a short loop whose cache misses overlap (a large
-    /// part's cells are tens of megabytes), and the bounds worked out after.
-    pub fn distance_lower_bounds_within(
-        &self,
-        xs: &[Vec3],
-        exact_below: impl Fn(usize) -> f64,
-        out: &mut [f64],
-    ) {
+    /// distance below `exact_below[q]` (m), into `out`: the same bits, but the cell
+    /// clearances of a block of points are read first, in a short loop whose cache misses
+    /// overlap (a large part's cells are tens of megabytes), and the bounds worked out after.
+    pub fn distance_lower_bounds_within(&self, xs: &[Vec3], exact_below: &[f64], out: &mut [f64]) {
         const BLOCK: usize = 64;
         let index = self.index();
-        for (b, (xs, out)) in xs.chunks(BLOCK).zip(out.chunks_mut(BLOCK)).enumerate() {
+        let blocks = xs.chunks(BLOCK).zip(exact_below.chunks(BLOCK));
+        for ((xs, beats), out) in blocks.zip(out.chunks_mut(BLOCK)) {
             // Per point: its local position, the box's bound, and (where the box's bound is
             // below the point's `exact_below`) P(x) and the cell holding it.
             let mut cells = [(Vec3::zeros(), 0.0, None); BLOCK];
-            for (q, (x, cell)) in xs.iter().zip(&mut cells).enumerate() {
+            for ((x, &beat), cell) in xs.iter().zip(beats).zip(&mut cells) {
                 let xl = self.to_local(x);
                 let outside = self.box_bound(&xl);
                 let lookup = match index {
-                    Some(ix) if outside < exact_below(b * BLOCK + q) => Some(ix.locate(&xl)),
+                    Some(ix) if outside < beat => Some(ix.locate(&xl)),
                     _ => None,
                 };
                 *cell = (xl, outside, lookup);
@@ -674,14 +670,14 @@ impl MeshSurface {
                     *c = lookup.map_or(0, |(_, cell)| ix.clearance_at(cell));
                 }
             }
-            for (q, (o, ((xl, outside, lookup), c))) in
-                out.iter_mut().zip(cells.iter().zip(clear)).enumerate()
+            for ((o, &beat), ((xl, outside, lookup), c)) in
+                out.iter_mut().zip(beats).zip(cells.iter().zip(clear))
             {
                 let bound = match (index, lookup) {
                     (Some(ix), Some((p, _))) => outside.max(ix.bound_from(xl, p, c)),
                     _ => *outside,
                 };
-                *o = self.exact_within(xl, bound, exact_below(b * BLOCK + q));
+                *o = self.exact_within(xl, bound, beat);
             }
         }
     }
